@@ -1,0 +1,83 @@
+// What a run returns. SI units throughout.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <vector>
+
+namespace wearsim {
+
+// Energy terms of MODEL.md section 5 (paper Sec. 4.4) at one instant [J].
+struct EnergyTerms {
+    double kinetic_translational = 0;  // 1/2 m v^2
+    double kinetic_rotational = 0;     // 1/2 I w^2
+    double strain_normal = 0;          // sum 8/15 E* sqrt(R*) delta^(5/2)
+    double strain_tangential = 0;      // sum |F_t|^2 / (2 k_t)
+    double friction = 0;               // dissipated by Coulomb slip so far
+    double wear = 0;                   // dissipated by flow so far (Eqs. 21, 22)
+    double external_work = 0;          // work of prescribed motion and applied loads so far
+    // Energy that the Mindlin law's overlap-dependent stiffness put into the tangential springs
+    // so far, sum (k_t,new - k_t,old)|xi|^2/2 (kernels/contact.hpp). A source term of the model,
+    // like external work: balance is total() = initial + external_work + stiffness_work.
+    double stiffness_work = 0;
+
+    double total() const {
+        return kinetic_translational + kinetic_rotational + strain_normal + strain_tangential +
+               friction + wear;
+    }
+};
+
+// One recorded instant of a run (history.csv row).
+struct HistorySample {
+    std::int64_t step = 0;
+    double time = 0;
+    std::array<double, 3> position{};         // particle centre [m]
+    std::array<double, 3> velocity{};         // [m/s]
+    std::array<double, 3> angular_velocity{}; // [rad/s]
+    std::array<double, 3> force{};            // total contact force on the particle [N]
+    int contacts = 0;
+    int flowing_vertical = 0;                 // spheres with iV = 1
+    int flowing_lateral = 0;                  // spheres with iL = 1
+    double wear_volume = 0;                   // a_s sum(z0 - z) [m^3]
+    EnergyTerms energy;
+};
+
+// Receives history samples while a run goes on (streams them: nothing is held in memory).
+class HistoryObserver {
+public:
+    virtual ~HistoryObserver() = default;
+    virtual void on_sample(const HistorySample& sample) = 0;
+};
+
+// Final state of the surface, in lattice order (row-major: row i, sphere j at index i*ny + j).
+struct SurfaceSnapshot {
+    std::vector<double> x, y, z, z0;
+};
+
+struct ImpactResult {
+    double wear_volume = 0;          // WV = a_s sum_i (z0 - z_i) (Eq. 6) [m^3]
+    double wear_volume_normal = 0;   // a_s sum over steps of dz iV [m^3]
+    double wear_volume_scratch = 0;  // a_s sum over steps of dz_x iL [m^3]
+    double cor = 0;                  // |v_rebound| / V (Eq. 17)
+    double rebound_angle_deg = 0;    // atan2(v_z, |v_h|) of the rebound velocity
+    double deviation_angle_deg = 0;  // theta_r - theta (Eq. 18)
+    double max_depth = 0;            // max over time of (R_p + r_s) - z_p [m]
+    double crater_depth = 0;         // max_i (z0 - z_i) at the end [m]
+    double contact_time = 0;         // (last - first contact step + 1) dt [s]
+    std::int64_t steps = 0;          // steps taken
+    double dt = 0;                   // time step used [s]
+    int max_contacts = 0;
+    int max_flowing_vertical = 0;
+    int max_flowing_lateral = 0;
+    double max_normal_force = 0;     // max over time of the particle's total F_z [N]
+    std::array<double, 3> rebound_velocity{};
+    std::array<double, 3> rebound_angular_velocity{};
+    EnergyTerms energy_initial;
+    EnergyTerms energy_final;
+    double energy_balance_error = 0;      // |imbalance| / max(E_0, W_ext) at the end
+    double energy_balance_error_max = 0;  // the same, largest over the run
+    double wall_time = 0;                 // [s]
+    SurfaceSnapshot surface;
+};
+
+}  // namespace wearsim

@@ -1,0 +1,76 @@
+// A scene: everything that defines one run, in SI units (lengths in m, angles in rad, pressures
+// in Pa, densities in kg/m^3). Build one in code, or read it from a TOML file with
+// wearsim/scene_file.hpp. Defaults are the paper's (Capozza et al. 2022, Sec. 3; MODEL.md).
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+#include <optional>
+
+namespace wearsim {
+
+// Triangular lattice of non-interacting surface spheres (MODEL.md section 1).
+struct SurfaceSpec {
+    double sphere_radius = 0.25e-3;      // r_s [m]
+    double spacing = 0.6e-3;             // d, nearest-neighbour spacing [m]; must be > 2 r_s
+    int rows = 179;                      // rows along x (nx)
+    int columns = 28;                    // spheres per row, along y (ny)
+    double hardness = 1.7e9;             // H [Pa]
+    double youngs_modulus = 200e9;       // E_s [Pa]
+    double poisson_ratio = 0.3;          // nu_s
+    double friction = 0.5;               // mu, Coulomb coefficient particle-sphere
+    double shear_hardness_ratio = 0.25;  // mu_a = H_l / H, in (0, 1)
+};
+
+// The hard particle (projectile or indenter). Its elastic constants default to the surface's
+// (MODEL.md section 2: E* = E/(2(1-nu^2))); `rigid` makes E_p infinite.
+struct ProjectileSpec {
+    double radius = 0.01;                  // R_p [m]
+    double density = 8000.0;               // rho [kg/m^3]
+    std::optional<double> youngs_modulus;  // E_p [Pa]; empty: the surface's
+    std::optional<double> poisson_ratio;   // nu_p; empty: the surface's
+    bool rigid = false;                    // E_p = infinity (youngs_modulus must then be empty)
+};
+
+// Impact protocol (MODEL.md section 4): speed V at angle theta from the surface plane,
+// heading +x and down, through (aim_x, aim_y, R_p + r_s).
+struct ImpactSpec {
+    double speed = 45.0;                      // V [m/s]
+    double angle = 1.5707963267948966;        // theta [rad], (0, pi/2]; pi/2 is normal impact
+    std::array<double, 2> aim{0.0, 0.0};      // aim point offset from the origin sphere [m]
+};
+
+struct RunSpec {
+    std::optional<double> dt;                 // time step [s]; empty: "auto" (see auto_time_step)
+    double start_gap = 10e-6;                 // particle bottom above the sphere tops at t=0 [m]
+    std::int64_t max_steps = 20'000'000;      // step cap: a run that has not ended stops with an error
+    int history_every = 1;                    // record one history sample every N steps
+};
+
+struct Scene {
+    SurfaceSpec surface;
+    ProjectileSpec projectile;
+    ImpactSpec impact;
+    RunSpec run;
+};
+
+// Throws InputError naming the first offending key (non-finite, non-positive, spacing <= 2 r_s,
+// mu_a outside (0,1), Poisson ratio outside (-1, 0.5), ...).
+void validate(const Scene& scene);
+
+// Derived contact constants of a scene (MODEL.md section 2).
+struct ContactMaterial {
+    double effective_radius;         // R* = R_p r_s/(R_p + r_s)
+    double effective_modulus;        // E*
+    double effective_shear_modulus;  // G*
+};
+ContactMaterial contact_material(const Scene& scene);
+
+// The time step used when scene.run.dt is empty ("auto"). See the definition for the rule.
+double auto_time_step(const Scene& scene);
+
+// The time step a run uses: scene.run.dt, or auto_time_step(scene).
+double time_step(const Scene& scene);
+
+}  // namespace wearsim

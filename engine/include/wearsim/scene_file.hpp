@@ -1,0 +1,34 @@
+// Scene files: TOML with quantities as strings with units ("3 mm", "35 m/s", "6.6 GPa",
+// "2500 kg/m^3", "45 deg"); a bare number is SI. Every key is known: an unknown, misspelled or
+// missing key, a wrong unit or a value out of range is an InputError naming the key.
+#pragma once
+
+#include <filesystem>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "wearsim/scene.hpp"
+
+namespace wearsim {
+
+// Physical dimension a scene key expects; decides which units are accepted.
+enum class Dimension { dimensionless, length, time, speed, pressure, density, angle, force };
+
+// "3 mm" -> 0.003, "45 deg" -> 0.785..., "2e9" -> 2e9 (bare numbers are SI).
+// Throws InputError(key, text, "<dimension> with a unit such as ...") on a bad unit.
+double parse_quantity(std::string_view text, Dimension dimension, std::string_view key);
+
+// One command-line override, `key=value` (e.g. surface.hardness="3 GPa").
+struct Override {
+    std::string key;    // dotted, e.g. "surface.hardness"
+    std::string value;  // TOML value text ("\"3 GPa\"", "0.5", "[\"1 mm\", \"0 mm\"]") or bare text
+};
+Override parse_override(std::string_view key_equals_value);
+
+// Reads a scene from TOML text / a file, applies the overrides, validates it.
+Scene parse_scene(std::string_view toml_text, const std::vector<Override>& overrides = {},
+                  std::string_view source_name = "scene");
+Scene load_scene(const std::filesystem::path& path, const std::vector<Override>& overrides = {});
+
+}  // namespace wearsim

@@ -1,0 +1,76 @@
+// Data layout of the surface: structure-of-arrays storage of the spheres, sorted by the cells
+// of a uniform 2-D grid, so that the spheres under the particle's footprint are a few
+// contiguous index ranges. Allocated once per run; nothing here allocates during a step.
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include "wearsim/scene.hpp"
+
+namespace wearsim {
+
+// Uniform 2-D cell grid over the lattice (x, y never change; only z does, by wear).
+// Cell (cx, cy) holds the sphere indices [cell_start[c], cell_start[c+1]), c = cy*nx + cx.
+struct CellGrid {
+    double x_min = 0, y_min = 0;  // lower corner of cell (0, 0) [m]
+    double cell_size = 0;         // [m]
+    int nx = 0, ny = 0;           // cells along x and y
+    std::vector<std::int32_t> cell_start;
+
+    // Calls f(begin, end) for the index range of each cell that overlaps the box
+    // [x0, x1] x [y0, y1]. Ranges of consecutive cells in a row are merged into one.
+    template <class F>
+    void for_each_range(double x0, double x1, double y0, double y1, F&& f) const {
+        const int cx0 = clamp_cell(x0, x_min, nx), cx1 = clamp_cell(x1, x_min, nx);
+        const int cy0 = clamp_cell(y0, y_min, ny), cy1 = clamp_cell(y1, y_min, ny);
+        for (int cy = cy0; cy <= cy1; ++cy) {
+            const std::int32_t b = cell_start[cy * nx + cx0];
+            const std::int32_t e = cell_start[cy * nx + cx1 + 1];
+            if (e > b) f(b, e);
+        }
+    }
+    // Upper bound of the number of spheres any box of half-width `half` can return.
+    std::int32_t max_in_box(double half) const;
+
+private:
+    int clamp_cell(double v, double lo, int n) const {
+        const double c = (v - lo) / cell_size;
+        if (!(c > 0.0)) return 0;  // also NaN
+        return c >= n ? n - 1 : static_cast<int>(c);
+    }
+};
+
+// Surface spheres, structure of arrays, in grid-cell order. Each sphere has at most one
+// contact (the particle), so the per-contact tangential spring is stored per sphere.
+struct SurfaceArrays {
+    std::vector<double> x, y;           // centre, fixed [m]
+    std::vector<double> z, z0;          // centre height now and at t = 0 [m]
+    std::vector<double> vz;             // wear velocity of the last step, -dz/dt [m/s]
+    std::vector<double> xi_x, xi_y, xi_z;  // tangential spring (Mindlin history) [m]
+    std::vector<double> kt;                // spring stiffness of the last step [N/m]
+    std::vector<double> wear_normal;    // accumulated dz iV [m]
+    std::vector<double> wear_scratch;   // accumulated dz_x iL [m]
+    std::vector<std::uint8_t> flow_vertical, flow_lateral;  // flags of the last evaluation
+    std::vector<std::uint8_t> on_edge;  // sphere on the patch boundary (row or column 0 / last)
+    std::vector<std::int32_t> lattice_index;  // row-major lattice index i*ny + j
+
+    std::size_t size() const { return x.size(); }
+};
+
+struct Surface {
+    SurfaceArrays spheres;
+    CellGrid grid;
+    double sphere_radius = 0;     // r_s [m]
+    double area_per_sphere = 0;   // a_s [m^2]
+    double x_extent[2]{}, y_extent[2]{};  // range of sphere centres [m]
+};
+
+// The triangular lattice of MODEL.md section 1: row i at x = (i - floor(nx/2)) d sqrt(3)/2,
+// sphere j at y = (j - floor(ny/2)) d + s, s = d/2 on odd (i - floor(nx/2)); z = 0.
+Surface make_lattice_surface(const SurfaceSpec& spec);
+
+// Wear volume a_s sum_i (z0 - z_i) (Eq. 6).
+double wear_volume(const Surface& surface);
+
+}  // namespace wearsim

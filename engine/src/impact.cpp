@@ -1,0 +1,330 @@
+// Impact protocol (MODEL.md sections 2-5; paper Secs. 2, 4.1, 4.2, 4.4).
+//
+// Time stepping is LAMMPS's velocity Verlet with the wear update of the paper's `fix move`
+// (anchors/lammps/NOTES.md, "Time stepping"). Step n -> n+1:
+//   1. each sphere that the wear evaluation of step n made flow moves down by its dz_i(t_n);
+//   2. particle: v += dt/2 F/m, x += dt v, w += dt/2 T/I;
+//   3. contact forces at t_{n+1} from the new positions (half-step velocities drive the
+//      tangential springs, as in LAMMPS's pair granular);
+//   4. v += dt/2 F/m, w += dt/2 T/I;
+//   5. wear evaluation (Eqs. 4-9) from the forces, positions and full-step velocity at t_{n+1};
+//      its displacements are applied in step 1 of the next step.
+// The inner loop is one template instantiated per tangential law (Mindlin or none) and flow
+// rule, so that a scene pays for no branch it does not need.
+#include "wearsim/impact.hpp"
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+#include <sstream>
+
+#include "wearsim/error.hpp"
+#include "wearsim/kernels/contact.hpp"
+#include "wearsim/kernels/energy.hpp"
+#include "wearsim/kernels/wear.hpp"
+#include "wearsim/surface.hpp"
+
+namespace wearsim {
+namespace {
+
+using Vec3 = Eigen::Vector3d;
+constexpr double kPi = 3.14159265358979323846;
+
+struct Particle {
+    double radius, mass, inertia;
+    Vec3 x, v, w;    // position, velocity, angular velocity
+    Vec3 f, torque;  // total contact force and torque at the current step
+};
+
+// Per-contact buffers of one step, allocated once per run (capacity: the most spheres the
+// footprint box can hold). Index c runs over the contacts of the step.
+struct ContactBuffers {
+    std::vector<std::int32_t> sphere, previous;   // sphere indices: this step, last step
+    std::vector<double> fx, fy, fz;               // contact force on the particle [N]
+    std::vector<double> gap;                      // z_p - z_i [m]
+    std::vector<double> dz, dz_work;              // wear displacement to apply, F_z,i dz [m, J]
+    std::vector<std::int64_t> last_touch;         // per sphere: last step in contact
+
+    ContactBuffers(std::size_t capacity, std::size_t spheres) {
+        for (auto* v : {&sphere, &previous}) v->reserve(capacity);
+        for (auto* v : {&fx, &fy, &fz, &gap, &dz, &dz_work}) v->resize(capacity);
+        last_touch.assign(spheres, -1);
+    }
+};
+
+struct StepSums {
+    int contacts = 0, flowing_vertical = 0, flowing_lateral = 0;
+    double strain_normal = 0, strain_tangential = 0, slip_work = 0, stiffness_work = 0;
+};
+
+std::string format_position(double x, double y) {
+    std::ostringstream s;
+    s.precision(4);
+    s << "(" << x * 1e3 << " mm, " << y * 1e3 << " mm)";
+    return s.str();
+}
+
+template <class Tangential, bool Lateral>
+ImpactResult integrate(const Scene& scene, Surface& surface, const Tangential& tangential,
+                       HistoryObserver* history) {
+    const auto t_start = std::chrono::steady_clock::now();
+    const SurfaceSpec& ss = scene.surface;
+    const ContactMaterial cm = contact_material(scene);
+    const auto normal = kernels::HertzNormal::from(cm.effective_modulus, cm.effective_radius);
+    const double dt = time_step(scene);
+    const double rs = ss.sphere_radius;
+    const double reach = scene.projectile.radius + rs;  // r = R_p + r_s: contact distance
+    const double reach2 = reach * reach;
+    const double a_s = surface.area_per_sphere;
+    const double hardness = ss.hardness;
+    const double shear_hardness = ss.shear_hardness_ratio * ss.hardness;
+    SurfaceArrays& sp = surface.spheres;
+
+    Particle p;
+    p.radius = scene.projectile.radius;
+    p.mass = scene.projectile.density * 4.0 / 3.0 * kPi * std::pow(p.radius, 3);
+    p.inertia = 0.4 * p.mass * p.radius * p.radius;
+    {
+        // Start with the lowest point start_gap above the sphere tops, on the line through
+        // (aim_x, aim_y, R_p + r_s). A normal impact gets exactly zero horizontal motion.
+        const double th = scene.impact.angle, speed = scene.impact.speed;
+        const bool normal_impact = std::abs(th - kPi / 2) < 1e-12;
+        const double gap = scene.run.start_gap;
+        const double cot = normal_impact ? 0.0 : std::cos(th) / std::sin(th);
+        p.x = Vec3(scene.impact.aim[0] - gap * cot, scene.impact.aim[1], reach + gap);
+        p.v = Vec3(normal_impact ? 0.0 : speed * std::cos(th), 0.0, -speed * std::sin(th));
+        p.w.setZero();
+        p.f.setZero();
+        p.torque.setZero();
+    }
+
+    ContactBuffers cb(static_cast<std::size_t>(surface.grid.max_in_box(reach)), sp.size());
+    ImpactResult res;
+    res.dt = dt;
+    EnergyTerms energy;
+    energy.kinetic_translational = kernels::kinetic_energy(p.mass, p.v.x(), p.v.y(), p.v.z());
+    res.energy_initial = energy;
+    const double e0 = energy.total();
+    double wear_normal_sum = 0, wear_scratch_sum = 0, applied_sum = 0;
+    std::int64_t first_contact = -1, last_contact = -1;
+    std::size_t pending = 0;  // contacts of the last step whose dz is still to be applied
+    const double z_floor = -2.0 * rs - 2.0 * p.radius;  // centre below this: passed through
+
+    auto sample = [&](std::int64_t step, const StepSums& sums) {
+        HistorySample h;
+        h.step = step;
+        h.time = static_cast<double>(step) * dt;
+        for (int k = 0; k < 3; ++k) {
+            h.position[k] = p.x[k];
+            h.velocity[k] = p.v[k];
+            h.angular_velocity[k] = p.w[k];
+            h.force[k] = p.f[k];
+        }
+        h.contacts = sums.contacts;
+        h.flowing_vertical = sums.flowing_vertical;
+        h.flowing_lateral = sums.flowing_lateral;
+        h.wear_volume = a_s * applied_sum;
+        h.energy = energy;
+        history->on_sample(h);
+    };
+    if (history) sample(0, StepSums{});
+
+    std::int64_t step = 0;
+    for (;;) {
+        ++step;
+        if (step > scene.run.max_steps) {
+            std::ostringstream m;
+            m << "the run reached run.max_steps = " << scene.run.max_steps << " steps (t = "
+              << static_cast<double>(scene.run.max_steps) * dt << " s) before the particle left "
+              << "the surface; raise run.max_steps or check the scene";
+            throw RunError(m.str());
+        }
+        // 1. apply the wear displacements decided at the end of the last step
+        for (std::size_t c = 0; c < pending; ++c) {
+            const std::int32_t i = cb.sphere[c];
+            sp.z[i] -= cb.dz[c];
+            sp.vz[i] = -cb.dz[c] / dt;  // the sphere's velocity, seen by the contact law
+            applied_sum += cb.dz[c];
+            energy.wear += cb.dz_work[c];
+        }
+        // 2. first half kick and drift
+        p.v += (0.5 * dt / p.mass) * p.f;
+        p.x += dt * p.v;
+        p.w += (0.5 * dt / p.inertia) * p.torque;
+
+        // 3. contacts and forces at t_{n+1}
+        std::swap(cb.sphere, cb.previous);
+        cb.sphere.clear();
+        surface.grid.for_each_range(p.x.x() - reach, p.x.x() + reach, p.x.y() - reach,
+                                    p.x.y() + reach, [&](std::int32_t b, std::int32_t e) {
+            for (std::int32_t i = b; i < e; ++i) {
+                const double dx = p.x.x() - sp.x[i], dy = p.x.y() - sp.y[i],
+                             dz = p.x.z() - sp.z[i];
+                if (dx * dx + dy * dy + dz * dz < reach2) cb.sphere.push_back(i);
+            }
+        });
+        StepSums sums;
+        sums.contacts = static_cast<int>(cb.sphere.size());
+        Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+        for (int c = 0; c < sums.contacts; ++c) {
+            const std::int32_t i = cb.sphere[c];
+            const Vec3 d(p.x.x() - sp.x[i], p.x.y() - sp.y[i], p.x.z() - sp.z[i]);
+            const double dist = d.norm();
+            const Vec3 n = d / dist;  // from the sphere to the particle
+            const double delta = reach - dist;
+            const double fn = normal.force(delta);
+            // velocity of the particle's surface point -R_p n relative to the sphere
+            const Vec3 vrel = p.v + p.w.cross(-p.radius * n) - Vec3(0.0, 0.0, sp.vz[i]);
+            const Vec3 vt = vrel - vrel.dot(n) * n;
+            const kernels::TangentialForce ft =
+                tangential.update(sp.xi_x[i], sp.xi_y[i], sp.xi_z[i], sp.kt[i], n.x(), n.y(), n.z(),
+                                  vt.x(), vt.y(), vt.z(), delta, fn, dt);
+            const Vec3 f_t(ft.fx, ft.fy, ft.fz);
+            const Vec3 fc = fn * n + f_t;
+            force += fc;
+            torque += (-(p.radius - 0.5 * delta) * n).cross(f_t);
+            cb.fx[c] = fc.x();
+            cb.fy[c] = fc.y();
+            cb.fz[c] = fc.z();
+            cb.gap[c] = d.z();
+            sums.strain_normal += normal.strain_energy(delta);
+            sums.strain_tangential += Tangential::strain_energy(ft);
+            sums.slip_work += ft.slip_work;
+            sums.stiffness_work += ft.stiffness_work;
+            cb.last_touch[i] = step;
+            if (sp.on_edge[i]) {
+                throw RunError("the contact reached the edge of the surface patch at sphere " +
+                               format_position(sp.x[i], sp.y[i]) +
+                               ": the result would be wrong; enlarge surface.rows / "
+                               "surface.columns or move impact.aim away from the edge");
+            }
+        }
+        // springs of contacts that opened are cleared; their spheres no longer move
+        for (const std::int32_t j : cb.previous) {
+            if (cb.last_touch[j] != step) {
+                sp.xi_x[j] = sp.xi_y[j] = sp.xi_z[j] = sp.kt[j] = 0.0;
+                sp.vz[j] = 0.0;
+            }
+        }
+        p.f = force;
+        p.torque = torque;
+
+        // 4. second half kick
+        p.v += (0.5 * dt / p.mass) * p.f;
+        p.w += (0.5 * dt / p.inertia) * p.torque;
+
+        // 5. wear evaluation at t_{n+1} (Eqs. 4-9)
+        const double vh = std::hypot(p.v.x(), p.v.y());
+        const double ex = vh > 0.0 ? p.v.x() / vh : 0.0, ey = vh > 0.0 ? p.v.y() / vh : 0.0;
+        const double dz_vertical = kernels::vertical_increment(p.v.z(), dt);
+        const double dx = vh * dt;
+        for (int c = 0; c < sums.contacts; ++c) {
+            const std::int32_t i = cb.sphere[c];
+            // force of the particle on the sphere is -fc: its downward part is +fc_z, its part
+            // along the motion -fc.e
+            const double fz_down = cb.fz[c];
+            const double fx_along = -(cb.fx[c] * ex + cb.fy[c] * ey);
+            const kernels::WearIncrement w = kernels::paper_wear<Lateral>(
+                fz_down, fx_along, cb.gap[c], reach, a_s, hardness, shear_hardness, dz_vertical,
+                dx);
+            cb.dz[c] = w.dz_normal + w.dz_scratch;
+            cb.dz_work[c] = fz_down * cb.dz[c];
+            sp.wear_normal[i] += w.dz_normal;
+            sp.wear_scratch[i] += w.dz_scratch;
+            sp.flow_vertical[i] = w.vertical;
+            sp.flow_lateral[i] = w.lateral;
+            wear_normal_sum += w.dz_normal;
+            wear_scratch_sum += w.dz_scratch;
+            sums.flowing_vertical += w.vertical;
+            sums.flowing_lateral += w.lateral;
+        }
+        pending = static_cast<std::size_t>(sums.contacts);
+
+        // diagnostics
+        energy.kinetic_translational = kernels::kinetic_energy(p.mass, p.v.x(), p.v.y(), p.v.z());
+        energy.kinetic_rotational = kernels::rotational_energy(p.inertia, p.w.x(), p.w.y(), p.w.z());
+        energy.strain_normal = sums.strain_normal;
+        energy.strain_tangential = sums.strain_tangential;
+        energy.friction += sums.slip_work;
+        energy.stiffness_work += sums.stiffness_work;
+        const double err = kernels::balance_error(energy.total(), e0,
+                                                  energy.external_work, energy.stiffness_work);
+        res.energy_balance_error_max = std::max(res.energy_balance_error_max, err);
+        res.max_depth = std::max(res.max_depth, reach - p.x.z());
+        res.max_contacts = std::max(res.max_contacts, sums.contacts);
+        res.max_flowing_vertical = std::max(res.max_flowing_vertical, sums.flowing_vertical);
+        res.max_flowing_lateral = std::max(res.max_flowing_lateral, sums.flowing_lateral);
+        res.max_normal_force = std::max(res.max_normal_force, p.f.z());
+        if (sums.contacts > 0) {
+            if (first_contact < 0) first_contact = step;
+            last_contact = step;
+        }
+        if (!(p.x.allFinite() && p.v.allFinite() && p.w.allFinite())) {
+            throw RunError("the particle state became non-finite at step " +
+                           std::to_string(step) + "; reduce run.dt (now " +
+                           std::to_string(dt) + " s)");
+        }
+        if (p.x.z() < z_floor) {
+            throw RunError("the particle passed through the sphere layer at step " +
+                           std::to_string(step) + "; reduce run.dt (now " +
+                           std::to_string(dt) + " s)");
+        }
+        const bool done = sums.contacts == 0 && p.v.z() > 0.0;
+        if (history && (done || step % scene.run.history_every == 0)) sample(step, sums);
+        if (done) break;
+    }
+
+    res.steps = step;
+    res.energy_final = energy;
+    res.energy_balance_error = kernels::balance_error(energy.total(), e0,
+                                                      energy.external_work, energy.stiffness_work);
+    res.wear_volume = wear_volume(surface);
+    res.wear_volume_normal = a_s * wear_normal_sum;
+    res.wear_volume_scratch = a_s * wear_scratch_sum;
+    const double speed_out = p.v.norm();
+    res.cor = speed_out / scene.impact.speed;
+    res.rebound_angle_deg = std::atan2(p.v.z(), std::hypot(p.v.x(), p.v.y())) * 180.0 / kPi;
+    res.deviation_angle_deg = res.rebound_angle_deg - scene.impact.angle * 180.0 / kPi;
+    res.contact_time = first_contact < 0 ? 0.0 : static_cast<double>(last_contact - first_contact + 1) * dt;
+    for (int k = 0; k < 3; ++k) {
+        res.rebound_velocity[k] = p.v[k];
+        res.rebound_angular_velocity[k] = p.w[k];
+    }
+    double deepest = 0;
+    for (std::size_t i = 0; i < sp.size(); ++i) deepest = std::max(deepest, sp.z0[i] - sp.z[i]);
+    res.crater_depth = deepest;
+    // final surface in lattice order
+    const std::size_t n = sp.size();
+    res.surface.x.resize(n);
+    res.surface.y.resize(n);
+    res.surface.z.resize(n);
+    res.surface.z0.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto k = static_cast<std::size_t>(sp.lattice_index[i]);
+        res.surface.x[k] = sp.x[i];
+        res.surface.y[k] = sp.y[i];
+        res.surface.z[k] = sp.z[i];
+        res.surface.z0[k] = sp.z0[i];
+    }
+    res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    return res;
+}
+
+}  // namespace
+
+ImpactResult run_impact(const Scene& scene, HistoryObserver* history) {
+    validate(scene);
+    Surface surface = make_lattice_surface(scene.surface);
+    if (scene.surface.friction > 0.0) {
+        const ContactMaterial cm = contact_material(scene);
+        const auto mindlin = kernels::MindlinTangential::from(cm.effective_shear_modulus,
+                                                              cm.effective_radius,
+                                                              scene.surface.friction);
+        return integrate<kernels::MindlinTangential, true>(scene, surface, mindlin, history);
+    }
+    return integrate<kernels::NoTangential, true>(scene, surface, kernels::NoTangential{},
+                                                  history);
+}
+
+}  // namespace wearsim

@@ -1,0 +1,140 @@
+// Contact law particle - surface sphere (MODEL.md section 2; paper Sec. 2 and Sec. 3).
+//
+// Pure, stateless and branch-light so that the compiler can vectorise a loop of them over the
+// contacts of a step. Laid out as LAMMPS's pair granular: a normal sub-model (Hertz) and a
+// tangential sub-model (Mindlin with history, or none), each a small evaluator type that the
+// engine's templated step loop instantiates. No damping (the paper's choice).
+#pragma once
+
+#include <cmath>
+#include <limits>
+
+namespace wearsim::kernels {
+
+// R* = R_p r_s / (R_p + r_s).
+constexpr double effective_radius(double particle_radius, double sphere_radius) {
+    return particle_radius * sphere_radius / (particle_radius + sphere_radius);
+}
+
+// E* = 1 / ((1 - nu_s^2)/E_s + (1 - nu_p^2)/E_p); E_p = +inf is a rigid particle.
+// Same material on both sides gives E/(2(1 - nu^2)) (MODEL.md section 2 default).
+inline double effective_modulus(double e_s, double nu_s, double e_p, double nu_p) {
+    const double particle_term = std::isinf(e_p) ? 0.0 : (1.0 - nu_p * nu_p) / e_p;
+    return 1.0 / ((1.0 - nu_s * nu_s) / e_s + particle_term);
+}
+
+// G = E / (2 (1 + nu)).
+constexpr double shear_modulus(double e, double nu) { return e / (2.0 * (1.0 + nu)); }
+
+// G* = 1 / ((2 - nu_s)/G_s + (2 - nu_p)/G_p); rigid particle: G_s/(2 - nu_s).
+// Same material: G/(2 (2 - nu)), LAMMPS's mix_stiffnessG for one material on both types.
+inline double effective_shear_modulus(double e_s, double nu_s, double e_p, double nu_p) {
+    const double particle_term = std::isinf(e_p) ? 0.0 : (2.0 - nu_p) / shear_modulus(e_p, nu_p);
+    return 1.0 / ((2.0 - nu_s) / shear_modulus(e_s, nu_s) + particle_term);
+}
+
+// Hertz normal force F_n = 4/3 E* sqrt(R*) delta^(3/2), no damping.
+struct HertzNormal {
+    double coeff;  // 4/3 E* sqrt(R*) [N m^-3/2]
+
+    static HertzNormal from(double e_star, double r_star) {
+        return {4.0 / 3.0 * e_star * std::sqrt(r_star)};
+    }
+    double force(double delta) const { return coeff * delta * std::sqrt(delta); }
+    // integral of F_n d(delta) = 2/5 coeff delta^(5/2) = 8/15 E* sqrt(R*) delta^(5/2) (Sec. 4.4).
+    double strain_energy(double delta) const {
+        return 0.4 * coeff * delta * delta * std::sqrt(delta);
+    }
+};
+
+// Tangential force of one contact after a step, and the energy the step's slip dissipated.
+struct TangentialForce {
+    double fx, fy, fz;  // F_t on the particle [N]
+    double kt;          // k_t used this step [N/m] (0 where there is no spring)
+    double slip_work;   // energy dissipated by Coulomb slip this step [J]
+    double stiffness_work;  // energy the change of k_t put into the spring this step [J]
+};
+
+// Mindlin tangential spring with history and Coulomb cap: LAMMPS pair granular
+// `tangential mindlin NULL 0 mu` (2021 release), no damping.
+//  k_t = 8 G* a with a = sqrt(R* delta) the contact radius;
+//  1. the spring xi is turned into the current tangent plane, keeping its length;
+//  2. xi += v_t dt (v_t: tangential relative velocity of the contact point);
+//  3. F_t = -k_t xi; if |F_t| > mu F_n then F_t is scaled to mu F_n and xi = -F_t/k_t (slip).
+// Slip dissipates the spring energy lost in the reset, (|F_trial|^2 - (mu F_n)^2)/(2 k_t),
+// which equals the mean of the trial and capped force magnitudes times the slip distance
+// (|F_trial| - mu F_n)/k_t (MODEL.md section 5).
+// Because F_t = -k_t(delta) xi with the stiffness of the current overlap, a change of k_t at
+// fixed xi changes the spring energy k_t |xi|^2 / 2 with no tangential motion: the step's
+// (k_t,new - k_t,old) |xi|^2 / 2 is returned as stiffness_work, so that the energy balance can
+// close (MODEL.md section 5 does not list it; it is a property of this contact law, not of the
+// integration, and is 0.1-1 % of the impact energy in oblique impacts).
+// LAMMPS skips step 1 when |xi.n| k_t < 1e-10 mu F_n; turning such a spring changes it by
+// less than a part in 1e10, so it is always turned here (keeps the loop branch-free).
+struct MindlinTangential {
+    double stiffness_coeff;  // 8 G* sqrt(R*): k_t = stiffness_coeff sqrt(delta) [N m^-3/2]
+    double friction;         // mu
+
+    static MindlinTangential from(double g_star, double r_star, double mu) {
+        return {8.0 * g_star * std::sqrt(r_star), mu};
+    }
+
+    TangentialForce update(double& xi_x, double& xi_y, double& xi_z,  // spring [m], in/out
+                           double& kt_prev,                           // k_t of last step, in/out
+                           double nx, double ny, double nz,           // unit normal
+                           double vtx, double vty, double vtz,        // tangential velocity
+                           double delta, double normal_force, double dt) const {
+        const double kt = stiffness_coeff * std::sqrt(delta);
+        // 1. rotate into the tangent plane, length preserved
+        const double xn = xi_x * nx + xi_y * ny + xi_z * nz;
+        const double len2 = xi_x * xi_x + xi_y * xi_y + xi_z * xi_z;
+        double px = xi_x - xn * nx, py = xi_y - xn * ny, pz = xi_z - xn * nz;
+        const double plen2 = px * px + py * py + pz * pz;
+        const double scale = plen2 > 0.0 ? std::sqrt(len2 / plen2) : 0.0;
+        // 2. accumulate the tangential displacement of the step
+        px = px * scale + vtx * dt;
+        py = py * scale + vty * dt;
+        pz = pz * scale + vtz * dt;
+        // 3. Coulomb cap
+        double fx = -kt * px, fy = -kt * py, fz = -kt * pz;
+        const double f2 = fx * fx + fy * fy + fz * fz;
+        const double fcrit = friction * normal_force;
+        const bool slip = f2 > fcrit * fcrit;
+        const double cap = slip ? fcrit / std::sqrt(f2) : 1.0;
+        const double slip_work = slip ? (f2 - fcrit * fcrit) / (2.0 * kt) : 0.0;
+        fx *= cap;
+        fy *= cap;
+        fz *= cap;
+        xi_x = px * cap;
+        xi_y = py * cap;
+        xi_z = pz * cap;
+        const double stiffness_work = 0.5 * (kt - kt_prev) * len2;
+        kt_prev = kt;
+        return {fx, fy, fz, kt, slip_work, stiffness_work};
+    }
+    // |F_t|^2 / (2 k_t): energy held by the spring (Sec. 4.4).
+    static double strain_energy(const TangentialForce& t) {
+        return t.kt > 0.0 ? (t.fx * t.fx + t.fy * t.fy + t.fz * t.fz) / (2.0 * t.kt) : 0.0;
+    }
+};
+
+// mu = 0: no tangential force and no spring. Selected at compile time for frictionless scenes.
+struct NoTangential {
+    TangentialForce update(double&, double&, double&, double&, double, double, double, double,
+                           double, double, double, double, double) const {
+        return {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    }
+    static double strain_energy(const TangentialForce&) { return 0.0; }
+};
+
+// Closed forms of a head-on elastic Hertz impact of a sphere of mass m at speed V on a fixed
+// sphere (MODEL.md section 6): delta_max = (15 m V^2 / (16 E* sqrt(R*)))^(2/5),
+// t_c = 2.9432 delta_max / V, F_max = 4/3 E* sqrt(R*) delta_max^(3/2).
+inline double hertz_max_overlap(double mass, double speed, double e_star, double r_star) {
+    return std::pow(15.0 * mass * speed * speed / (16.0 * e_star * std::sqrt(r_star)), 0.4);
+}
+inline double hertz_contact_time(double mass, double speed, double e_star, double r_star) {
+    return 2.9432 * hertz_max_overlap(mass, speed, e_star, r_star) / speed;
+}
+
+}  // namespace wearsim::kernels
