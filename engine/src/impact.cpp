@@ -75,7 +75,6 @@ ImpactResult integrate(const Scene& scene, Surface& surface, const Tangential& t
     const double dt = time_step(scene);
     const double rs = ss.sphere_radius;
     const double reach = scene.projectile.radius + rs;  // r = R_p + r_s: contact distance
-    const double reach2 = reach * reach;
     const double a_s = surface.area_per_sphere;
     const double hardness = ss.hardness;
     const double shear_hardness = ss.shear_hardness_ratio * ss.hardness;
@@ -156,14 +155,7 @@ ImpactResult integrate(const Scene& scene, Surface& surface, const Tangential& t
         // 3. contacts and forces at t_{n+1}
         std::swap(cb.sphere, cb.previous);
         cb.sphere.clear();
-        surface.grid.for_each_range(p.x.x() - reach, p.x.x() + reach, p.x.y() - reach,
-                                    p.x.y() + reach, [&](std::int32_t b, std::int32_t e) {
-            for (std::int32_t i = b; i < e; ++i) {
-                const double dx = p.x.x() - sp.x[i], dy = p.x.y() - sp.y[i],
-                             dz = p.x.z() - sp.z[i];
-                if (dx * dx + dy * dy + dz * dz < reach2) cb.sphere.push_back(i);
-            }
-        });
+        find_contacts(surface, p.x.x(), p.x.y(), p.x.z(), reach, cb.sphere);
         StepSums sums;
         sums.contacts = static_cast<int>(cb.sphere.size());
         Vec3 force = Vec3::Zero(), torque = Vec3::Zero();

@@ -70,6 +70,23 @@ struct Surface {
 // sphere j at y = (j - floor(ny/2)) d + s, s = d/2 on odd (i - floor(nx/2)); z = 0.
 Surface make_lattice_surface(const SurfaceSpec& spec);
 
+// Appends to `out` (push_back) the index of every sphere whose centre is closer than `reach`
+// to the point (px, py, pz): the contacts of a particle there, with reach = R_p + r_s. Only the
+// cells under the footprint box are searched.
+template <class Out>
+void find_contacts(const Surface& surface, double px, double py, double pz, double reach,
+                   Out& out) {
+    const SurfaceArrays& a = surface.spheres;
+    const double reach2 = reach * reach;
+    surface.grid.for_each_range(px - reach, px + reach, py - reach, py + reach,
+                                [&](std::int32_t begin, std::int32_t end) {
+        for (std::int32_t i = begin; i < end; ++i) {
+            const double dx = px - a.x[i], dy = py - a.y[i], dz = pz - a.z[i];
+            if (dx * dx + dy * dy + dz * dz < reach2) out.push_back(i);
+        }
+    });
+}
+
 // Wear volume a_s sum_i (z0 - z_i) (Eq. 6).
 double wear_volume(const Surface& surface);
 

@@ -1,0 +1,20 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+# Unit and physics tests of the library (one executable, discovered by CTest).
+add_executable(wearsim_tests
+  test_kernels.cpp
+  test_grid.cpp
+  test_impact_physics.cpp
+  test_lammps_anchor.cpp
+  test_scene_file.cpp)
+target_link_libraries(wearsim_tests PRIVATE wearsim::wearsim GTest::gtest_main)
+target_compile_definitions(wearsim_tests PRIVATE
+  WEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  WEARSIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
+gtest_discover_tests(wearsim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200)
+
+# Command-line tests: exit status and messages of the real binary (bad input -> status 2).
+add_subdirectory(cli)
+# Embedding: build a tiny program against an installed copy with find_package(wearsim CONFIG).
+add_subdirectory(install)

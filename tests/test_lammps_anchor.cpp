@@ -1,0 +1,85 @@
+// Agreement with an independent implementation of the same model: the LAMMPS anchor
+// (shared/anchors/lammps, copied into tests/data/lammps_anchor_impacts.csv). Same lattice, aim
+// point and dt for every impact run there. Tolerances are the issue's: WV within 2 %, its
+// normal and scratch parts within 3 % of the total, COR within 1 %, deviation within 0.3 deg.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "paper_scenes.hpp"
+#include "wearsim/impact.hpp"
+
+namespace {
+
+struct AnchorRun {
+    std::string name;
+    std::map<std::string, double> v;
+};
+
+std::vector<AnchorRun> read_anchor() {
+    std::ifstream in(std::string(WEARSIM_TEST_DATA) + "/lammps_anchor_impacts.csv");
+    std::vector<AnchorRun> runs;
+    std::vector<std::string> header;
+    std::string line;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        std::vector<std::string> cells;
+        std::stringstream ss(line);
+        for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+        if (header.empty()) {
+            header = cells;
+            continue;
+        }
+        AnchorRun r;
+        r.name = cells.at(0);
+        for (std::size_t k = 1; k < cells.size(); ++k) r.v[header.at(k)] = std::stod(cells[k]);
+        runs.push_back(r);
+    }
+    return runs;
+}
+
+class LammpsAnchor : public ::testing::TestWithParam<AnchorRun> {};
+
+TEST_P(LammpsAnchor, ImpactAgrees) {
+    const AnchorRun& a = GetParam();
+    wearsim::Scene s = wearsim::test::fig5_oblique();
+    s.projectile.radius = a.v.at("R_p");
+    s.projectile.density = a.v.at("rho");
+    s.impact.speed = a.v.at("V");
+    s.impact.angle = a.v.at("theta_deg") * wearsim::test::kDeg;
+    s.surface.hardness = a.v.at("H");
+    s.surface.shear_hardness_ratio = a.v.at("mu_a");
+    s.run.dt = a.v.at("dt");
+    s.impact.aim = {a.v.at("aim_x"), a.v.at("aim_y")};
+    const wearsim::ImpactResult r = wearsim::run_impact(s);
+
+    const double wv = a.v.at("WV");
+    std::printf("%-30s WV %.6e (LAMMPS %.6e, %+.2e) COR %.5f (%.5f) dtheta %+.3f (%+.3f)\n",
+                a.name.c_str(), r.wear_volume, wv, wv > 0 ? r.wear_volume / wv - 1 : 0.0, r.cor,
+                a.v.at("COR"), r.deviation_angle_deg, a.v.at("delta_theta_deg"));
+    EXPECT_NEAR(r.wear_volume, wv, 0.02 * wv);
+    EXPECT_NEAR(r.wear_volume_normal, a.v.at("WV_normal"), 0.03 * wv);
+    EXPECT_NEAR(r.wear_volume_scratch, a.v.at("WV_scratch"), 0.03 * wv);
+    EXPECT_NEAR(r.cor, a.v.at("COR"), 0.01 * a.v.at("COR"));
+    EXPECT_NEAR(r.deviation_angle_deg, a.v.at("delta_theta_deg"), 0.3);
+}
+
+INSTANTIATE_TEST_SUITE_P(AllImpactRuns, LammpsAnchor, ::testing::ValuesIn(read_anchor()),
+                         [](const auto& info) {
+                             std::string n = info.param.name;
+                             for (char& c : n)
+                                 if (!std::isalnum(static_cast<unsigned char>(c))) c = '_';
+                             return n;
+                         });
+
+TEST(LammpsAnchorData, HasEveryImpactRun) {
+    // 21 distinct impact runs: scene A (5), B (9), dt checks (4), hollow aims (3).
+    EXPECT_EQ(read_anchor().size(), 21u);
+}
+
+}  // namespace
