@@ -12,6 +12,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(WEARSIM_BUILD_TESTS "Build the tests" ON)
 option(WEARSIM_BUILD_BENCH "Build the benchmarks" ON)
 option(WEARSIM_BUILD_TOOLS "Build the command line" ON)
+option(WEARSIM_NATIVE "Tune for this machine's instruction set (-march=native)" ON)
 
 # All from Debian 12 packages (tools/install_deps.sh installs them).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -45,6 +46,13 @@ target_link_libraries(wearsim
           $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_definitions(wearsim PRIVATE WEARSIM_VERSION="${PROJECT_VERSION}")
 target_compile_options(wearsim PRIVATE -Wall -Wextra -Wpedantic)
+# Value-safe flags that let the contact and wear loops vectorise (kernels/batch.hpp): sqrt
+# need not set errno, a speculated division need not trap. -ffp-contract=off forbids fused
+# multiply-adds, so results are bit-identical with and without WEARSIM_NATIVE.
+target_compile_options(wearsim PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)
+if(WEARSIM_NATIVE)
+  target_compile_options(wearsim PRIVATE -march=native)
+endif()
 set_target_properties(wearsim PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME wearsim)
 
 # ---- install: library, headers, CMake package config (find_package(wearsim CONFIG)) -------

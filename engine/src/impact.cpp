@@ -20,6 +20,7 @@
 #include <sstream>
 
 #include "wearsim/error.hpp"
+#include "wearsim/kernels/batch.hpp"
 #include "wearsim/kernels/contact.hpp"
 #include "wearsim/kernels/energy.hpp"
 #include "wearsim/kernels/wear.hpp"
@@ -37,19 +38,36 @@ struct Particle {
     Vec3 f, torque;  // total contact force and torque at the current step
 };
 
-// Per-contact buffers of one step, allocated once per run (capacity: the most spheres the
-// footprint box can hold). Index c runs over the contacts of the step.
+// Per-contact buffers of one step, structure of arrays, allocated once per run (capacity: the
+// most spheres the footprint box can hold). Index c runs over the contacts of the step.
 struct ContactBuffers {
-    std::vector<std::int32_t> sphere, previous;   // sphere indices: this step, last step
-    std::vector<double> fx, fy, fz;               // contact force on the particle [N]
-    std::vector<double> gap;                      // z_p - z_i [m]
-    std::vector<double> dz, dz_work;              // wear displacement to apply, F_z,i dz [m, J]
-    std::vector<std::int64_t> last_touch;         // per sphere: last step in contact
+    std::vector<std::int32_t> sphere, previous;  // sphere indices: this step, last step
+    std::vector<double> dx, dy, dz, sphere_vz, xi_x, xi_y, xi_z, kt;        // gathered inputs
+    std::vector<double> fx, fy, fz, tx, ty, tz;                             // forces, torques
+    std::vector<double> strain_normal, strain_tangential, slip_work, stiffness_work;
+    std::vector<double> dz_normal, dz_scratch;   // wear displacement to apply next step [m]
+    std::vector<std::uint8_t> vertical, lateral; // flow flags iV, iL
+    std::vector<std::int64_t> last_touch;        // per sphere: last step in contact
 
     ContactBuffers(std::size_t capacity, std::size_t spheres) {
         for (auto* v : {&sphere, &previous}) v->reserve(capacity);
-        for (auto* v : {&fx, &fy, &fz, &gap, &dz, &dz_work}) v->resize(capacity);
+        for (auto* v : {&dx, &dy, &dz, &sphere_vz, &xi_x, &xi_y, &xi_z, &kt, &fx, &fy, &fz, &tx,
+                        &ty, &tz, &strain_normal, &strain_tangential, &slip_work,
+                        &stiffness_work, &dz_normal, &dz_scratch})
+            v->resize(capacity);
+        vertical.resize(capacity);
+        lateral.resize(capacity);
         last_touch.assign(spheres, -1);
+    }
+    kernels::ContactBatch contact_batch() {
+        return {dx.data(), dy.data(), dz.data(), sphere_vz.data(), xi_x.data(), xi_y.data(),
+                xi_z.data(), kt.data(), fx.data(), fy.data(), fz.data(), tx.data(), ty.data(),
+                tz.data(), strain_normal.data(), strain_tangential.data(), slip_work.data(),
+                stiffness_work.data()};
+    }
+    kernels::WearBatch wear_batch() {
+        return {fx.data(), fy.data(), fz.data(), dz.data(), dz_normal.data(), dz_scratch.data(),
+                vertical.data(), lateral.data()};
     }
 };
 
@@ -142,10 +160,11 @@ ImpactResult integrate(const Scene& scene, Surface& surface, const Tangential& t
         // 1. apply the wear displacements decided at the end of the last step
         for (std::size_t c = 0; c < pending; ++c) {
             const std::int32_t i = cb.sphere[c];
-            sp.z[i] -= cb.dz[c];
-            sp.vz[i] = -cb.dz[c] / dt;  // the sphere's velocity, seen by the contact law
-            applied_sum += cb.dz[c];
-            energy.wear += cb.dz_work[c];
+            const double dz = cb.dz_normal[c] + cb.dz_scratch[c];  // Eq. 9
+            sp.z[i] -= dz;
+            sp.vz[i] = -dz / dt;  // the sphere's velocity, seen by the contact law
+            applied_sum += dz;
+            energy.wear += cb.fz[c] * dz;  // F_z,i times the displacement (Eqs. 21, 22)
         }
         // 2. first half kick and drift
         p.v += (0.5 * dt / p.mass) * p.f;
@@ -157,33 +176,18 @@ ImpactResult integrate(const Scene& scene, Surface& surface, const Tangential& t
         cb.sphere.clear();
         find_contacts(surface, p.x.x(), p.x.y(), p.x.z(), reach, cb.sphere);
         StepSums sums;
-        sums.contacts = static_cast<int>(cb.sphere.size());
-        Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
-        for (int c = 0; c < sums.contacts; ++c) {
+        const auto nc = static_cast<std::int32_t>(cb.sphere.size());
+        sums.contacts = nc;
+        for (std::int32_t c = 0; c < nc; ++c) {  // gather
             const std::int32_t i = cb.sphere[c];
-            const Vec3 d(p.x.x() - sp.x[i], p.x.y() - sp.y[i], p.x.z() - sp.z[i]);
-            const double dist = d.norm();
-            const Vec3 n = d / dist;  // from the sphere to the particle
-            const double delta = reach - dist;
-            const double fn = normal.force(delta);
-            // velocity of the particle's surface point -R_p n relative to the sphere
-            const Vec3 vrel = p.v + p.w.cross(-p.radius * n) - Vec3(0.0, 0.0, sp.vz[i]);
-            const Vec3 vt = vrel - vrel.dot(n) * n;
-            const kernels::TangentialForce ft =
-                tangential.update(sp.xi_x[i], sp.xi_y[i], sp.xi_z[i], sp.kt[i], n.x(), n.y(), n.z(),
-                                  vt.x(), vt.y(), vt.z(), delta, fn, dt);
-            const Vec3 f_t(ft.fx, ft.fy, ft.fz);
-            const Vec3 fc = fn * n + f_t;
-            force += fc;
-            torque += (-(p.radius - 0.5 * delta) * n).cross(f_t);
-            cb.fx[c] = fc.x();
-            cb.fy[c] = fc.y();
-            cb.fz[c] = fc.z();
-            cb.gap[c] = d.z();
-            sums.strain_normal += normal.strain_energy(delta);
-            sums.strain_tangential += Tangential::strain_energy(ft);
-            sums.slip_work += ft.slip_work;
-            sums.stiffness_work += ft.stiffness_work;
+            cb.dx[c] = p.x.x() - sp.x[i];
+            cb.dy[c] = p.x.y() - sp.y[i];
+            cb.dz[c] = p.x.z() - sp.z[i];
+            cb.sphere_vz[c] = sp.vz[i];
+            cb.xi_x[c] = sp.xi_x[i];
+            cb.xi_y[c] = sp.xi_y[i];
+            cb.xi_z[c] = sp.xi_z[i];
+            cb.kt[c] = sp.kt[i];
             cb.last_touch[i] = step;
             if (sp.on_edge[i]) {
                 throw RunError("the contact reached the edge of the surface patch at sphere " +
@@ -191,6 +195,23 @@ ImpactResult integrate(const Scene& scene, Surface& surface, const Tangential& t
                                ": the result would be wrong; enlarge surface.rows / "
                                "surface.columns or move impact.aim away from the edge");
             }
+        }
+        const kernels::ParticleKinematics kin{
+            p.radius, reach, {p.v.x(), p.v.y(), p.v.z()}, {p.w.x(), p.w.y(), p.w.z()}};
+        kernels::contact_forces(cb.contact_batch(), nc, normal, tangential, kin, dt);
+        Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+        for (std::int32_t c = 0; c < nc; ++c) {  // scatter the springs, sum in contact order
+            const std::int32_t i = cb.sphere[c];
+            sp.xi_x[i] = cb.xi_x[c];
+            sp.xi_y[i] = cb.xi_y[c];
+            sp.xi_z[i] = cb.xi_z[c];
+            sp.kt[i] = cb.kt[c];
+            force += Vec3(cb.fx[c], cb.fy[c], cb.fz[c]);
+            torque += Vec3(cb.tx[c], cb.ty[c], cb.tz[c]);
+            sums.strain_normal += cb.strain_normal[c];
+            sums.strain_tangential += cb.strain_tangential[c];
+            sums.slip_work += cb.slip_work[c];
+            sums.stiffness_work += cb.stiffness_work[c];
         }
         // springs of contacts that opened are cleared; their spheres no longer move
         for (const std::int32_t j : cb.previous) {
@@ -209,27 +230,20 @@ ImpactResult integrate(const Scene& scene, Surface& surface, const Tangential& t
         // 5. wear evaluation at t_{n+1} (Eqs. 4-9)
         const double vh = std::hypot(p.v.x(), p.v.y());
         const double ex = vh > 0.0 ? p.v.x() / vh : 0.0, ey = vh > 0.0 ? p.v.y() / vh : 0.0;
-        const double dz_vertical = kernels::vertical_increment(p.v.z(), dt);
-        const double dx = vh * dt;
-        for (int c = 0; c < sums.contacts; ++c) {
+        const kernels::WearStep ws{reach, a_s, hardness, shear_hardness,
+                                   kernels::vertical_increment(p.v.z(), dt), vh * dt, ex, ey};
+        // the wear kernel reads z_p - z_i from dz: positions are those of the force pass
+        kernels::paper_wear_increments<Lateral>(cb.wear_batch(), nc, ws);
+        for (std::int32_t c = 0; c < nc; ++c) {
             const std::int32_t i = cb.sphere[c];
-            // force of the particle on the sphere is -fc: its downward part is +fc_z, its part
-            // along the motion -fc.e
-            const double fz_down = cb.fz[c];
-            const double fx_along = -(cb.fx[c] * ex + cb.fy[c] * ey);
-            const kernels::WearIncrement w = kernels::paper_wear<Lateral>(
-                fz_down, fx_along, cb.gap[c], reach, a_s, hardness, shear_hardness, dz_vertical,
-                dx);
-            cb.dz[c] = w.dz_normal + w.dz_scratch;
-            cb.dz_work[c] = fz_down * cb.dz[c];
-            sp.wear_normal[i] += w.dz_normal;
-            sp.wear_scratch[i] += w.dz_scratch;
-            sp.flow_vertical[i] = w.vertical;
-            sp.flow_lateral[i] = w.lateral;
-            wear_normal_sum += w.dz_normal;
-            wear_scratch_sum += w.dz_scratch;
-            sums.flowing_vertical += w.vertical;
-            sums.flowing_lateral += w.lateral;
+            sp.wear_normal[i] += cb.dz_normal[c];
+            sp.wear_scratch[i] += cb.dz_scratch[c];
+            sp.flow_vertical[i] = cb.vertical[c];
+            sp.flow_lateral[i] = cb.lateral[c];
+            wear_normal_sum += cb.dz_normal[c];
+            wear_scratch_sum += cb.dz_scratch[c];
+            sums.flowing_vertical += cb.vertical[c];
+            sums.flowing_lateral += cb.lateral[c];
         }
         pending = static_cast<std::size_t>(sums.contacts);
 

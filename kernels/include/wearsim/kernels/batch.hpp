@@ -1,0 +1,155 @@
+// Batched kernels: the per-contact laws of contact.hpp and wear.hpp applied over the contacts
+// of one step, stored as structure-of-arrays views. Each loop body is branch-free, reads and
+// writes only its own index and reduces nothing (sums are left to the caller), so the compiler
+// vectorises it; no reordering of floating-point operations is needed, so the results are
+// bit-identical to a scalar loop.
+#pragma once
+
+#include <cstdint>
+
+#include "wearsim/kernels/contact.hpp"
+#include "wearsim/kernels/wear.hpp"
+
+// The views of a batch never overlap; saying so lets the compiler vectorise without run-time
+// alias checks (GCC and Clang spelling).
+#define WEARSIM_RESTRICT __restrict__
+// ... and that no iteration depends on another (restrict alone is lost when GCC inlines).
+#if defined(__clang__)
+#define WEARSIM_INDEPENDENT_ITERATIONS _Pragma("clang loop vectorize(assume_safety)")
+#elif defined(__GNUC__)
+#define WEARSIM_INDEPENDENT_ITERATIONS _Pragma("GCC ivdep")
+#else
+#define WEARSIM_INDEPENDENT_ITERATIONS
+#endif
+
+namespace wearsim::kernels {
+
+// Per-contact data of one step, gathered from the surface arrays (views, length n).
+struct ContactBatch {
+    // in: particle centre minus sphere centre [m], sphere wear velocity [m/s]
+    const double *dx, *dy, *dz, *sphere_vz;
+    // in/out: tangential spring and its last stiffness (scattered back by the caller)
+    double *xi_x, *xi_y, *xi_z, *kt;
+    // out: contact force and torque on the particle [N, N m]
+    double *fx, *fy, *fz, *tx, *ty, *tz;
+    // out: strain energies and the step's slip and stiffness work [J]
+    double *strain_normal, *strain_tangential, *slip_work, *stiffness_work;
+};
+
+// The particle's state during the force computation (half-step velocities, as LAMMPS).
+struct ParticleKinematics {
+    double radius;      // R_p
+    double reach;       // R_p + r_s: contact distance
+    double v[3], w[3];  // velocity, angular velocity
+};
+
+namespace detail {
+// The loop itself, with the views as restrict-qualified parameters (GCC honours restrict only
+// there) and the particle by value, so nothing in the loop can alias anything else.
+template <class Normal, class Tangential>
+inline void contact_forces_loop(
+    std::int32_t n, const double* WEARSIM_RESTRICT dx, const double* WEARSIM_RESTRICT dy,
+    const double* WEARSIM_RESTRICT dz, const double* WEARSIM_RESTRICT svz,
+    double* WEARSIM_RESTRICT xi_x, double* WEARSIM_RESTRICT xi_y, double* WEARSIM_RESTRICT xi_z,
+    double* WEARSIM_RESTRICT kt, double* WEARSIM_RESTRICT fx, double* WEARSIM_RESTRICT fy,
+    double* WEARSIM_RESTRICT fz, double* WEARSIM_RESTRICT tx, double* WEARSIM_RESTRICT ty,
+    double* WEARSIM_RESTRICT tz, double* WEARSIM_RESTRICT e_n, double* WEARSIM_RESTRICT e_t,
+    double* WEARSIM_RESTRICT slip, double* WEARSIM_RESTRICT stiff, const Normal normal,
+    const Tangential tangential, const ParticleKinematics p, const double dt) {
+    WEARSIM_INDEPENDENT_ITERATIONS
+    for (std::int32_t c = 0; c < n; ++c) {
+        const double dist = std::sqrt(dx[c] * dx[c] + dy[c] * dy[c] + dz[c] * dz[c]);
+        const double nx = dx[c] / dist, ny = dy[c] / dist, nz = dz[c] / dist;
+        const double delta = p.reach - dist;
+        const double fn = normal.force(delta);
+        // w x (-R_p n)
+        const double rx = -p.radius * nx, ry = -p.radius * ny, rz = -p.radius * nz;
+        const double vx = p.v[0] + (p.w[1] * rz - p.w[2] * ry);
+        const double vy = p.v[1] + (p.w[2] * rx - p.w[0] * rz);
+        const double vz = p.v[2] + (p.w[0] * ry - p.w[1] * rx) - svz[c];
+        const double vn = vx * nx + vy * ny + vz * nz;
+        const TangentialForce ft =
+            tangential.update(xi_x[c], xi_y[c], xi_z[c], kt[c], nx, ny, nz, vx - vn * nx,
+                              vy - vn * ny, vz - vn * nz, delta, fn, dt);
+        fx[c] = fn * nx + ft.fx;
+        fy[c] = fn * ny + ft.fy;
+        fz[c] = fn * nz + ft.fz;
+        // (-(R_p - delta/2) n) x F_t
+        const double arm = -(p.radius - 0.5 * delta);
+        tx[c] = arm * (ny * ft.fz - nz * ft.fy);
+        ty[c] = arm * (nz * ft.fx - nx * ft.fz);
+        tz[c] = arm * (nx * ft.fy - ny * ft.fx);
+        e_n[c] = normal.strain_energy(delta);
+        e_t[c] = Tangential::strain_energy(ft);
+        slip[c] = ft.slip_work;
+        stiff[c] = ft.stiffness_work;
+    }
+}
+
+}  // namespace detail
+
+// Hertz normal + tangential law for the n contacts of `b` (MODEL.md section 2):
+// n_i = (x_p - x_i)/|x_p - x_i|, delta_i = r - |x_p - x_i|, contact-point velocity
+// v_p + w_p x (-R_p n_i) - v_i, force F_n n_i + F_t on the particle, torque
+// (-(R_p - delta_i/2) n_i) x F_t.
+template <class Normal, class Tangential>
+inline void contact_forces(const ContactBatch& b, std::int32_t n, const Normal& normal,
+                           const Tangential& tangential, const ParticleKinematics& p, double dt) {
+    detail::contact_forces_loop(n, b.dx, b.dy, b.dz, b.sphere_vz, b.xi_x, b.xi_y, b.xi_z, b.kt,
+                                b.fx, b.fy, b.fz, b.tx, b.ty, b.tz, b.strain_normal,
+                                b.strain_tangential, b.slip_work, b.stiffness_work, normal,
+                                tangential, p, dt);
+}
+
+// Per-contact wear data of one step (views, length n).
+struct WearBatch {
+    const double *fx, *fy, *fz;  // in: contact force on the particle [N]
+    const double *gap;           // in: z_p - z_i = r - h_i [m]
+    double *dz_normal, *dz_scratch;          // out: dz iV, dz_x iL [m]
+    std::uint8_t *vertical, *lateral;        // out: iV, iL
+};
+
+// The step's wear inputs shared by all contacts.
+struct WearStep {
+    double reach;            // r = R_p + r_s
+    double area_per_sphere;  // a_s
+    double hardness;         // H
+    double shear_hardness;   // mu_a H
+    double dz_vertical;      // Eq. 4: |V_z| dt if the particle moves down, else 0
+    double dx;               // |V_h| dt
+    double ex, ey;           // unit vector of the horizontal velocity (0 if none)
+};
+
+// The paper's flow rule (Eqs. 4-9) for the n contacts of `b`. The force of the particle on
+// sphere i is minus the contact force on the particle: its downward part F_z,i is +f_z and its
+// part along the motion F_x,i is -(f_x e_x + f_y e_y).
+namespace detail {
+template <bool Lateral>
+inline void paper_wear_loop(std::int32_t n, const double* WEARSIM_RESTRICT fx,
+                            const double* WEARSIM_RESTRICT fy, const double* WEARSIM_RESTRICT fz,
+                            const double* WEARSIM_RESTRICT gap, double* WEARSIM_RESTRICT dzn,
+                            double* WEARSIM_RESTRICT dzs, std::uint8_t* WEARSIM_RESTRICT iv,
+                            std::uint8_t* WEARSIM_RESTRICT il, const WearStep s) {
+    WEARSIM_INDEPENDENT_ITERATIONS
+    for (std::int32_t c = 0; c < n; ++c) {
+        const double fz_down = fz[c];
+        const double fx_along = -(fx[c] * s.ex + fy[c] * s.ey);
+        const WearIncrement w =
+            paper_wear<Lateral>(fz_down, fx_along, gap[c], s.reach, s.area_per_sphere,
+                                s.hardness, s.shear_hardness, s.dz_vertical, s.dx);
+        dzn[c] = w.dz_normal;
+        dzs[c] = w.dz_scratch;
+        iv[c] = w.vertical;
+        il[c] = w.lateral;
+    }
+}
+}  // namespace detail
+
+// The paper's flow rule (Eqs. 4-9) for the n contacts of `b`.
+template <bool Lateral>
+inline void paper_wear_increments(const WearBatch& b, std::int32_t n, const WearStep& s) {
+    detail::paper_wear_loop<Lateral>(n, b.fx, b.fy, b.fz, b.gap, b.dz_normal, b.dz_scratch,
+                                     b.vertical, b.lateral, s);
+}
+
+}  // namespace wearsim::kernels
