@@ -319,10 +319,14 @@ ImpactResult integrate(const Scene& scene, Surface& surface, const Tangential& t
 
 }  // namespace
 
+// Dispatch once per run on the registered models (wearsim/models.hpp): each combination is
+// its own instantiation of the step loop. A Mindlin contact with mu = 0 is frictionless and
+// takes the loop without a tangential law (the same forces: F_t is capped at 0).
 ImpactResult run_impact(const Scene& scene, HistoryObserver* history) {
     validate(scene);
     Surface surface = make_lattice_surface(scene.surface);
-    if (scene.surface.friction > 0.0) {
+    // FlowRule::paper is the only registered flow rule: kernels::paper_wear_increments.
+    if (scene.model.tangential == TangentialLaw::mindlin && scene.surface.friction > 0.0) {
         const ContactMaterial cm = contact_material(scene);
         const auto mindlin = kernels::MindlinTangential::from(cm.effective_shear_modulus,
                                                               cm.effective_radius,

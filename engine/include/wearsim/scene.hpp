@@ -8,12 +8,14 @@
 #include <limits>
 #include <optional>
 
+#include "wearsim/models.hpp"
+
 namespace wearsim {
 
 // Triangular lattice of non-interacting surface spheres (MODEL.md section 1).
 struct SurfaceSpec {
     double sphere_radius = 0.25e-3;      // r_s [m]
-    double spacing = 0.6e-3;             // d, nearest-neighbour spacing [m]; must be > 2 r_s
+    double spacing = 0.6e-3;             // d, nearest-neighbour spacing [m]; must be >= 2 r_s
     int rows = 179;                      // rows along x (nx)
     int columns = 28;                    // spheres per row, along y (ny)
     double hardness = 1.7e9;             // H [Pa]
@@ -49,13 +51,14 @@ struct RunSpec {
 };
 
 struct Scene {
+    ModelSpec model;  // contact and wear laws (scene keys contact.tangential, wear.flow_rule)
     SurfaceSpec surface;
     ProjectileSpec projectile;
     ImpactSpec impact;
     RunSpec run;
 };
 
-// Throws InputError naming the first offending key (non-finite, non-positive, spacing <= 2 r_s,
+// Throws InputError naming the first offending key (non-finite, non-positive, spacing < 2 r_s,
 // mu_a outside (0,1), Poisson ratio outside (-1, 0.5), ...).
 void validate(const Scene& scene);
 

@@ -1,0 +1,59 @@
+// The model registry: every contact or wear law a scene can select, by the name it has in
+// scene files. One table per kind; the engine dispatches on these enums once per run and
+// instantiates its step loop for the chosen evaluator types (engine/src/impact.cpp).
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string_view>
+
+namespace wearsim {
+
+// Tangential contact law (kernels/contact.hpp).
+enum class TangentialLaw {
+    mindlin,  // Mindlin spring with history and Coulomb cap (the paper's; LAMMPS `mindlin`)
+    none,     // no tangential force: a frictionless contact
+};
+
+// Flow rule: how a sphere whose force exceeds its cap moves (kernels/wear.hpp).
+enum class FlowRule {
+    paper,  // Eqs. 4-9: dz = |V_z| dt iV + dz_x iL (MODEL.md section 3)
+};
+
+struct ModelSpec {
+    TangentialLaw tangential = TangentialLaw::mindlin;
+    FlowRule flow_rule = FlowRule::paper;
+};
+
+template <class Model>
+struct RegisteredModel {
+    Model model;
+    std::string_view name;         // as written in a scene file
+    std::string_view description;  // one line for --help and error messages
+};
+
+inline constexpr std::array<RegisteredModel<TangentialLaw>, 2> kTangentialLaws{{
+    {TangentialLaw::mindlin, "mindlin", "Mindlin spring with history and Coulomb cap (paper)"},
+    {TangentialLaw::none, "none", "no tangential force (frictionless)"},
+}};
+
+inline constexpr std::array<RegisteredModel<FlowRule>, 1> kFlowRules{{
+    {FlowRule::paper, "paper", "the paper's explicit flow rule, Eqs. 4-9 (MODEL.md section 3)"},
+}};
+
+// Name -> model, empty if the name is not registered.
+template <class Model, std::size_t N>
+std::optional<Model> find_model(const std::array<RegisteredModel<Model>, N>& table,
+                                std::string_view name) {
+    for (const auto& m : table)
+        if (m.name == name) return m.model;
+    return std::nullopt;
+}
+template <class Model, std::size_t N>
+std::string_view model_name(const std::array<RegisteredModel<Model>, N>& table, Model model) {
+    for (const auto& m : table)
+        if (m.model == model) return m.name;
+    return "?";
+}
+
+}  // namespace wearsim

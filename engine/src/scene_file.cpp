@@ -1,0 +1,539 @@
+// Scene files: TOML -> Scene. One registry of keys (fields()) drives the reading of files, the
+// command-line overrides and the "did you mean" suggestions, so a new key is one line there.
+#include "wearsim/scene_file.hpp"
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <sstream>
+#include <system_error>
+
+#include <toml++/toml.h>
+
+#include "wearsim/error.hpp"
+#include "wearsim/models.hpp"
+
+namespace wearsim {
+
+namespace {
+
+constexpr double kPi = 3.14159265358979323846;
+constexpr double kHalfPi = 1.5707963267948966;
+
+// ---- small text helpers --------------------------------------------------------------------
+
+std::string_view trim(std::string_view s) {
+    const auto space = [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; };
+    while (!s.empty() && space(s.front())) s.remove_prefix(1);
+    while (!s.empty() && space(s.back())) s.remove_suffix(1);
+    return s;
+}
+
+std::string lower(std::string_view s) {
+    std::string out(s);
+    for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    return out;
+}
+
+std::string quote(std::string_view s) {
+    std::string q = "\"";
+    (q += s) += '"';
+    return q;
+}
+
+// The shortest %g text that reads back to the same double ("0.0004", "2e+11", "nan").
+std::string number(double v) {
+    char buf[32];
+    for (int digits = 1; digits <= 17; ++digits) {
+        std::snprintf(buf, sizeof buf, "%.*g", digits, v);
+        if (!std::isfinite(v) || std::strtod(buf, nullptr) == v) break;
+    }
+    return buf;
+}
+
+// A TOML value as the user would have written it, for messages.
+std::string render(const toml::node& n) {
+    if (const auto* s = n.as_string()) return quote(s->get());
+    if (const auto* i = n.as_integer()) return std::to_string(i->get());
+    if (const auto* f = n.as_floating_point()) {
+        // Keep the decimal point, so that 21.0 does not read as the integer 21.
+        std::string t = number(f->get());
+        if (t.find_first_of(".eEn") == std::string::npos) t += ".0";
+        return t;
+    }
+    if (const auto* b = n.as_boolean()) return b->get() ? "true" : "false";
+    if (const auto* a = n.as_array()) {
+        std::string out = "[";
+        for (std::size_t k = 0; k < a->size(); ++k) out += (k ? ", " : "") + render((*a)[k]);
+        return out + "]";
+    }
+    if (n.is_table()) return "{...}";
+    std::ostringstream os;  // dates and times
+    n.visit([&](const auto& v) { os << v; });
+    return os.str();
+}
+
+// Case-insensitive edit distance, for "did you mean" suggestions.
+std::size_t edit_distance(std::string_view a_in, std::string_view b_in) {
+    const std::string a = lower(a_in), b = lower(b_in);
+    std::vector<std::size_t> row(b.size() + 1);
+    for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
+    for (std::size_t i = 1; i <= a.size(); ++i) {
+        std::size_t diag = row[0];
+        row[0] = i;
+        for (std::size_t j = 1; j <= b.size(); ++j) {
+            const std::size_t up = row[j];
+            row[j] = std::min({row[j] + 1, row[j - 1] + 1, diag + (a[i - 1] == b[j - 1] ? 0 : 1)});
+            diag = up;
+        }
+    }
+    return row[b.size()];
+}
+
+// ---- units ---------------------------------------------------------------------------------
+
+// value_SI = number / div * mul. Dividing by a power of ten (rather than multiplying by its
+// inexact inverse) makes "3 mm" exactly 0.003, and "90 deg" is exactly pi/2.
+struct Unit {
+    std::string_view name;
+    double div, mul;
+    bool listed = true;  // shown in messages (aliases are not)
+};
+
+struct DimensionInfo {
+    Dimension dimension;
+    std::string_view noun;     // "a length"
+    std::string_view example;  // "0.25 mm"
+    std::vector<Unit> units;
+};
+
+const std::vector<DimensionInfo>& dimension_table() {
+    static const std::vector<DimensionInfo> table = {
+        {Dimension::dimensionless, "a plain number", "0.5", {}},
+        {Dimension::length, "a length", "0.25 mm",
+         {{"m", 1, 1}, {"cm", 1e2, 1}, {"mm", 1e3, 1}, {"um", 1e6, 1}, {"µm", 1e6, 1},
+          {"μm", 1e6, 1, false}, {"nm", 1e9, 1}}},
+        {Dimension::time, "a time", "10 ns",
+         {{"s", 1, 1}, {"ms", 1e3, 1}, {"us", 1e6, 1}, {"µs", 1e6, 1}, {"μs", 1e6, 1, false},
+          {"ns", 1e9, 1}}},
+        {Dimension::speed, "a speed", "35 m/s",
+         {{"m/s", 1, 1}, {"mm/s", 1e3, 1}, {"km/s", 1, 1e3}, {"km/h", 3600, 1e3}}},
+        {Dimension::pressure, "a pressure", "1.7 GPa",
+         {{"Pa", 1, 1}, {"kPa", 1, 1e3}, {"MPa", 1, 1e6}, {"GPa", 1, 1e9}, {"TPa", 1, 1e12}}},
+        {Dimension::density, "a density", "8 g/cm^3",
+         {{"kg/m^3", 1, 1}, {"kg/m3", 1, 1, false}, {"g/cm^3", 1, 1e3}, {"g/cm3", 1, 1e3, false}}},
+        {Dimension::angle, "an angle", "45 deg",
+         {{"deg", 180, kPi}, {"°", 180, kPi, false}, {"rad", 1, 1}}},
+        {Dimension::force, "a force", "2 kN",
+         {{"N", 1, 1}, {"mN", 1e3, 1}, {"kN", 1, 1e3}, {"MN", 1, 1e6}}},
+    };
+    return table;
+}
+
+const DimensionInfo& info(Dimension d) {
+    for (const DimensionInfo& i : dimension_table())
+        if (i.dimension == d) return i;
+    throw std::logic_error("wearsim: dimension missing from the unit table");
+}
+
+const Unit* find_unit(const DimensionInfo& d, std::string_view name) {
+    for (const Unit& u : d.units)
+        if (u.name == name) return &u;
+    return nullptr;
+}
+
+// "a pressure with a unit such as "1.7 GPa" (units: Pa, kPa, MPa, GPa, TPa)"
+std::string describe(Dimension dim) {
+    const DimensionInfo& d = info(dim);
+    if (d.units.empty()) return "a plain number (no unit)";
+    std::string units;
+    for (const Unit& u : d.units)
+        if (u.listed) units += (units.empty() ? "" : ", ") + std::string(u.name);
+    return std::string(d.noun) + " with a unit such as " + quote(d.example) + " (units: " + units +
+           ")";
+}
+
+// Text "number [unit]" -> SI. `unit_required`: a number without a unit is an error (scene-file
+// strings: "1.7" for a hardness is a forgotten unit, not 1.7 Pa) rather than SI.
+double quantity_from_text(std::string_view text_in, Dimension dim, std::string_view key,
+                          bool unit_required, const std::string& what) {
+    const std::string_view text = trim(text_in);
+    const auto fail = [&](const std::string& why) -> InputError {
+        return InputError(std::string(key), quote(text_in), what + "; " + why);
+    };
+    std::string_view rest = text;
+    if (rest.size() > 1 && rest.front() == '+' && rest[1] != '-') rest.remove_prefix(1);
+    double value = 0;
+    const auto [end, ec] = std::from_chars(rest.data(), rest.data() + rest.size(), value);
+    if (ec == std::errc::result_out_of_range) throw fail("the number is out of range");
+    if (ec != std::errc()) throw fail(quote(text) + " does not start with a number");
+    const std::string_view unit = trim(rest.substr(static_cast<std::size_t>(end - rest.data())));
+
+    const DimensionInfo& d = info(dim);
+    if (unit.empty()) {
+        if (d.units.empty() || !unit_required) return value;
+        std::string why = "the unit is missing (a bare number without quotes is taken as SI)";
+        if (dim == Dimension::angle) why += "; did you mean " + quote(std::string(text) + " deg") + "?";
+        throw fail(why);
+    }
+    if (d.units.empty()) throw fail(quote(unit) + " is a unit, but this value has none");
+    if (const Unit* u = find_unit(d, unit)) return value / u->div * u->mul;
+
+    for (const DimensionInfo& other : dimension_table())
+        if (find_unit(other, unit))
+            throw fail(quote(unit) + " is a unit of " +
+                       std::string(other.noun.substr(other.noun.find(' ') + 1)));
+    for (const Unit& u : d.units)
+        if (lower(u.name) == lower(unit))
+            throw fail(quote(unit) + " is not a known unit (did you mean " + quote(u.name) + "?)");
+    throw fail(quote(unit) + " is not a known unit");
+}
+
+// A TOML value -> SI: a string with a unit, or a bare number (SI). `word`, if given, is the one
+// word the key also accepts ("rigid", "auto"); it is handled by the caller, named here.
+double quantity(const toml::node& n, Dimension dim, std::string_view key,
+                std::string_view word = {}) {
+    std::string what = describe(dim);
+    if (!word.empty()) what += ", or " + quote(word);
+    if (const auto* s = n.as_string())
+        return quantity_from_text(s->get(), dim, key, /*unit_required=*/true, what);
+    if (n.is_number()) {
+        const double v = n.value<double>().value();
+        // A bare angle is in radians; 45 almost certainly meant 45 deg.
+        if (dim == Dimension::angle && v > kHalfPi) {
+            std::string why = "a bare number is in radians, and must be at most pi/2";
+            if (v <= 90.0) why += "; did you mean " + quote(render(n) + " deg") + "?";
+            throw InputError(std::string(key), render(n), what + "; " + why);
+        }
+        return v;
+    }
+    throw InputError(std::string(key), render(n),
+                     what + ", written as a string such as " + quote(info(dim).example) +
+                         " or as a bare number in SI");
+}
+
+bool is_word(const toml::node& n, std::string_view word) {
+    const auto* s = n.as_string();
+    return s && trim(s->get()) == word;
+}
+
+template <class Int>
+Int integer(const toml::node& n, std::string_view key) {
+    const auto* i = n.as_integer();
+    if (!i)
+        throw InputError(std::string(key), render(n),
+                         "an integer (a TOML integer such as 100: no quotes, no decimal point)");
+    const std::int64_t v = i->get();
+    if constexpr (sizeof(Int) < sizeof(std::int64_t)) {
+        using limits = std::numeric_limits<Int>;
+        if (v < limits::min() || v > limits::max())
+            throw InputError(std::string(key), render(n),
+                             "an integer from " + std::to_string(limits::min()) + " to " +
+                                 std::to_string(limits::max()));
+    }
+    return static_cast<Int>(v);
+}
+
+// ---- the registry of scene keys ------------------------------------------------------------
+
+using Setter = std::function<void(Scene&, const toml::node&, std::string_view key)>;
+
+struct Conversion {
+    std::string what;  // what the key expects, for "missing key" messages
+    Setter set;
+};
+
+struct Field {
+    std::string_view key;  // dotted: "table.name"
+    bool required;
+    Conversion conversion;
+
+    std::string_view table() const { return key.substr(0, key.find('.')); }
+    std::string_view name() const { return key.substr(key.find('.') + 1); }
+};
+
+constexpr bool required = true, optional = false;
+
+template <class Part, class T>
+Conversion quantity_of(Part Scene::*part, T Part::*member, Dimension dim) {
+    return {describe(dim), [=](Scene& s, const toml::node& n, std::string_view key) {
+                (s.*part).*member = quantity(n, dim, key);
+            }};
+}
+
+template <class Part, class Int>
+Conversion integer_of(Part Scene::*part, Int Part::*member) {
+    return {"an integer", [=](Scene& s, const toml::node& n, std::string_view key) {
+                (s.*part).*member = integer<Int>(n, key);
+            }};
+}
+
+// projectile.youngs_modulus: a pressure, or "rigid" (E_p = infinity).
+Conversion modulus_or_rigid() {
+    return {describe(Dimension::pressure) + ", or \"rigid\"",
+            [](Scene& s, const toml::node& n, std::string_view key) {
+                s.projectile.rigid = is_word(n, "rigid");
+                if (s.projectile.rigid)
+                    s.projectile.youngs_modulus.reset();
+                else
+                    s.projectile.youngs_modulus = quantity(n, Dimension::pressure, key, "rigid");
+            }};
+}
+
+// run.dt: a time, or "auto" (auto_time_step()).
+Conversion time_or_auto() {
+    return {describe(Dimension::time) + ", or \"auto\"",
+            [](Scene& s, const toml::node& n, std::string_view key) {
+                if (is_word(n, "auto"))
+                    s.run.dt.reset();
+                else
+                    s.run.dt = quantity(n, Dimension::time, key, "auto");
+            }};
+}
+
+// impact.aim: [x, y], two lengths.
+Conversion length_pair() {
+    return {"an array of two lengths such as [\"0.1732 mm\", \"0.3 mm\"]",
+            [](Scene& s, const toml::node& n, std::string_view key) {
+                const auto* a = n.as_array();
+                if (!a || a->size() != 2)
+                    throw InputError(std::string(key), render(n),
+                                     "an array of two lengths such as [\"0.1732 mm\", \"0.3 mm\"]");
+                for (std::size_t k = 0; k < 2; ++k)
+                    s.impact.aim[k] = quantity((*a)[k], Dimension::length, key);
+            }};
+}
+
+// A model chosen by name from its registry (models.hpp): contact.tangential, wear.flow_rule.
+template <class Model, std::size_t N>
+Conversion model_of(Model ModelSpec::*member, const std::array<RegisteredModel<Model>, N>& table) {
+    std::string what = "one of:";
+    for (std::size_t k = 0; k < N; ++k) {
+        what += k ? "; " : " ";
+        what += quote(table[k].name);
+        what += " - ";
+        what += table[k].description;
+    }
+    return {what, [=, &table](Scene& s, const toml::node& n, std::string_view key) {
+                const auto* name = n.as_string();
+                const auto model = name ? find_model(table, trim(name->get())) : std::nullopt;
+                if (!model) throw InputError(std::string(key), render(n), what);
+                s.model.*member = *model;
+            }};
+}
+
+// Every key of a scene file, in file order. Defaults of the optional keys: scene.hpp and
+// models.hpp (the paper's model).
+const std::vector<Field>& fields() {
+    using D = Dimension;
+    using S = Scene;
+    static const std::vector<Field> all = {
+        {"surface.sphere_radius", required, quantity_of(&S::surface, &SurfaceSpec::sphere_radius, D::length)},
+        {"surface.spacing", required, quantity_of(&S::surface, &SurfaceSpec::spacing, D::length)},
+        {"surface.rows", required, integer_of(&S::surface, &SurfaceSpec::rows)},
+        {"surface.columns", required, integer_of(&S::surface, &SurfaceSpec::columns)},
+        {"surface.hardness", required, quantity_of(&S::surface, &SurfaceSpec::hardness, D::pressure)},
+        {"surface.youngs_modulus", required, quantity_of(&S::surface, &SurfaceSpec::youngs_modulus, D::pressure)},
+        {"surface.poisson_ratio", required, quantity_of(&S::surface, &SurfaceSpec::poisson_ratio, D::dimensionless)},
+        {"surface.friction", required, quantity_of(&S::surface, &SurfaceSpec::friction, D::dimensionless)},
+        {"surface.shear_hardness_ratio", required, quantity_of(&S::surface, &SurfaceSpec::shear_hardness_ratio, D::dimensionless)},
+        {"projectile.radius", required, quantity_of(&S::projectile, &ProjectileSpec::radius, D::length)},
+        {"projectile.density", required, quantity_of(&S::projectile, &ProjectileSpec::density, D::density)},
+        {"projectile.youngs_modulus", optional, modulus_or_rigid()},
+        {"projectile.poisson_ratio", optional, quantity_of(&S::projectile, &ProjectileSpec::poisson_ratio, D::dimensionless)},
+        {"impact.speed", required, quantity_of(&S::impact, &ImpactSpec::speed, D::speed)},
+        {"impact.angle", required, quantity_of(&S::impact, &ImpactSpec::angle, D::angle)},
+        {"impact.aim", optional, length_pair()},
+        {"run.dt", required, time_or_auto()},
+        {"run.start_gap", optional, quantity_of(&S::run, &RunSpec::start_gap, D::length)},
+        {"run.max_steps", optional, integer_of(&S::run, &RunSpec::max_steps)},
+        {"run.history_every", optional, integer_of(&S::run, &RunSpec::history_every)},
+        {"contact.tangential", optional, model_of(&ModelSpec::tangential, kTangentialLaws)},
+        {"wear.flow_rule", optional, model_of(&ModelSpec::flow_rule, kFlowRules)},
+    };
+    return all;
+}
+
+const Field* find_field(std::string_view key) {
+    for (const Field& f : fields())
+        if (f.key == key) return &f;
+    return nullptr;
+}
+
+std::vector<std::string_view> table_names() {
+    std::vector<std::string_view> names;
+    for (const Field& f : fields())
+        if (std::find(names.begin(), names.end(), f.table()) == names.end())
+            names.push_back(f.table());
+    return names;
+}
+
+bool is_table_name(std::string_view name) {
+    const auto names = table_names();
+    return std::find(names.begin(), names.end(), name) != names.end();
+}
+
+// The known key (or table) closest to an unknown one, if it is close enough to be a typo:
+// "surface.hardnes" -> "surface.hardness", "surface.density" -> "projectile.density",
+// "surfce" -> "surface", "dt" -> "run.dt".
+std::optional<std::string> suggestion(std::string_view key) {
+    const auto dot = key.find('.');
+    const std::string_view table = dot == std::string_view::npos ? std::string_view{} : key.substr(0, dot);
+    const std::string_view name = dot == std::string_view::npos ? key : key.substr(dot + 1);
+    const std::size_t limit = std::max<std::size_t>(2, name.size() / 3);
+
+    std::size_t best = limit + 1;
+    std::string best_key;
+    const auto consider = [&](std::size_t score, std::string_view candidate) {
+        if (score < best) best = score, best_key = std::string(candidate);
+    };
+    for (const Field& f : fields()) {
+        consider(edit_distance(key, f.key), f.key);
+        // The same name in another table costs 2: "surface.density" -> "projectile.density".
+        const std::size_t other_table = table == f.table() ? 0 : 2;
+        consider(edit_distance(name, f.name()) + other_table, f.key);
+        // A part of a name: "young" -> "youngs_modulus", "surface.radius" -> "sphere_radius".
+        if (name.size() >= 4 && f.name().find(lower(name)) != std::string_view::npos)
+            consider(1 + other_table, f.key);
+    }
+    if (dot == std::string_view::npos)
+        for (std::string_view t : table_names()) consider(edit_distance(key, t), t);
+    if (best > limit) return std::nullopt;
+    return best_key;
+}
+
+InputError unknown_key(const std::string& key) {
+    std::string expected = "a known scene key";
+    if (auto s = suggestion(key)) {
+        expected += " (did you mean " + quote(*s) + "?)";
+    } else {
+        const auto dot = key.find('.');
+        const std::string table = key.substr(0, dot);
+        std::string known;
+        if (dot != std::string::npos && is_table_name(table)) {
+            for (const Field& f : fields())
+                if (f.table() == table) known += (known.empty() ? "" : ", ") + std::string(f.name());
+            expected += " (keys of [" + table + "]: " + known + ")";
+        } else {
+            for (std::string_view t : table_names()) known += (known.empty() ? "[" : ", [") + std::string(t) + "]";
+            expected += " (the tables are " + known + ")";
+        }
+    }
+    return InputError(key, "", expected);
+}
+
+// ---- TOML ----------------------------------------------------------------------------------
+
+toml::table parse_toml(std::string_view text, std::string_view source_name) {
+    try {
+        return toml::parse(text, source_name);
+    } catch (const toml::parse_error& e) {
+        const auto& at = e.source().begin;
+        throw InputError(std::string(source_name) + ":" + std::to_string(at.line) + ":" +
+                             std::to_string(at.column),
+                         "", "valid TOML (" + std::string(e.description()) + ")");
+    }
+}
+
+// Every table and key must be known: a misspelled key would otherwise be silently ignored.
+void check_known_keys(const toml::table& root) {
+    for (const auto& [table_key, table_node] : root) {
+        const std::string table(table_key.str());
+        if (!is_table_name(table)) throw unknown_key(table);
+        const auto* t = table_node.as_table();
+        if (!t) throw InputError(table, render(table_node), "a table [" + table + "]");
+        for (const auto& [name, node] : *t) {
+            const std::string key = table + "." + std::string(name.str());
+            if (!find_field(key)) throw unknown_key(key);
+        }
+    }
+}
+
+// An override's value: TOML if it parses as one TOML value, otherwise the text as a string
+// (so that `surface.hardness=3 GPa` works once the shell has removed the quotes).
+toml::table override_value(const std::string& text) {
+    try {
+        toml::table parsed = toml::parse("v = " + text);
+        if (parsed.size() == 1 && parsed.contains("v")) return parsed;
+    } catch (const toml::parse_error&) {
+    }
+    toml::table as_string;
+    as_string.insert("v", text);
+    return as_string;
+}
+
+void apply_override(toml::table& root, const Override& o) {
+    const Field* f = find_field(o.key);
+    if (!f) throw unknown_key(o.key);
+    const std::string table(f->table()), name(f->name());
+    if (!root.contains(table)) root.insert(table, toml::table{});
+    toml::table* t = root.get_as<toml::table>(table);
+    if (!t) throw InputError(table, render(*root.get(table)), "a table [" + table + "]");
+    const toml::table value = override_value(o.value);
+    value.get("v")->visit([&](const auto& v) { t->insert_or_assign(name, v); });
+}
+
+Scene to_scene(const toml::table& root) {
+    Scene scene;
+    for (const Field& f : fields()) {
+        const auto* t = root.get_as<toml::table>(f.table());
+        const toml::node* n = t ? t->get(f.name()) : nullptr;
+        if (n)
+            f.conversion.set(scene, *n, f.key);
+        else if (f.required)
+            throw InputError(std::string(f.key), "",
+                             "a value (required key is missing): " + f.conversion.what);
+    }
+    return scene;
+}
+
+}  // namespace
+
+double parse_quantity(std::string_view text, Dimension dimension, std::string_view key) {
+    return quantity_from_text(text, dimension, key, /*unit_required=*/false, describe(dimension));
+}
+
+Override parse_override(std::string_view key_equals_value) {
+    const auto eq = key_equals_value.find('=');
+    const std::string_view key = trim(key_equals_value.substr(0, eq));
+    if (eq == std::string_view::npos || key.empty())
+        throw InputError("--set", std::string(key_equals_value),
+                         "key=value, e.g. --set surface.hardness=\"3 GPa\"");
+    return {std::string(key), std::string(trim(key_equals_value.substr(eq + 1)))};
+}
+
+Scene parse_scene(std::string_view toml_text, const std::vector<Override>& overrides,
+                  std::string_view source_name) {
+    toml::table root = parse_toml(toml_text, source_name);
+    check_known_keys(root);
+    for (const Override& o : overrides) apply_override(root, o);
+    Scene scene = to_scene(root);
+    validate(scene);
+    return scene;
+}
+
+Scene load_scene(const std::filesystem::path& path, const std::vector<Override>& overrides) {
+    std::error_code ec;
+    const auto fail = [&](const std::string& why) {
+        return InputError(path.string(), "", "a readable scene file (" + why + ")");
+    };
+    if (!std::filesystem::exists(path, ec)) throw fail("no such file");
+    if (std::filesystem::is_directory(path, ec)) throw fail("it is a directory");
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw fail(std::strerror(errno));
+    std::ostringstream text;
+    text << in.rdbuf();
+    if (in.bad()) throw fail(std::strerror(errno));
+    return parse_scene(text.str(), overrides, path.string());
+}
+
+}  // namespace wearsim

@@ -1,0 +1,149 @@
+# Command-line tests: the real binary's exit status, its one-line message on stderr and the files
+# it writes. Every bad input must exit with status 2 and name the key; a run that stops, with 3.
+# check_cli.py runs one command and checks all of that.
+if(NOT TARGET wearsim_cli)
+  message(STATUS "wearsim CLI tests skipped: the command line is not built (WEARSIM_BUILD_TOOLS=OFF)")
+  return()
+endif()
+find_package(Python3 COMPONENTS Interpreter)
+if(NOT Python3_Interpreter_FOUND)
+  message(WARNING "wearsim CLI tests skipped: python3 not found (tests/cli/check_cli.py needs it)")
+  return()
+endif()
+
+set(CHECK ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_cli.py)
+set(DIR ${CMAKE_CURRENT_SOURCE_DIR})
+set(TINY ${DIR}/tiny_valid.toml)
+set(WORK ${CMAKE_CURRENT_BINARY_DIR})
+
+# wearsim_cli_test(NAME STATUS STDERR_REGEX ARGS...): `wearsim ARGS...` exits with STATUS and
+# its stderr matches STDERR_REGEX (write regexes as [=[...]=] so that CMake keeps backslashes).
+function(wearsim_cli_test name status regex)
+  add_test(NAME cli.${name}
+    COMMAND ${CHECK} --status ${status} --stderr "${regex}" -- $<TARGET_FILE:wearsim_cli> ${ARGN}
+    WORKING_DIRECTORY ${WORK})
+  set_tests_properties(cli.${name} PROPERTIES LABELS cli TIMEOUT 120)
+endfunction()
+
+# A bad value of one key of the tiny scene, given with --set: status 2, message regex.
+function(wearsim_cli_bad_set name override regex)
+  wearsim_cli_test(${name} 2 "^wearsim: error: ${regex}" run ${TINY} --set ${override}
+    --out ${WORK}/out_${name})
+endfunction()
+
+# ---- command line ----------------------------------------------------------------------------
+wearsim_cli_test(no_subcommand 2 [=[^wearsim: error: .*subcommand]=])
+wearsim_cli_test(unknown_option 2 [=[^wearsim: error: .*--frobnicate]=] run ${TINY} --frobnicate)
+wearsim_cli_test(missing_scene_argument 2 [=[^wearsim: error: .*scene]=] run)
+wearsim_cli_test(missing_scene_file 2
+  [=[^wearsim: error: .*no_such_scene\.toml: expected a readable scene file \(no such file\)]=]
+  run ${DIR}/no_such_scene.toml)
+wearsim_cli_test(scene_is_directory 2 [=[^wearsim: error: .*: expected a readable scene file \(it is a directory\)]=]
+  run ${DIR})
+wearsim_cli_test(bad_override_syntax 2 [=[^wearsim: error: --set = hardness: expected key=value]=]
+  run ${TINY} --set hardness)
+wearsim_cli_test(unwritable_out_dir 2 [=[^wearsim: error: --out = .*tiny_valid\.toml/out: expected a directory that can be created]=]
+  run ${TINY} --out ${TINY}/out)
+add_test(NAME cli.version
+  COMMAND ${CHECK} --status 0 --stdout "^wearsim ${PROJECT_VERSION}$" -- $<TARGET_FILE:wearsim_cli> --version)
+
+# ---- scene files ----------------------------------------------------------------------------
+wearsim_cli_test(syntax_error 2 [=[^wearsim: error: .*bad_syntax\.toml:5:[0-9]+: expected valid TOML \(]=]
+  run ${DIR}/bad_syntax.toml)
+wearsim_cli_test(misspelled_key 2
+  [=[^wearsim: error: surface\.hardnes: expected a known scene key \(did you mean "surface\.hardness"\?\)$]=]
+  run ${DIR}/bad_misspelled_key.toml)
+wearsim_cli_test(unknown_table 2
+  [=[^wearsim: error: surfce: expected a known scene key \(did you mean "surface"\?\)$]=]
+  run ${DIR}/bad_unknown_table.toml)
+wearsim_cli_test(missing_key 2
+  [=[^wearsim: error: surface\.hardness: expected a value \(required key is missing\): a pressure]=]
+  run ${DIR}/bad_missing_key.toml)
+
+# ---- overrides: keys ------------------------------------------------------------------------
+wearsim_cli_bad_set(override_unknown_key "surface.colour=red"
+  [=[surface\.colour: expected a known scene key \(keys of \[surface\]: sphere_radius, ]=])
+wearsim_cli_bad_set(override_misspelled_key "surface.frction=0.4"
+  [=[surface\.frction: expected a known scene key \(did you mean "surface\.friction"\?\)$]=])
+
+# ---- units ----------------------------------------------------------------------------------
+wearsim_cli_bad_set(wrong_unit "surface.hardness=3 mm"
+  [=[surface\.hardness = "3 mm": expected a pressure with a unit .*; "mm" is a unit of length$]=])
+wearsim_cli_bad_set(missing_unit [=[surface.hardness="1.7"]=]
+  [=[surface\.hardness = "1\.7": expected a pressure with a unit .*; the unit is missing]=])
+wearsim_cli_bad_set(unknown_unit "impact.speed=35 mph"
+  [=[impact\.speed = "35 mph": expected a speed with a unit .*; "mph" is not a known unit$]=])
+wearsim_cli_bad_set(bare_angle_in_degrees "impact.angle=45"
+  [=[impact\.angle = 45: expected an angle .*did you mean "45 deg"\?$]=])
+wearsim_cli_bad_set(integer_as_float "surface.rows=21.0"
+  [=[surface\.rows = 21\.0: expected an integer]=])
+
+# ---- values out of range --------------------------------------------------------------------
+wearsim_cli_bad_set(zero_sphere_radius "surface.sphere_radius=0 mm"
+  [=[surface\.sphere_radius = 0 m: expected a value > 0$]=])
+wearsim_cli_bad_set(negative_projectile_radius "projectile.radius=-1 mm"
+  [=[projectile\.radius = -0\.001 m: expected a value > 0$]=])
+wearsim_cli_bad_set(zero_density "projectile.density=0 kg/m^3"
+  [=[projectile\.density = 0 kg/m\^3: expected a value > 0$]=])
+wearsim_cli_bad_set(zero_speed "impact.speed=0 m/s"
+  [=[impact\.speed = 0 m/s: expected a value > 0$]=])
+wearsim_cli_bad_set(too_few_rows "surface.rows=2"
+  [=[surface\.rows = 2: expected an integer >= 3$]=])
+wearsim_cli_bad_set(spheres_overlap "surface.spacing=0.4 mm"
+  [=[surface\.spacing = 0\.0004 m: expected a spacing >= 2 \* surface\.sphere_radius = 0\.0005 m \(closer spheres would overlap\)$]=])
+wearsim_cli_bad_set(mu_a_zero "surface.shear_hardness_ratio=0"
+  [=[surface\.shear_hardness_ratio = 0: expected a value in \(0, 1\)]=])
+wearsim_cli_bad_set(mu_a_one "surface.shear_hardness_ratio=1"
+  [=[surface\.shear_hardness_ratio = 1: expected a value in \(0, 1\)]=])
+wearsim_cli_bad_set(mu_a_above_one "surface.shear_hardness_ratio=1.5"
+  [=[surface\.shear_hardness_ratio = 1\.5: expected a value in \(0, 1\)]=])
+wearsim_cli_bad_set(poisson_half "surface.poisson_ratio=0.5"
+  [=[surface\.poisson_ratio = 0\.5: expected a Poisson ratio in \(-1, 0\.5\)$]=])
+wearsim_cli_bad_set(negative_friction "surface.friction=-0.1"
+  [=[surface\.friction = -0\.1: expected a value >= 0$]=])
+wearsim_cli_bad_set(angle_above_90 "impact.angle=100 deg"
+  [=[impact\.angle = 100 deg: expected an angle in \(0, 90\] deg]=])
+wearsim_cli_bad_set(hardness_nan "surface.hardness=nan"
+  [=[surface\.hardness = nan Pa: expected a finite value$]=])
+wearsim_cli_bad_set(speed_inf "impact.speed=inf m/s"
+  [=[impact\.speed = inf m/s: expected a finite value$]=])
+wearsim_cli_bad_set(dt_zero "run.dt=0 ns"
+  [=[run\.dt = 0 s: expected a value > 0$]=])
+wearsim_cli_bad_set(dt_negative "run.dt=-1 ns"
+  [=[run\.dt = -1e-09 s: expected a value > 0$]=])
+wearsim_cli_bad_set(aim_one_length [=[impact.aim=["1 mm"]]=]
+  [=[impact\.aim = \["1 mm"\]: expected an array of two lengths]=])
+wearsim_cli_bad_set(unknown_model "contact.tangential=hooke"
+  [=[contact\.tangential = "hooke": expected one of: "mindlin" - .*; "none" - ]=])
+wearsim_cli_bad_set(rigid_surface "surface.youngs_modulus=rigid"
+  [=[surface\.youngs_modulus = "rigid": expected a pressure with a unit .*does not start with a number$]=])
+
+# ---- runs -----------------------------------------------------------------------------------
+# A tiny valid scene: status 0, the three files, summary.json with the documented keys. It
+# writes to the default directory wearsim_out/<scene stem> (relative to the working directory).
+set(SUMMARY_KEYS wear_volume wear_volume_normal wear_volume_scratch cor rebound_angle_deg
+  deviation_angle_deg max_depth contact_time steps dt energy_balance_error wall_time
+  wearsim_version crater_depth energy_balance_error_max max_contacts max_normal_force
+  rebound_velocity energy_initial.total energy_final.kinetic_translational
+  scene.surface.hardness scene.projectile.youngs_modulus scene.impact.angle scene.run.dt)
+string(REPLACE ";" "," SUMMARY_KEYS "${SUMMARY_KEYS}")
+add_test(NAME cli.run_tiny_scene
+  COMMAND ${CHECK} --status 0 --stdout "wear volume .* mm\\^3"
+    --out ${WORK}/wearsim_out/tiny_valid --files summary.json,history.csv,surface.csv
+    --json-keys ${SUMMARY_KEYS}
+    -- $<TARGET_FILE:wearsim_cli> run ${TINY}
+  WORKING_DIRECTORY ${WORK})
+# Overrides reach the run: a number, a string with a unit (shell quotes removed), "rigid".
+add_test(NAME cli.run_tiny_scene_with_overrides
+  COMMAND ${CHECK} --status 0 --out ${WORK}/out_overrides --files summary.json
+    --json-value scene.surface.hardness=2e9 --json-value scene.impact.speed=5
+    --json-value scene.surface.rows=25 --json-value scene.run.dt=2e-9
+    -- $<TARGET_FILE:wearsim_cli> run ${TINY} --set "surface.hardness=2 GPa"
+    --set impact.speed=5 --set surface.rows=25 --set "run.dt=\"2 ns\""
+    --set projectile.youngs_modulus=rigid --out ${WORK}/out_overrides
+  WORKING_DIRECTORY ${WORK})
+# A run that cannot finish (step cap): status 3, "run stopped".
+wearsim_cli_test(run_stopped 3 [=[^wearsim: run stopped: ]=]
+  run ${TINY} --set run.max_steps=10 --out ${WORK}/out_run_stopped)
+set_tests_properties(cli.version cli.run_tiny_scene cli.run_tiny_scene_with_overrides PROPERTIES
+  LABELS cli TIMEOUT 300)
