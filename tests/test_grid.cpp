@@ -89,6 +89,8 @@ TEST_P(GridVsBruteForce, SameContactsAtRandomPositions) {
 }
 
 INSTANTIATE_TEST_SUITE_P(ParticleRadii, GridVsBruteForce,
-                         ::testing::Values(0.2e-3, 1e-3, 3e-3, 10e-3));
+                         ::testing::Values(0.2e-3, 1e-3, 3e-3, 10e-3), [](const auto& info) {
+                             return "Rp" + std::to_string(static_cast<int>(info.param * 1e5)) + "e_5m";
+                         });
 
 }  // namespace

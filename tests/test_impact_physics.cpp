@@ -82,6 +82,9 @@ TEST(HertzClosedForm, ObliqueFrictionlessKeepsTangentialVelocity) {
 struct Fig4Case {
     double speed, hardness;
 };
+void PrintTo(const Fig4Case& c, std::ostream* os) {
+    *os << c.speed << " m/s, " << c.hardness / 1e9 << " GPa";
+}
 class Fig4Ratio : public ::testing::TestWithParam<Fig4Case> {};
 
 TEST_P(Fig4Ratio, WearVolumeAgainstEq16) {
@@ -109,7 +112,11 @@ TEST_P(Fig4Ratio, WearVolumeAgainstEq16) {
 INSTANTIATE_TEST_SUITE_P(PaperFig4, Fig4Ratio,
                          ::testing::Values(Fig4Case{45, 1.7e9}, Fig4Case{30, 1.7e9},
                                            Fig4Case{15, 1.7e9}, Fig4Case{45, 0.85e9},
-                                           Fig4Case{45, 3.4e9}));
+                                           Fig4Case{45, 3.4e9}),
+                         [](const auto& info) {
+                             return "V" + std::to_string(static_cast<int>(info.param.speed)) +
+                                    "_H" + std::to_string(static_cast<int>(info.param.hardness / 1e7));
+                         });
 
 // Energy balance (MODEL.md section 5) within 1 % of E_0 at every step of the run.
 TEST(EnergyBalance, NormalImpactFig4) {
@@ -174,6 +181,18 @@ TEST(Guards, CraterAtThePatchEdgeStopsTheRun) {
     } catch (const wearsim::RunError& e) {
         EXPECT_NE(std::string(e.what()).find("edge of the surface patch"), std::string::npos);
         EXPECT_NE(std::string(e.what()).find("surface.rows"), std::string::npos);
+    }
+}
+
+TEST(Guards, AimOffThePatchIsBadInput) {
+    wearsim::Scene s = wearsim::test::fig5_oblique();
+    s.impact.aim = {0.0, 0.02};  // the patch spans y in [-8.4, 8.4] mm
+    try {
+        wearsim::run_impact(s);
+        FAIL() << "expected InputError";
+    } catch (const wearsim::InputError& e) {
+        EXPECT_EQ(e.key(), "impact.aim");
+        EXPECT_NE(std::string(e.what()).find("on the surface patch"), std::string::npos);
     }
 }
 

@@ -43,6 +43,8 @@ std::vector<AnchorRun> read_anchor() {
     return runs;
 }
 
+void PrintTo(const AnchorRun& r, std::ostream* os) { *os << r.name; }
+
 class LammpsAnchor : public ::testing::TestWithParam<AnchorRun> {};
 
 TEST_P(LammpsAnchor, ImpactAgrees) {

@@ -29,6 +29,7 @@ Json energy_json(const EnergyTerms& e) {
     j["friction"] = e.friction;
     j["wear"] = e.wear;
     j["external_work"] = e.external_work;
+    j["stiffness_work"] = e.stiffness_work;
     j["total"] = e.total();
     return j;
 }
@@ -167,7 +168,8 @@ HistoryCsvWriter::HistoryCsvWriter(const std::filesystem::path& file)
     : out_(open_for_writing(file)) {
     out_ << "step,time,x,y,z,vx,vy,vz,wx,wy,wz,fx,fy,fz,contacts,flowing_vertical,"
             "flowing_lateral,wear_volume,kinetic_translational,kinetic_rotational,"
-            "strain_normal,strain_tangential,friction,wear,external_work,energy_total\n";
+            "strain_normal,strain_tangential,friction,wear,external_work,stiffness_work,"
+            "energy_total\n";
 }
 
 void HistoryCsvWriter::on_sample(const HistorySample& s) {
@@ -181,7 +183,8 @@ void HistoryCsvWriter::on_sample(const HistorySample& s) {
     append(line, s.wear_volume);
     const EnergyTerms& e = s.energy;
     for (double v : {e.kinetic_translational, e.kinetic_rotational, e.strain_normal,
-                     e.strain_tangential, e.friction, e.wear, e.external_work, e.total()})
+                     e.strain_tangential, e.friction, e.wear, e.external_work, e.stiffness_work,
+                     e.total()})
         append(line, v);
     line += '\n';
     out_ << line;

@@ -119,6 +119,23 @@ void validate(const Scene& scene) {
         ((aim += with_unit(im.aim[0], "m")) += ", ") += with_unit(im.aim[1], "m");
         throw InputError("impact.aim", aim + "]", "finite coordinates");
     }
+    {
+        // The aim must lie on the patch (MODEL.md section 1 lattice), or the particle misses it.
+        const SurfaceSpec& sf = scene.surface;
+        const double pitch = sf.spacing * std::sqrt(3.0) / 2.0;
+        const double x0 = -(sf.rows / 2) * pitch, x1 = (sf.rows - 1 - sf.rows / 2) * pitch;
+        const double y0 = -(sf.columns / 2) * sf.spacing;
+        const double y1 = (sf.columns - 1 - sf.columns / 2) * sf.spacing + 0.5 * sf.spacing;
+        const bool inside = im.aim[0] >= x0 && im.aim[0] <= x1 && im.aim[1] >= y0 && im.aim[1] <= y1;
+        if (!inside) {
+            std::string aim = "[";
+            ((aim += with_unit(im.aim[0], "m")) += ", ") += with_unit(im.aim[1], "m");
+            throw InputError("impact.aim", aim + "]",
+                             "a point on the surface patch, x in [" + with_unit(x0, "m") + ", " +
+                                 with_unit(x1, "m") + "], y in [" + with_unit(y0, "m") + ", " +
+                                 with_unit(y1, "m") + "]");
+        }
+    }
 
     const RunSpec& r = scene.run;
     if (r.dt) positive("run.dt", *r.dt, "s");
