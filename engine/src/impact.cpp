@@ -17,6 +17,7 @@
 #include <Eigen/Geometry>
 #include <chrono>
 #include <cmath>
+#include <numbers>
 #include <sstream>
 
 #include "wearsim/error.hpp"
@@ -30,7 +31,7 @@ namespace wearsim {
 namespace {
 
 using Vec3 = Eigen::Vector3d;
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 struct Particle {
     double radius, mass, inertia;
@@ -100,7 +101,7 @@ ImpactResult integrate(const Scene& scene, Surface& surface, const Tangential& t
 
     Particle p;
     p.radius = scene.projectile.radius;
-    p.mass = scene.projectile.density * 4.0 / 3.0 * kPi * std::pow(p.radius, 3);
+    p.mass = particle_mass(scene);
     p.inertia = 0.4 * p.mass * p.radius * p.radius;
     {
         // Start with the lowest point start_gap above the sphere tops, on the line through

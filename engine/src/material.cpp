@@ -1,5 +1,6 @@
 // Derived constants of a scene: contact material (MODEL.md section 2) and the time step.
 #include <cmath>
+#include <numbers>
 #include <limits>
 
 #include "wearsim/kernels/contact.hpp"
@@ -9,7 +10,7 @@
 namespace wearsim {
 
 namespace {
-constexpr double kPi = 3.14159265358979323846;
+constexpr double kPi = std::numbers::pi;
 
 double particle_modulus(const Scene& s) {
     if (s.projectile.rigid) return std::numeric_limits<double>::infinity();
@@ -38,9 +39,13 @@ ContactMaterial contact_material(const Scene& s) {
 //    overshoot near 1.5 %.
 // For the paper's scenes this gives 8.4 ns (Fig. 4, set by delta_f) and 10.9 ns (Fig. 5, set
 // by t_c), close to the 10 ns that the LAMMPS anchor used.
+double particle_mass(const Scene& s) {
+    return s.projectile.density * 4.0 / 3.0 * kPi * std::pow(s.projectile.radius, 3);
+}
+
 double auto_time_step(const Scene& s) {
     const ContactMaterial cm = contact_material(s);
-    const double mass = s.projectile.density * 4.0 / 3.0 * kPi * std::pow(s.projectile.radius, 3);
+    const double mass = particle_mass(s);
     const double speed = s.impact.speed;
     const double t_contact = kernels::hertz_contact_time(mass, speed, cm.effective_modulus,
                                                          cm.effective_radius);

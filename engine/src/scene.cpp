@@ -6,28 +6,22 @@
 #include <cstdio>
 #include <cstdlib>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <string_view>
 
 #include "wearsim/error.hpp"
 #include "wearsim/scene.hpp"
+#include "text.hpp"
 
 namespace wearsim {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kHalfPi = 1.5707963267948966;  // the default normal-impact angle, exactly
+constexpr double kPi = std::numbers::pi;
+constexpr double kHalfPi = std::numbers::pi / 2;  // the default normal-impact angle, exactly
 
-// The shortest %g text that reads back to the same double ("0.0004", "2e+11", "nan").
-std::string number(double v) {
-    char buf[32];
-    for (int digits = 1; digits <= 17; ++digits) {
-        std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-        if (!std::isfinite(v) || std::strtod(buf, nullptr) == v) break;
-    }
-    return buf;
-}
+std::string number(double v) { return detail::shortest_number(v); }
 
 std::string with_unit(double v, std::string_view unit) {
     std::string s = number(v);

@@ -13,6 +13,7 @@
 #include <fstream>
 #include <functional>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <sstream>
 #include <system_error>
@@ -21,13 +22,14 @@
 
 #include "wearsim/error.hpp"
 #include "wearsim/models.hpp"
+#include "text.hpp"
 
 namespace wearsim {
 
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-constexpr double kHalfPi = 1.5707963267948966;
+constexpr double kPi = std::numbers::pi;
+constexpr double kHalfPi = std::numbers::pi / 2;
 
 // ---- small text helpers --------------------------------------------------------------------
 
@@ -50,15 +52,7 @@ std::string quote(std::string_view s) {
     return q;
 }
 
-// The shortest %g text that reads back to the same double ("0.0004", "2e+11", "nan").
-std::string number(double v) {
-    char buf[32];
-    for (int digits = 1; digits <= 17; ++digits) {
-        std::snprintf(buf, sizeof buf, "%.*g", digits, v);
-        if (!std::isfinite(v) || std::strtod(buf, nullptr) == v) break;
-    }
-    return buf;
-}
+std::string number(double v) { return detail::shortest_number(v); }
 
 // A TOML value as the user would have written it, for messages.
 std::string render(const toml::node& n) {

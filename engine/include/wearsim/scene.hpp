@@ -70,6 +70,9 @@ struct ContactMaterial {
 };
 ContactMaterial contact_material(const Scene& scene);
 
+// Mass of the particle, rho 4/3 pi R_p^3 [kg].
+double particle_mass(const Scene& scene);
+
 // The time step used when scene.run.dt is empty ("auto"). See the definition for the rule.
 double auto_time_step(const Scene& scene);
 
