@@ -171,6 +171,20 @@ TEST(Determinism, SameSceneTwiceIsBitIdentical) {
     EXPECT_EQ(std::memcmp(a.surface.z.data(), b.surface.z.data(), a.surface.z.size() * sizeof(double)), 0);
 }
 
+TEST(Determinism, ReusedWorkspaceGivesTheSameBits) {
+    wearsim::Workspace ws;
+    const wearsim::Scene first = wearsim::test::fig5_oblique(60);
+    const wearsim::Scene second = wearsim::test::fig5_oblique(30);
+    wearsim::run_impact(first, ws);  // leaves a worn surface and springs behind
+    const wearsim::ImpactResult reused = wearsim::run_impact(second, ws);
+    const wearsim::ImpactResult fresh = wearsim::run_impact(second);
+    EXPECT_EQ(std::memcmp(&reused.wear_volume, &fresh.wear_volume, sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(&reused.cor, &fresh.cor, sizeof(double)), 0);
+    EXPECT_EQ(reused.steps, fresh.steps);
+    EXPECT_EQ(std::memcmp(reused.surface.z.data(), fresh.surface.z.data(),
+                          fresh.surface.z.size() * sizeof(double)), 0);
+}
+
 TEST(Guards, CraterAtThePatchEdgeStopsTheRun) {
     wearsim::Scene s = wearsim::test::fig4_normal();
     s.surface.rows = 15;

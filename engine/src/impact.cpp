@@ -15,6 +15,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
@@ -323,9 +324,54 @@ ImpactResult integrate(const Scene& scene, Surface& surface, const Tangential& t
 // Dispatch once per run on the registered models (wearsim/models.hpp): each combination is
 // its own instantiation of the step loop. A Mindlin contact with mu = 0 is frictionless and
 // takes the loop without a tangential law (the same forces: F_t is capped at 0).
+struct Workspace::Storage {
+    SurfaceSpec lattice;  // the lattice `surface` was built for
+    Surface surface;
+};
+
+Workspace::Workspace() = default;
+Workspace::~Workspace() = default;
+Workspace::Workspace(Workspace&&) noexcept = default;
+Workspace& Workspace::operator=(Workspace&&) noexcept = default;
+
+namespace {
+
+bool same_lattice(const SurfaceSpec& a, const SurfaceSpec& b) {
+    return a.rows == b.rows && a.columns == b.columns && a.spacing == b.spacing &&
+           a.sphere_radius == b.sphere_radius;
+}
+
+// Every per-sphere state back to t = 0 (x, y, z0, the grid and the edge flags do not change).
+void reset(Surface& surface) {
+    SurfaceArrays& a = surface.spheres;
+    a.z = a.z0;
+    for (auto* v : {&a.vz, &a.xi_x, &a.xi_y, &a.xi_z, &a.kt, &a.wear_normal, &a.wear_scratch})
+        std::fill(v->begin(), v->end(), 0.0);
+    std::fill(a.flow_vertical.begin(), a.flow_vertical.end(), 0);
+    std::fill(a.flow_lateral.begin(), a.flow_lateral.end(), 0);
+}
+
+}  // namespace
+
 ImpactResult run_impact(const Scene& scene, HistoryObserver* history) {
+    Workspace workspace;
+    return run_impact(scene, workspace, history);
+}
+
+// Dispatch once per run on the registered models (wearsim/models.hpp): each combination is
+// its own instantiation of the step loop. A Mindlin contact with mu = 0 is frictionless and
+// takes the loop without a tangential law (the same forces: F_t is capped at 0).
+ImpactResult run_impact(const Scene& scene, Workspace& workspace, HistoryObserver* history) {
     validate(scene);
-    Surface surface = make_lattice_surface(scene.surface);
+    auto& storage = workspace.storage_;
+    if (!storage || !same_lattice(storage->lattice, scene.surface)) {
+        storage = std::make_unique<Workspace::Storage>();
+        storage->lattice = scene.surface;
+        storage->surface = make_lattice_surface(scene.surface);
+    } else {
+        reset(storage->surface);
+    }
+    Surface& surface = storage->surface;
     // FlowRule::paper is the only registered flow rule: kernels::paper_wear_increments.
     if (scene.model.tangential == TangentialLaw::mindlin && scene.surface.friction > 0.0) {
         const ContactMaterial cm = contact_material(scene);
