@@ -89,3 +89,41 @@ double wear_volume(const Surface& surface) {
 }
 
 }  // namespace wearsim
+
+namespace wearsim {
+
+double crater_depth(const Surface& surface) {
+    const auto& a = surface.spheres;
+    double deepest = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) deepest = std::max(deepest, a.z0[i] - a.z[i]);
+    return deepest;
+}
+
+void reset(Surface& surface) {
+    SurfaceArrays& a = surface.spheres;
+    a.z = a.z0;
+    for (auto* v : {&a.vz, &a.xi_x, &a.xi_y, &a.xi_z, &a.kt, &a.wear_normal, &a.wear_scratch})
+        std::fill(v->begin(), v->end(), 0.0);
+    std::fill(a.flow_vertical.begin(), a.flow_vertical.end(), 0);
+    std::fill(a.flow_lateral.begin(), a.flow_lateral.end(), 0);
+}
+
+SurfaceSnapshot snapshot(const Surface& surface) {
+    const SurfaceArrays& a = surface.spheres;
+    const std::size_t n = a.size();
+    SurfaceSnapshot s;
+    s.x.resize(n);
+    s.y.resize(n);
+    s.z.resize(n);
+    s.z0.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+        const auto k = static_cast<std::size_t>(a.lattice_index[i]);
+        s.x[k] = a.x[i];
+        s.y[k] = a.y[i];
+        s.z[k] = a.z[i];
+        s.z0[k] = a.z0[i];
+    }
+    return s;
+}
+
+}  // namespace wearsim

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <vector>
 
+#include "wearsim/results.hpp"
 #include "wearsim/scene.hpp"
 
 namespace wearsim {
@@ -89,5 +90,14 @@ void find_contacts(const Surface& surface, double px, double py, double pz, doub
 
 // Wear volume a_s sum_i (z0 - z_i) (Eq. 6).
 double wear_volume(const Surface& surface);
+
+// Deepest point of the worn surface, max_i (z0 - z_i) [m].
+double crater_depth(const Surface& surface);
+
+// Every per-sphere state back to t = 0 (x, y, z0, the grid and the edge flags do not change).
+void reset(Surface& surface);
+
+// The surface in lattice order (row-major), for output.
+SurfaceSnapshot snapshot(const Surface& surface);
 
 }  // namespace wearsim

@@ -1,0 +1,317 @@
+// The one step loop of every protocol (impact, indentation, scratch): internal to the engine.
+//
+// Time stepping is LAMMPS's velocity Verlet with the wear update of the paper's `fix move`
+// (anchors/lammps/NOTES.md, "Time stepping"). Step n -> n+1:
+//   1. each sphere that the wear evaluation of step n made flow moves down by its dz_i(t_n)
+//      and has the velocity -dz_i/dt, which the contact law sees;
+//   2. the particle's first half step (Motion: free velocity Verlet, prescribed velocity, or
+//      prescribed x with z free under a load);
+//   3. contact forces at t_{n+1}: find_contacts -> gather -> kernels -> scatter; the springs of
+//      contacts that opened are cleared;
+//   4. the particle's second half step, and the external work of the step;
+//   5. wear evaluation (Eqs. 4-9) from the forces, positions and full-step velocity at t_{n+1};
+//      its displacements are applied in step 1 of the next step.
+// Stepper is a template on the tangential law and the flow rule's lateral part, Motion on the
+// protocol, so that each scene's loop carries only what the scene needs.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "wearsim/error.hpp"
+#include "wearsim/kernels/batch.hpp"
+#include "wearsim/kernels/energy.hpp"
+#include "wearsim/results.hpp"
+#include "wearsim/scene.hpp"
+#include "wearsim/surface.hpp"
+
+namespace wearsim::detail {
+
+using Vec3 = Eigen::Vector3d;
+
+struct Particle {
+    double radius = 0, mass = 0, inertia = 0;
+    Vec3 x = Vec3::Zero(), v = Vec3::Zero(), w = Vec3::Zero();  // position, velocity, spin
+    Vec3 f = Vec3::Zero(), torque = Vec3::Zero();  // contact force and torque, current step
+};
+
+// Per-contact buffers of one step, structure of arrays, allocated once per run (capacity: the
+// most spheres the footprint box can hold). Index c runs over the contacts of the step.
+struct ContactBuffers {
+    std::vector<std::int32_t> sphere, previous;  // sphere indices: this step, last step
+    std::vector<double> dx, dy, dz, sphere_vz, xi_x, xi_y, xi_z, kt;  // gathered inputs
+    std::vector<double> fx, fy, fz, tx, ty, tz;                       // forces, torques
+    std::vector<double> strain_normal, strain_tangential, slip_work, stiffness_work;
+    std::vector<double> dz_normal, dz_scratch;    // wear displacement to apply next step [m]
+    std::vector<std::uint8_t> vertical, lateral;  // flow flags iV, iL
+    std::vector<std::int64_t> last_touch;         // per sphere: last step in contact
+
+    ContactBuffers(std::size_t capacity, std::size_t spheres) {
+        for (auto* v : {&sphere, &previous}) v->reserve(capacity);
+        for (auto* v : {&dx, &dy, &dz, &sphere_vz, &xi_x, &xi_y, &xi_z, &kt, &fx, &fy, &fz, &tx,
+                        &ty, &tz, &strain_normal, &strain_tangential, &slip_work,
+                        &stiffness_work, &dz_normal, &dz_scratch})
+            v->resize(capacity);
+        vertical.resize(capacity);
+        lateral.resize(capacity);
+        last_touch.assign(spheres, -1);
+    }
+    std::size_t capacity() const { return dx.size(); }
+    kernels::ContactBatch contact_batch() {
+        return {dx.data(), dy.data(), dz.data(), sphere_vz.data(), xi_x.data(), xi_y.data(),
+                xi_z.data(), kt.data(), fx.data(), fy.data(), fz.data(), tx.data(), ty.data(),
+                tz.data(), strain_normal.data(), strain_tangential.data(), slip_work.data(),
+                stiffness_work.data()};
+    }
+    kernels::WearBatch wear_batch() {
+        return {fx.data(), fy.data(), fz.data(), dz.data(), dz_normal.data(), dz_scratch.data(),
+                vertical.data(), lateral.data()};
+    }
+};
+
+// What one step found: counts, energies of the current contacts, load-bearing areas.
+struct StepSums {
+    int contacts = 0, flowing_vertical = 0, flowing_lateral = 0;
+    double strain_normal = 0, strain_tangential = 0, slip_work = 0, stiffness_work = 0;
+    double area_vertical = 0;  // A_V,LB = sum a_i iV (Eq. 19; A_ind in indentation)
+    double area_lateral = 0;   // A_L,LB = sum a_i iL (Eq. 20)
+    double area_contact = 0;   // sum a_i over the contacts (A_z)
+};
+
+// Everything besides the surface arrays that a run needs to go on exactly where it was: the
+// particle, the step counter, the energy bookkeeping and the wear still to be applied (the
+// first `pending` entries of the contact buffers). Saved and loaded by engine/src/state.cpp.
+struct RunState {
+    Particle particle;
+    std::int64_t step = 0;
+    double time = 0;
+    EnergyTerms energy;
+    double initial_energy = 0;        // E_0 of the balance
+    double wear_normal_sum = 0;       // sum of dz iV [m]
+    double wear_scratch_sum = 0;      // sum of dz_x iL [m]
+    double applied_sum = 0;           // sum of applied displacements [m]
+    std::int64_t pending = 0;         // contacts of the last step whose dz is still to apply
+};
+
+inline std::string format_position(double x, double y) {
+    std::ostringstream s;
+    s.precision(4);
+    s << "(" << x * 1e3 << " mm, " << y * 1e3 << " mm)";
+    return s.str();
+}
+
+// ---- particle motion, one policy per protocol ------------------------------------------------
+
+// Impact: free translation and rotation, velocity Verlet (LAMMPS fix nve/sphere).
+struct FreeMotion {
+    void first_half(Particle& p, double dt) {
+        p.v += (0.5 * dt / p.mass) * p.f;
+        p.x += dt * p.v;
+        p.w += (0.5 * dt / p.inertia) * p.torque;
+    }
+    double second_half(Particle& p, double dt) {
+        p.v += (0.5 * dt / p.mass) * p.f;
+        p.w += (0.5 * dt / p.inertia) * p.torque;
+        return 0.0;  // no external work
+    }
+};
+
+// Indentation: the whole velocity is prescribed (LAMMPS fix move linear), no rotation. What
+// holds it supplies -F, so its work over the step is -(F_n + F_n+1)/2 . v dt (trapezoid).
+struct PrescribedVelocity {
+    Vec3 force_before = Vec3::Zero();
+    void first_half(Particle& p, double dt) {
+        force_before = p.f;
+        p.x += dt * p.v;
+    }
+    double second_half(Particle& p, double dt) {
+        return -0.5 * (force_before + p.f).dot(p.v) * dt;
+    }
+};
+
+// Scratch: x at the prescribed speed, y fixed, no rotation, z free under the constant downward
+// load (LAMMPS fix move variable with z NULL + fix addforce). External work: the x constraint's
+// -(F_x,n + F_x,n+1)/2 V_x dt plus the load's -load (z_n+1 - z_n).
+struct ScratchMotion {
+    double load = 0;  // downward force on the indenter [N]
+    double force_x_before = 0, z_before = 0;
+    void first_half(Particle& p, double dt) {
+        force_x_before = p.f.x();
+        z_before = p.x.z();
+        p.v.z() += 0.5 * dt * (p.f.z() - load) / p.mass;
+        p.x.x() += dt * p.v.x();
+        p.x.z() += dt * p.v.z();
+    }
+    double second_half(Particle& p, double dt) {
+        p.v.z() += 0.5 * dt * (p.f.z() - load) / p.mass;
+        return -0.5 * (force_x_before + p.f.x()) * p.v.x() * dt - load * (p.x.z() - z_before);
+    }
+};
+
+// ---- the step ----------------------------------------------------------------------------------
+
+template <class Tangential, bool Lateral>
+class Stepper {
+public:
+    Stepper(const Scene& scene, Surface& surface, const Tangential& tangential, RunState& state,
+            ContactBuffers& buffers)
+        : surface_(surface), tangential_(tangential), state_(state), cb_(buffers) {
+        const ContactMaterial cm = contact_material(scene);
+        normal_ = kernels::HertzNormal::from(cm.effective_modulus, cm.effective_radius);
+        reach_ = scene.projectile.radius + scene.surface.sphere_radius;
+        hardness_ = scene.surface.hardness;
+        shear_hardness_ = scene.surface.shear_hardness_ratio * scene.surface.hardness;
+    }
+
+    double reach() const { return reach_; }
+
+    template <class Motion>
+    StepSums step(Motion& motion, double dt) {
+        SurfaceArrays& sp = surface_.spheres;
+        Particle& p = state_.particle;
+        const double a_s = surface_.area_per_sphere;
+        ++state_.step;
+        state_.time += dt;
+
+        // 1. apply the wear displacements decided at the end of the last step (Eq. 9)
+        for (std::int64_t c = 0; c < state_.pending; ++c) {
+            const std::int32_t i = cb_.sphere[c];
+            const double dz = cb_.dz_normal[c] + cb_.dz_scratch[c];
+            sp.z[i] -= dz;
+            sp.vz[i] = -dz / dt;
+            state_.applied_sum += dz;
+            state_.energy.wear += cb_.fz[c] * dz;  // F_z,i times the displacement (Eqs. 21, 22)
+        }
+        // 2. first half step of the particle
+        motion.first_half(p, dt);
+
+        // 3. contacts and forces at t_{n+1}
+        std::swap(cb_.sphere, cb_.previous);
+        cb_.sphere.clear();
+        find_contacts(surface_, p.x.x(), p.x.y(), p.x.z(), reach_, cb_.sphere);
+        StepSums sums;
+        const auto nc = static_cast<std::int32_t>(cb_.sphere.size());
+        sums.contacts = nc;
+        for (std::int32_t c = 0; c < nc; ++c) {  // gather
+            const std::int32_t i = cb_.sphere[c];
+            cb_.dx[c] = p.x.x() - sp.x[i];
+            cb_.dy[c] = p.x.y() - sp.y[i];
+            cb_.dz[c] = p.x.z() - sp.z[i];
+            cb_.sphere_vz[c] = sp.vz[i];
+            cb_.xi_x[c] = sp.xi_x[i];
+            cb_.xi_y[c] = sp.xi_y[i];
+            cb_.xi_z[c] = sp.xi_z[i];
+            cb_.kt[c] = sp.kt[i];
+            cb_.last_touch[i] = state_.step;
+            if (sp.on_edge[i]) {
+                throw RunError("the contact reached the edge of the surface patch at sphere " +
+                               format_position(sp.x[i], sp.y[i]) +
+                               ": the result would be wrong; enlarge surface.rows / "
+                               "surface.columns or move the aim away from the edge");
+            }
+        }
+        const kernels::ParticleKinematics kin{
+            p.radius, reach_, {p.v.x(), p.v.y(), p.v.z()}, {p.w.x(), p.w.y(), p.w.z()}};
+        kernels::contact_forces(cb_.contact_batch(), nc, normal_, tangential_, kin, dt);
+        Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+        for (std::int32_t c = 0; c < nc; ++c) {  // scatter the springs, sum in contact order
+            const std::int32_t i = cb_.sphere[c];
+            sp.xi_x[i] = cb_.xi_x[c];
+            sp.xi_y[i] = cb_.xi_y[c];
+            sp.xi_z[i] = cb_.xi_z[c];
+            sp.kt[i] = cb_.kt[c];
+            force += Vec3(cb_.fx[c], cb_.fy[c], cb_.fz[c]);
+            torque += Vec3(cb_.tx[c], cb_.ty[c], cb_.tz[c]);
+            sums.strain_normal += cb_.strain_normal[c];
+            sums.strain_tangential += cb_.strain_tangential[c];
+            sums.slip_work += cb_.slip_work[c];
+            sums.stiffness_work += cb_.stiffness_work[c];
+        }
+        // springs of contacts that opened are cleared; their spheres no longer move
+        for (const std::int32_t j : cb_.previous) {
+            if (cb_.last_touch[j] != state_.step) {
+                sp.xi_x[j] = sp.xi_y[j] = sp.xi_z[j] = sp.kt[j] = 0.0;
+                sp.vz[j] = 0.0;
+            }
+        }
+        p.f = force;
+        p.torque = torque;
+
+        // 4. second half step and the external work of the step
+        state_.energy.external_work += motion.second_half(p, dt);
+
+        // 5. wear evaluation at t_{n+1} (Eqs. 4-9)
+        const double vh = std::hypot(p.v.x(), p.v.y());
+        const double ex = vh > 0.0 ? p.v.x() / vh : 0.0, ey = vh > 0.0 ? p.v.y() / vh : 0.0;
+        const kernels::WearStep ws{reach_, a_s, hardness_, shear_hardness_,
+                                   kernels::vertical_increment(p.v.z(), dt), vh * dt, ex, ey};
+        // the wear kernel reads z_p - z_i from dz: the positions of the force pass
+        kernels::paper_wear_increments<Lateral>(cb_.wear_batch(), nc, ws);
+        for (std::int32_t c = 0; c < nc; ++c) {
+            const std::int32_t i = cb_.sphere[c];
+            sp.wear_normal[i] += cb_.dz_normal[c];
+            sp.wear_scratch[i] += cb_.dz_scratch[c];
+            sp.flow_vertical[i] = cb_.vertical[c];
+            sp.flow_lateral[i] = cb_.lateral[c];
+            state_.wear_normal_sum += cb_.dz_normal[c];
+            state_.wear_scratch_sum += cb_.dz_scratch[c];
+            sums.flowing_vertical += cb_.vertical[c];
+            sums.flowing_lateral += cb_.lateral[c];
+            const double area = kernels::effective_area(a_s, reach_, cb_.dz[c]);  // Eq. A.1
+            sums.area_contact += area;
+            sums.area_vertical += cb_.vertical[c] ? area : 0.0;
+            sums.area_lateral += cb_.lateral[c] ? area : 0.0;
+        }
+        state_.pending = nc;
+
+        // energy terms at t_{n+1}
+        EnergyTerms& e = state_.energy;
+        e.kinetic_translational = kernels::kinetic_energy(p.mass, p.v.x(), p.v.y(), p.v.z());
+        e.kinetic_rotational = kernels::rotational_energy(p.inertia, p.w.x(), p.w.y(), p.w.z());
+        e.strain_normal = sums.strain_normal;
+        e.strain_tangential = sums.strain_tangential;
+        e.friction += sums.slip_work;
+        e.stiffness_work += sums.stiffness_work;
+
+        if (!(p.x.allFinite() && p.v.allFinite() && p.w.allFinite())) {
+            throw RunError("the particle state became non-finite at step " +
+                           std::to_string(state_.step) + "; reduce the time step (now " +
+                           std::to_string(dt) + " s)");
+        }
+        return sums;
+    }
+
+    // |E - E_0 - W_ext - W_stiffness| / max(E_0, W_ext) now (MODEL.md section 5).
+    double balance_error() const {
+        const EnergyTerms& e = state_.energy;
+        return kernels::balance_error(e.total(), state_.initial_energy, e.external_work,
+                                      e.stiffness_work);
+    }
+
+private:
+    Surface& surface_;
+    Tangential tangential_;
+    RunState& state_;
+    ContactBuffers& cb_;
+    kernels::HertzNormal normal_{};
+    double reach_ = 0, hardness_ = 0, shear_hardness_ = 0;
+};
+
+// Calls f(tangential_law) with the scene's registered tangential law (wearsim/models.hpp),
+// once per run. A Mindlin contact with mu = 0 is frictionless and takes the loop without a
+// tangential law (the same forces: F_t is capped at 0).
+template <class F>
+decltype(auto) with_tangential_law(const Scene& scene, F&& f) {
+    if (scene.model.tangential == TangentialLaw::mindlin && scene.surface.friction > 0.0) {
+        const ContactMaterial cm = contact_material(scene);
+        return f(kernels::MindlinTangential::from(cm.effective_shear_modulus,
+                                                  cm.effective_radius, scene.surface.friction));
+    }
+    return f(kernels::NoTangential{});
+}
+
+}  // namespace wearsim::detail
