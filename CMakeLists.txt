@@ -18,6 +18,7 @@ option(WEARSIM_NATIVE "Tune for this machine's instruction set (-march=native)" 
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
+find_package(TBB REQUIRED)
 
 include(GNUInstallDirs)
 
@@ -35,14 +36,16 @@ add_library(wearsim STATIC
   engine/src/surface.cpp
   engine/src/impact.cpp
   engine/src/scene_file.cpp
-  engine/src/output.cpp)
+  engine/src/output.cpp
+  engine/src/scratch.cpp
+  engine/src/state.cpp)
 add_library(wearsim::wearsim ALIAS wearsim)
 target_include_directories(wearsim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/engine/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(wearsim
   PUBLIC wearsim_kernels
-  PRIVATE tomlplusplus::tomlplusplus
+  PRIVATE tomlplusplus::tomlplusplus TBB::tbb
           $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_compile_definitions(wearsim PRIVATE WEARSIM_VERSION="${PROJECT_VERSION}")
 target_compile_options(wearsim PRIVATE -Wall -Wextra -Wpedantic)

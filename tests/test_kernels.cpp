@@ -66,10 +66,23 @@ TEST(Kernels, MindlinCoulombCapAndSlipWork) {
     const auto f = m.update(xi[0], xi[1], xi[2], kt_prev, 0, 0, 1, 0, 0, 0, delta, fn, 1e-8);
     EXPECT_NEAR(f.fx, -50.0, 1e-12);
     EXPECT_NEAR(xi[0], 5e-6, 1e-18);  // xi = -F_t/k_t
-    // dissipated: (|F_trial|^2 - (mu F_n)^2)/(2 k_t) = (200^2 - 50^2)/(2e7)
-    EXPECT_NEAR(f.slip_work, (200.0 * 200.0 - 50.0 * 50.0) / 2e7, 1e-15);
+    // dissipated: mean force (|F_old| + mu F_n)/2 = (200 + 50)/2 N times the slip
+    // (|F_trial| - mu F_n)/k_t = 150 N / 1e7 N/m
+    EXPECT_NEAR(f.slip_work, 125.0 * 1.5e-5, 1e-15);
     EXPECT_NEAR(k::MindlinTangential::strain_energy(f), 50.0 * 50.0 / 2e7, 1e-15);
     EXPECT_EQ(f.stiffness_work, 0.0);
+}
+
+// Steady sliding: the spring holds mu F_n = 50 N and the contact moves 1 um in a step. The
+// slip work is mu F_n times the slip, 50 N x 1 um, which is the work the step's forces do.
+TEST(Kernels, MindlinSteadySlidingDissipatesTheWorkDone) {
+    const k::MindlinTangential m{1e9, 0.5};
+    const double delta = 1e-4, fn = 100.0, kt = 1e7;
+    double xi[3] = {5e-6, 0, 0}, kt_prev = kt;
+    const auto f = m.update(xi[0], xi[1], xi[2], kt_prev, 0, 0, 1, 100.0, 0, 0, delta, fn, 1e-8);
+    EXPECT_NEAR(f.fx, -50.0, 1e-12);
+    EXPECT_NEAR(xi[0], 5e-6, 1e-18);
+    EXPECT_NEAR(f.slip_work, 50.0 * 1e-6, 1e-15);
 }
 
 TEST(Kernels, MindlinSpringTurnsIntoTangentPlaneKeepingItsLength) {

@@ -357,7 +357,7 @@ TEST(scene_file, UnknownTable) {
     EXPECT_NE(what(e).find("did you mean \"surface\"?"), std::string::npos) << what(e);
     e = parse_error(kBase + "[output]\ndir = \"x\"\n");
     EXPECT_EQ(e.key(), "output");
-    EXPECT_NE(what(e).find("the tables are [surface], [projectile], [impact], [run], [contact], [wear]"),
+    EXPECT_NE(what(e).find("the tables are [surface], [projectile], [impact], [run], [indentation], [scratch], [contact], [wear]"),
               std::string::npos)
         << what(e);
     e = parse_error("surface = 3\n");

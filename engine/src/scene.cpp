@@ -9,6 +9,7 @@
 #include <numbers>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "wearsim/error.hpp"
 #include "wearsim/scene.hpp"
@@ -66,7 +67,75 @@ void at_least(std::string_view key, Int v, Int lo) {
     require(v >= lo, key, std::to_string(v), "an integer >= " + std::to_string(lo));
 }
 
+// An aim point must be finite and on the patch (MODEL.md section 1 lattice), or the particle
+// misses the surface.
+void check_aim(std::string_view key, const std::array<double, 2>& aim, const SurfaceSpec& sf) {
+    std::string text = "[";
+    ((text += with_unit(aim[0], "m")) += ", ") += with_unit(aim[1], "m");
+    text += "]";
+    require(std::isfinite(aim[0]) && std::isfinite(aim[1]), key, text, "finite coordinates");
+    const double pitch = sf.spacing * std::sqrt(3.0) / 2.0;
+    const double x0 = -(sf.rows / 2) * pitch, x1 = (sf.rows - 1 - sf.rows / 2) * pitch;
+    const double y0 = -(sf.columns / 2) * sf.spacing;
+    const double y1 = (sf.columns - 1 - sf.columns / 2) * sf.spacing + 0.5 * sf.spacing;
+    const bool inside = aim[0] >= x0 && aim[0] <= x1 && aim[1] >= y0 && aim[1] <= y1;
+    require(inside, key, text,
+            "a point on the surface patch, x in [" + with_unit(x0, "m") + ", " +
+                with_unit(x1, "m") + "], y in [" + with_unit(y0, "m") + ", " + with_unit(y1, "m") +
+                "]");
+}
+
+// The [indentation] and [scratch] tables of a scratch scene.
+void validate_scratch(const Scene& scene) {
+    const IndentationSpec& in = *scene.indentation;
+    positive("indentation.speed", in.speed, "m/s");
+    if (in.max_load) positive("indentation.max_load", *in.max_load, "N");
+    if (in.dt) positive("indentation.dt", *in.dt, "s");
+    non_negative("indentation.start_gap", in.start_gap, "m");
+    check_aim("indentation.aim", in.aim, scene.surface);
+    at_least("indentation.record_every", in.record_every, 1);
+
+    const ScratchSpec& sc = *scene.scratch;
+    require(!sc.loads.empty(), "scratch.loads", "[]", "at least one load");
+    for (double l : sc.loads) positive("scratch.loads", l, "N");
+    positive("scratch.speed", sc.speed, "m/s");
+    require(sc.distance.has_value() != sc.duration.has_value(), "scratch.distance", "",
+            "exactly one of scratch.distance and scratch.duration");
+    if (sc.duration) positive("scratch.duration", *sc.duration, "s");
+    if (sc.distance) {
+        positive("scratch.distance", *sc.distance, "m");
+        // the indenter's centre must stay on the patch (the edge guard stops a run whose
+        // contacts reach the edge)
+        const double pitch = scene.surface.spacing * std::sqrt(3.0) / 2.0;
+        const double room = (scene.surface.rows - 1 - scene.surface.rows / 2) * pitch - in.aim[0];
+        require(*sc.distance <= room, "scratch.distance", with_unit(*sc.distance, "m"),
+                "a scratch that stays on the patch: at most " + with_unit(room, "m") +
+                    " from the aim point (more surface.rows for a longer one)");
+    }
+    if (sc.fit_window) {
+        const auto [a, b] = *sc.fit_window;
+        require(std::isfinite(a) && std::isfinite(b) && a >= 0 && b > a, "scratch.fit_window",
+                "[" + with_unit(a, "m") + ", " + with_unit(b, "m") + "]",
+                "[from, to] with 0 <= from < to (travelled distance)");
+    }
+    at_least("scratch.record_every", sc.record_every, 1);
+    require(scene.run.dt.has_value(), "run.dt", "\"auto\"",
+            "a time step for a scratch scene (\"auto\" is defined for impacts; the LAMMPS "
+            "anchor used \"1 us\" for the scratch and \"2 us\" for the indentation)");
+}
+
 }  // namespace
+
+std::vector<std::string> scene_warnings(const Scene& scene) {
+    std::vector<std::string> w;
+    if (scene.is_scratch() && scene.surface.shear_hardness_ratio >= scene.surface.friction) {
+        w.push_back("surface.shear_hardness_ratio = " + number(scene.surface.shear_hardness_ratio) +
+                    " is not below surface.friction = " + number(scene.surface.friction) +
+                    ": scratching without indentation is then impossible (paper Sec. 3.1), "
+                    "wear needs F_z above the indentation threshold");
+    }
+    return w;
+}
 
 void validate(const Scene& scene) {
     const SurfaceSpec& s = scene.surface;
@@ -108,34 +177,14 @@ void validate(const Scene& scene) {
     // pi/2 computed another way (90 * pi / 180, ...) may be an ulp above kHalfPi: accept it.
     require(im.angle > 0.0 && im.angle <= kHalfPi * (1.0 + 1e-12), "impact.angle", angle,
             "an angle in (0, 90] deg from the surface plane (90 deg is normal impact)");
-    if (!std::isfinite(im.aim[0]) || !std::isfinite(im.aim[1])) {
-        std::string aim = "[";
-        ((aim += with_unit(im.aim[0], "m")) += ", ") += with_unit(im.aim[1], "m");
-        throw InputError("impact.aim", aim + "]", "finite coordinates");
-    }
-    {
-        // The aim must lie on the patch (MODEL.md section 1 lattice), or the particle misses it.
-        const SurfaceSpec& sf = scene.surface;
-        const double pitch = sf.spacing * std::sqrt(3.0) / 2.0;
-        const double x0 = -(sf.rows / 2) * pitch, x1 = (sf.rows - 1 - sf.rows / 2) * pitch;
-        const double y0 = -(sf.columns / 2) * sf.spacing;
-        const double y1 = (sf.columns - 1 - sf.columns / 2) * sf.spacing + 0.5 * sf.spacing;
-        const bool inside = im.aim[0] >= x0 && im.aim[0] <= x1 && im.aim[1] >= y0 && im.aim[1] <= y1;
-        if (!inside) {
-            std::string aim = "[";
-            ((aim += with_unit(im.aim[0], "m")) += ", ") += with_unit(im.aim[1], "m");
-            throw InputError("impact.aim", aim + "]",
-                             "a point on the surface patch, x in [" + with_unit(x0, "m") + ", " +
-                                 with_unit(x1, "m") + "], y in [" + with_unit(y0, "m") + ", " +
-                                 with_unit(y1, "m") + "]");
-        }
-    }
+    check_aim("impact.aim", im.aim, scene.surface);
 
     const RunSpec& r = scene.run;
     if (r.dt) positive("run.dt", *r.dt, "s");
     non_negative("run.start_gap", r.start_gap, "m");
     at_least<std::int64_t>("run.max_steps", r.max_steps, 1);
     at_least("run.history_every", r.history_every, 1);
+    if (scene.is_scratch()) validate_scratch(scene);
 }
 
 }  // namespace wearsim

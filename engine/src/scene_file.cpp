@@ -246,16 +246,20 @@ struct Conversion {
     Setter set;
 };
 
+// Whether a key must be given: always, only in an impact scene (no [scratch] table), or never.
+enum class Need { required, impact_only, optional };
+
 struct Field {
     std::string_view key;  // dotted: "table.name"
-    bool required;
+    Need need;
     Conversion conversion;
 
     std::string_view table() const { return key.substr(0, key.find('.')); }
     std::string_view name() const { return key.substr(key.find('.') + 1); }
 };
 
-constexpr bool required = true, optional = false;
+constexpr Need required = Need::required, impact_only = Need::impact_only,
+               optional = Need::optional;
 
 template <class Part, class T>
 Conversion quantity_of(Part Scene::*part, T Part::*member, Dimension dim) {
@@ -294,16 +298,57 @@ Conversion time_or_auto() {
             }};
 }
 
+// Two lengths [x, y] (impact.aim, indentation.aim, scratch.fit_window).
+std::array<double, 2> length_pair(const toml::node& n, std::string_view key) {
+    const auto* a = n.as_array();
+    if (!a || a->size() != 2)
+        throw InputError(std::string(key), render(n),
+                         "an array of two lengths such as [\"0.1732 mm\", \"0.3 mm\"]");
+    return {quantity((*a)[0], Dimension::length, key), quantity((*a)[1], Dimension::length, key)};
+}
+
 // impact.aim: [x, y], two lengths.
-Conversion length_pair() {
+Conversion impact_aim() {
     return {"an array of two lengths such as [\"0.1732 mm\", \"0.3 mm\"]",
             [](Scene& s, const toml::node& n, std::string_view key) {
+                s.impact.aim = length_pair(n, key);
+            }};
+}
+
+// Keys of the optional [indentation] and [scratch] tables: the table's spec is created with
+// its defaults (scene.hpp) when its first key is read.
+IndentationSpec& indentation(Scene& s) { return s.indentation ? *s.indentation : s.indentation.emplace(); }
+ScratchSpec& scratch(Scene& s) { return s.scratch ? *s.scratch : s.scratch.emplace(); }
+
+template <class Spec, class T>
+Conversion spec_quantity(Spec& (*spec)(Scene&), T Spec::*member, Dimension dim) {
+    return {describe(dim), [=](Scene& s, const toml::node& n, std::string_view key) {
+                spec(s).*member = quantity(n, dim, key);
+            }};
+}
+template <class Spec>
+Conversion spec_integer(Spec& (*spec)(Scene&), int Spec::*member) {
+    return {"an integer", [=](Scene& s, const toml::node& n, std::string_view key) {
+                spec(s).*member = integer<int>(n, key);
+            }};
+}
+
+// indentation.dt: a time (the indentation's own step; default run.dt).
+Conversion indentation_dt() {
+    return {describe(Dimension::time), [](Scene& s, const toml::node& n, std::string_view key) {
+                indentation(s).dt = quantity(n, Dimension::time, key);
+            }};
+}
+
+// scratch.loads: a list of forces, e.g. ["2 kN", "5 kN", "21 kN"].
+Conversion force_list() {
+    const std::string what = "a list of forces such as [\"2 kN\", \"5 kN\", \"21 kN\"]";
+    return {what, [=](Scene& s, const toml::node& n, std::string_view key) {
                 const auto* a = n.as_array();
-                if (!a || a->size() != 2)
-                    throw InputError(std::string(key), render(n),
-                                     "an array of two lengths such as [\"0.1732 mm\", \"0.3 mm\"]");
-                for (std::size_t k = 0; k < 2; ++k)
-                    s.impact.aim[k] = quantity((*a)[k], Dimension::length, key);
+                if (!a || a->empty()) throw InputError(std::string(key), render(n), what);
+                std::vector<double>& loads = scratch(s).loads;
+                loads.clear();
+                for (const toml::node& f : *a) loads.push_back(quantity(f, Dimension::force, key));
             }};
 }
 
@@ -344,13 +389,27 @@ const std::vector<Field>& fields() {
         {"projectile.density", required, quantity_of(&S::projectile, &ProjectileSpec::density, D::density)},
         {"projectile.youngs_modulus", optional, modulus_or_rigid()},
         {"projectile.poisson_ratio", optional, quantity_of(&S::projectile, &ProjectileSpec::poisson_ratio, D::dimensionless)},
-        {"impact.speed", required, quantity_of(&S::impact, &ImpactSpec::speed, D::speed)},
-        {"impact.angle", required, quantity_of(&S::impact, &ImpactSpec::angle, D::angle)},
-        {"impact.aim", optional, length_pair()},
+        {"impact.speed", impact_only, quantity_of(&S::impact, &ImpactSpec::speed, D::speed)},
+        {"impact.angle", impact_only, quantity_of(&S::impact, &ImpactSpec::angle, D::angle)},
+        {"impact.aim", optional, impact_aim()},
         {"run.dt", required, time_or_auto()},
         {"run.start_gap", optional, quantity_of(&S::run, &RunSpec::start_gap, D::length)},
         {"run.max_steps", optional, integer_of(&S::run, &RunSpec::max_steps)},
         {"run.history_every", optional, integer_of(&S::run, &RunSpec::history_every)},
+        {"indentation.speed", optional, spec_quantity(&indentation, &IndentationSpec::speed, D::speed)},
+        {"indentation.max_load", optional, spec_quantity(&indentation, &IndentationSpec::max_load, D::force)},
+        {"indentation.dt", optional, indentation_dt()},
+        {"indentation.start_gap", optional, spec_quantity(&indentation, &IndentationSpec::start_gap, D::length)},
+        {"indentation.aim", optional, {"an array of two lengths", [](Scene& s, const toml::node& n, std::string_view key) {
+             indentation(s).aim = length_pair(n, key); }}},
+        {"indentation.record_every", optional, spec_integer(&indentation, &IndentationSpec::record_every)},
+        {"scratch.loads", optional, force_list()},
+        {"scratch.speed", optional, spec_quantity(&scratch, &ScratchSpec::speed, D::speed)},
+        {"scratch.distance", optional, spec_quantity(&scratch, &ScratchSpec::distance, D::length)},
+        {"scratch.duration", optional, spec_quantity(&scratch, &ScratchSpec::duration, D::time)},
+        {"scratch.fit_window", optional, {"an array of two lengths (travelled distance)", [](Scene& s, const toml::node& n, std::string_view key) {
+             scratch(s).fit_window = length_pair(n, key); }}},
+        {"scratch.record_every", optional, spec_integer(&scratch, &ScratchSpec::record_every)},
         {"contact.tangential", optional, model_of(&ModelSpec::tangential, kTangentialLaws)},
         {"wear.flow_rule", optional, model_of(&ModelSpec::flow_rule, kFlowRules)},
     };
@@ -477,16 +536,32 @@ void apply_override(toml::table& root, const Override& o) {
 }
 
 Scene to_scene(const toml::table& root) {
+    // A [scratch] table makes a scratch scene: indentation, then scratch; it has no [impact].
+    const bool scratch_scene = root.contains("scratch") || root.contains("indentation");
+    if (scratch_scene && root.contains("impact"))
+        throw InputError("impact", "", "no [impact] table in a scratch scene (one with "
+                                       "[indentation] or [scratch]): a scene is one or the other");
+    if (root.contains("indentation") && !root.contains("scratch"))
+        throw InputError("scratch", "", "a [scratch] table with loads: the indentation runs "
+                                        "to the scratch loads");
     Scene scene;
+    if (scratch_scene) {
+        scene.indentation.emplace();
+        scene.scratch.emplace();
+    }
     for (const Field& f : fields()) {
         const auto* t = root.get_as<toml::table>(f.table());
         const toml::node* n = t ? t->get(f.name()) : nullptr;
+        const bool needed = f.need == Need::required || (f.need == Need::impact_only && !scratch_scene);
         if (n)
             f.conversion.set(scene, *n, f.key);
-        else if (f.required)
+        else if (needed)
             throw InputError(std::string(f.key), "",
                              "a value (required key is missing): " + f.conversion.what);
     }
+    if (scratch_scene && scene.scratch->loads.empty())
+        throw InputError("scratch.loads", "",
+                         "a value (required key is missing): " + find_field("scratch.loads")->conversion.what);
     return scene;
 }
 

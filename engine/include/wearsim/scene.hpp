@@ -7,6 +7,8 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <string>
+#include <vector>
 
 #include "wearsim/models.hpp"
 
@@ -50,17 +52,50 @@ struct RunSpec {
     int history_every = 1;                    // record one history sample every N steps
 };
 
+// Scratching, first half (MODEL.md section 4, paper Sec. 4.3): the indenter ([projectile])
+// starts `start_gap` above the sphere tops over the aim point and moves down at `speed`, no
+// rotation, until F_z reaches max_load; the state is saved when F_z first reaches each load.
+struct IndentationSpec {
+    double speed = 1e-3;              // |V_z| [m/s]
+    std::optional<double> max_load;   // [N]; empty: the largest scratch load
+    std::optional<double> dt;         // [s]; empty: run.dt
+    double start_gap = 1e-6;          // [m]
+    std::array<double, 2> aim{0.0, 0.0};  // [m], offset from the origin sphere
+    int record_every = 50;            // one indentation.csv row every N steps
+};
+
+// Scratching, second half (MODEL.md section 4, paper Secs. 3, 3.1, 4.3): from the state at each
+// load, x moves at `speed`, y is fixed, no rotation, z is free under the constant load.
+struct ScratchSpec {
+    std::vector<double> loads;        // F_z* [N]
+    double speed = 0.2;               // V_x [m/s]
+    std::optional<double> distance;   // [m] (exactly one of distance and duration)
+    std::optional<double> duration;   // [s]
+    // Range of travelled distance [m] over which the steady wear rate is fitted; empty: the
+    // steady part is detected (engine/src/scratch.cpp, steady_window).
+    std::optional<std::array<double, 2>> fit_window;
+    int record_every = 100;           // one scratch_<load>.csv row every N steps
+};
+
 struct Scene {
     ModelSpec model;  // contact and wear laws (scene keys contact.tangential, wear.flow_rule)
     SurfaceSpec surface;
     ProjectileSpec projectile;
     ImpactSpec impact;
     RunSpec run;
+    // A scene with a [scratch] table is a scratch scene (indentation + scratch), else an impact.
+    std::optional<IndentationSpec> indentation;
+    std::optional<ScratchSpec> scratch;
+
+    bool is_scratch() const { return scratch.has_value(); }
 };
 
 // Throws InputError naming the first offending key (non-finite, non-positive, spacing < 2 r_s,
 // mu_a outside (0,1), Poisson ratio outside (-1, 0.5), ...).
 void validate(const Scene& scene);
+
+// Valid but questionable choices, one sentence each (the command line prints them).
+std::vector<std::string> scene_warnings(const Scene& scene);
 
 // Derived contact constants of a scene (MODEL.md section 2).
 struct ContactMaterial {

@@ -61,9 +61,12 @@ struct TangentialForce {
 //  1. the spring xi is turned into the current tangent plane, keeping its length;
 //  2. xi += v_t dt (v_t: tangential relative velocity of the contact point);
 //  3. F_t = -k_t xi; if |F_t| > mu F_n then F_t is scaled to mu F_n and xi = -F_t/k_t (slip).
-// Slip dissipates the spring energy lost in the reset, (|F_trial|^2 - (mu F_n)^2)/(2 k_t),
-// which equals the mean of the trial and capped force magnitudes times the slip distance
-// (|F_trial| - mu F_n)/k_t (MODEL.md section 5).
+// Slip dissipates the mean tangential force over the step, (|F_t,old| + mu F_n)/2 with
+// |F_t,old| = k_t |xi_old|, times the slip distance (|F_trial| - mu F_n)/k_t (MODEL.md
+// section 5). With the trapezoidal work of the step's forces this closes the energy balance
+// exactly for collinear slip: input (F_old + F_new)/2 v_t dt = slip work + spring change.
+// (The spring energy lost in the reset, (|F_trial|^2 - (mu F_n)^2)/(2 k_t), would count
+// k_t (v_t dt)^2/2 too much per sliding step: 1 % of the scratch energy at 1 us.)
 // Because F_t = -k_t(delta) xi with the stiffness of the current overlap, a change of k_t at
 // fixed xi changes the spring energy k_t |xi|^2 / 2 with no tangential motion: the step's
 // (k_t,new - k_t,old) |xi|^2 / 2 is returned as stiffness_work, so that the energy balance can
@@ -101,7 +104,8 @@ struct MindlinTangential {
         const double fcrit = friction * normal_force;
         const bool slip = f2 > fcrit * fcrit;
         const double cap = slip ? fcrit / std::sqrt(f2) : 1.0;
-        const double slip_work = slip ? (f2 - fcrit * fcrit) / (2.0 * kt) : 0.0;
+        const double slip_work =
+            slip ? 0.5 * (std::sqrt(len2) + fcrit / kt) * (std::sqrt(f2) - fcrit) : 0.0;
         fx *= cap;
         fy *= cap;
         fz *= cap;

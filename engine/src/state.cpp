@@ -1,0 +1,207 @@
+// Binary state image, version 1. Layout: magic "WEARSIM-STATE", u32 version, u32 byte-order
+// mark, the lattice and particle it belongs to (checked on load), RunState, the per-sphere
+// arrays in storage order (which the lattice determines), the pending contacts. Doubles are
+// stored as their bytes, so a loaded state continues bit for bit.
+#include "state.hpp"
+
+#include <cstring>
+#include <fstream>
+#include <iterator>
+#include <string>
+#include <string_view>
+
+namespace wearsim::detail {
+namespace {
+
+constexpr std::string_view kMagic = "WEARSIM-STATE";
+constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kByteOrder = 0x01020304;
+
+class Writer {
+public:
+    explicit Writer(std::vector<std::uint8_t>& out) : out_(out) {}
+    template <class T>
+    void put(const T& v) {
+        const auto* p = reinterpret_cast<const std::uint8_t*>(&v);
+        out_.insert(out_.end(), p, p + sizeof(T));
+    }
+    template <class T>
+    void put_array(const std::vector<T>& v, std::size_t n) {
+        put(static_cast<std::uint64_t>(n));
+        const auto* p = reinterpret_cast<const std::uint8_t*>(v.data());
+        out_.insert(out_.end(), p, p + n * sizeof(T));
+    }
+    void put_vec3(const Vec3& v) { put(v.x()), put(v.y()), put(v.z()); }
+
+private:
+    std::vector<std::uint8_t>& out_;
+};
+
+class Reader {
+public:
+    explicit Reader(const std::vector<std::uint8_t>& in) : in_(in) {}
+    template <class T>
+    T get() {
+        T v;
+        take(&v, sizeof(T));
+        return v;
+    }
+    template <class T>
+    void get_array(std::vector<T>& v, std::size_t expected) {
+        const auto n = get<std::uint64_t>();
+        if (n != expected) fail("an array has " + std::to_string(n) + " entries, expected " +
+                                std::to_string(expected));
+        take(v.data(), n * sizeof(T));
+    }
+    Vec3 get_vec3() {
+        const double x = get<double>(), y = get<double>(), z = get<double>();
+        return {x, y, z};
+    }
+    bool at_end() const { return pos_ == in_.size(); }
+    [[noreturn]] static void fail(const std::string& why) {
+        throw RunError("saved state: " + why + "; the file is damaged or was written by another "
+                       "version or scene");
+    }
+
+private:
+    void take(void* dst, std::size_t n) {
+        if (pos_ + n > in_.size()) fail("it ends early");
+        std::memcpy(dst, in_.data() + pos_, n);
+        pos_ += n;
+    }
+    const std::vector<std::uint8_t>& in_;
+    std::size_t pos_ = 0;
+};
+
+void put_energy(Writer& w, const EnergyTerms& e) {
+    for (double v : {e.kinetic_translational, e.kinetic_rotational, e.strain_normal,
+                     e.strain_tangential, e.friction, e.wear, e.external_work, e.stiffness_work})
+        w.put(v);
+}
+EnergyTerms get_energy(Reader& r) {
+    EnergyTerms e;
+    for (double* v : {&e.kinetic_translational, &e.kinetic_rotational, &e.strain_normal,
+                      &e.strain_tangential, &e.friction, &e.wear, &e.external_work,
+                      &e.stiffness_work})
+        *v = r.get<double>();
+    return e;
+}
+
+// The per-sphere arrays that change during a run, in one list for saving and loading.
+template <class F>
+void for_each_dynamic_array(SurfaceArrays& a, F&& f) {
+    for (auto* v : {&a.z, &a.vz, &a.xi_x, &a.xi_y, &a.xi_z, &a.kt, &a.wear_normal,
+                    &a.wear_scratch})
+        f(*v);
+    f(a.flow_vertical);
+    f(a.flow_lateral);
+}
+
+}  // namespace
+
+SavedState save_state(const Scene& scene, const Surface& surface, const RunState& st,
+                      const ContactBuffers& cb, double load) {
+    SavedState saved;
+    saved.load = load;
+    Writer w(saved.bytes);
+    for (char c : kMagic) w.put(c);
+    w.put(kVersion);
+    w.put(kByteOrder);
+    const SurfaceSpec& ss = scene.surface;
+    w.put(static_cast<std::int32_t>(ss.rows));
+    w.put(static_cast<std::int32_t>(ss.columns));
+    w.put(ss.spacing);
+    w.put(ss.sphere_radius);
+    w.put(scene.projectile.radius);
+    w.put(load);
+    const Particle& p = st.particle;
+    w.put(p.mass);
+    w.put(p.inertia);
+    for (const Vec3* v : {&p.x, &p.v, &p.w, &p.f, &p.torque}) w.put_vec3(*v);
+    w.put(st.step);
+    w.put(st.time);
+    put_energy(w, st.energy);
+    w.put(st.initial_energy);
+    w.put(st.wear_normal_sum);
+    w.put(st.wear_scratch_sum);
+    w.put(st.applied_sum);
+    auto& arrays = const_cast<SurfaceArrays&>(surface.spheres);  // read only
+    for_each_dynamic_array(arrays, [&](const auto& v) { w.put_array(v, v.size()); });
+    const auto pending = static_cast<std::size_t>(st.pending);
+    w.put_array(cb.sphere, pending);
+    w.put_array(cb.dz_normal, pending);
+    w.put_array(cb.dz_scratch, pending);
+    w.put_array(cb.fz, pending);
+    return saved;
+}
+
+void load_state(const SavedState& saved, const Scene& scene, Surface& surface, RunState& st,
+                ContactBuffers& cb) {
+    Reader r(saved.bytes);
+    for (char c : kMagic)
+        if (r.get<char>() != c) Reader::fail("it is not a wearsim state file");
+    if (const auto v = r.get<std::uint32_t>(); v != kVersion)
+        Reader::fail("version " + std::to_string(v) + ", this engine reads version " +
+                     std::to_string(kVersion));
+    if (r.get<std::uint32_t>() != kByteOrder) Reader::fail("it was written with another byte order");
+    const SurfaceSpec& ss = scene.surface;
+    const auto rows = r.get<std::int32_t>(), columns = r.get<std::int32_t>();
+    const auto spacing = r.get<double>(), radius = r.get<double>(), rp = r.get<double>();
+    if (rows != ss.rows || columns != ss.columns || spacing != ss.spacing ||
+        radius != ss.sphere_radius || rp != scene.projectile.radius)
+        Reader::fail("it belongs to another lattice or indenter (" + std::to_string(rows) + " x " +
+                     std::to_string(columns) + " spheres)");
+    r.get<double>();  // load, kept in SavedState::load
+    Particle& p = st.particle;
+    p.radius = rp;
+    p.mass = r.get<double>();
+    p.inertia = r.get<double>();
+    for (Vec3* v : {&p.x, &p.v, &p.w, &p.f, &p.torque}) *v = r.get_vec3();
+    st.step = r.get<std::int64_t>();
+    st.time = r.get<double>();
+    st.energy = get_energy(r);
+    st.initial_energy = r.get<double>();
+    st.wear_normal_sum = r.get<double>();
+    st.wear_scratch_sum = r.get<double>();
+    st.applied_sum = r.get<double>();
+    for_each_dynamic_array(surface.spheres, [&](auto& v) { r.get_array(v, v.size()); });
+    // the pending contacts: how many is the first array's length
+    Reader probe = r;
+    const auto pending = static_cast<std::size_t>(probe.get<std::uint64_t>());
+    if (pending > cb.capacity()) Reader::fail("it holds more contacts than the indenter can have");
+    cb.sphere.resize(pending);
+    r.get_array(cb.sphere, pending);
+    r.get_array(cb.dz_normal, pending);
+    r.get_array(cb.dz_scratch, pending);
+    r.get_array(cb.fz, pending);
+    for (const std::int32_t i : cb.sphere)
+        if (i < 0 || static_cast<std::size_t>(i) >= surface.spheres.size())
+            Reader::fail("a contact names a sphere that does not exist");
+    st.pending = static_cast<std::int64_t>(pending);
+    if (!r.at_end()) Reader::fail("it has bytes after the end");
+}
+
+}  // namespace wearsim::detail
+
+namespace wearsim {
+
+void write_state(const std::filesystem::path& file, const SavedState& state) {
+    std::ofstream out(file, std::ios::binary | std::ios::trunc);
+    out.write(reinterpret_cast<const char*>(state.bytes.data()),
+              static_cast<std::streamsize>(state.bytes.size()));
+    if (!out) throw RunError("cannot write the state file " + file.string());
+}
+
+SavedState read_state(const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw RunError("cannot read the state file " + file.string());
+    SavedState s;
+    s.bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    // the load sits after magic, version, byte order, rows, columns and three doubles
+    const std::size_t at = 13 + 4 + 4 + 4 + 4 + 3 * 8;
+    if (s.bytes.size() < at + 8) throw RunError("the state file " + file.string() + " is too short");
+    std::memcpy(&s.load, s.bytes.data() + at, sizeof(double));
+    return s;
+}
+
+}  // namespace wearsim
