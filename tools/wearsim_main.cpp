@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <exception>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <string>
 #include <system_error>
@@ -20,6 +21,8 @@
 #include "wearsim/output.hpp"
 #include "wearsim/scene.hpp"
 #include "wearsim/scene_file.hpp"
+#include "wearsim/scratch.hpp"
+#include "wearsim/scratch_output.hpp"
 
 #ifndef WEARSIM_VERSION
 #error "WEARSIM_VERSION (the project version) must be defined: see tools/CMakeLists.txt"
@@ -69,6 +72,44 @@ void print_summary(const fs::path& scene_file, const wearsim::Scene& scene, cons
     std::printf("  results in %s (summary.json, history.csv, surface.csv)\n", out.string().c_str());
 }
 
+// A scratch scene: one indentation, a scratch per load (concurrently), the H_l fit.
+int run_scratch_scene(const RunOptions& opt, const wearsim::Scene& scene, const fs::path& out) {
+    for (const std::string& w : wearsim::scene_warnings(scene))
+        std::fprintf(stderr, "wearsim: warning: %s\n", w.c_str());
+    const wearsim::ScratchStudy study = wearsim::run_scratch_study(scene);
+    const wearsim::IndentationResult& in = study.indentation;
+    wearsim::write_indentation_csv(out / "indentation.csv", in);
+    for (std::size_t k = 0; k < study.scratches.size(); ++k) {
+        const wearsim::ScratchResult& r = study.scratches[k];
+        wearsim::write_scratch_csv(out / wearsim::scratch_file_name(r.load), r);
+        wearsim::write_state(out / wearsim::scratch_file_name(r.load, ".state"), in.states[k]);
+    }
+    {
+        std::ofstream json(out / "summary.json");
+        json << wearsim::scratch_summary_json(scene, study);
+        if (!json) throw wearsim::RunError("cannot write " + (out / "summary.json").string());
+    }
+    std::printf("wearsim %s: %s (scratch)\n", WEARSIM_VERSION, opt.scene.string().c_str());
+    std::printf("  indentation           to %.6g N at %.6g um depth, %lld steps (dt %.3g us), "
+                "first flow at %.6g N\n",
+                in.final_load, in.final_depth * 1e6, static_cast<long long>(in.steps),
+                in.dt * 1e6, in.flow_onset_load);
+    std::printf("  %10s %14s %9s %11s %10s %10s %10s %9s\n", "load [N]", "WV/x [mm^3/mm]",
+                "r^2", "depth [um]", "F_x [N]", "A_V [mm2]", "A_L [mm2]", "E error");
+    for (const wearsim::ScratchResult& r : study.scratches)
+        std::printf("  %10.6g %14.6g %9.6f %11.5g %10.6g %10.4g %10.4g %9.2g\n", r.load,
+                    r.wear_rate * 1e6, r.wear_rate_r_squared, r.steady_depth * 1e6,
+                    r.mean_lateral_force, r.area_vertical * 1e6, r.area_lateral * 1e6,
+                    r.energy_balance_error);
+    const wearsim::ShearHardnessFit& h = study.shear_hardness;
+    std::printf("  shear hardness H_l    %.4g GPa (mu_a H = %.4g GPa, r^2 %.4f, %d loads from %.6g N)\n",
+                h.value / 1e9, scene.surface.shear_hardness_ratio * scene.surface.hardness / 1e9,
+                h.r_squared, h.points, h.threshold_load);
+    std::printf("  results in %s (summary.json, indentation.csv, scratch_<load>.csv, "
+                "scratch_<load>.state)\n", out.string().c_str());
+    return ok;
+}
+
 int run(const RunOptions& opt) {
     std::vector<wearsim::Override> overrides;
     for (const std::string& s : opt.sets) overrides.push_back(wearsim::parse_override(s));
@@ -76,6 +117,7 @@ int run(const RunOptions& opt) {
 
     const fs::path out = opt.out.empty() ? fs::path("wearsim_out") / opt.scene.stem() : opt.out;
     prepare_output(out);
+    if (scene.is_scratch()) return run_scratch_scene(opt, scene, out);
     wearsim::ImpactResult result;
     {
         wearsim::HistoryCsvWriter history(out / "history.csv");
@@ -102,7 +144,8 @@ int main(int argc, char** argv) {
     app.require_subcommand(1);
 
     RunOptions opt;
-    CLI::App* run_cmd = app.add_subcommand("run", "run an impact scene; results go to --out");
+    CLI::App* run_cmd = app.add_subcommand(
+        "run", "run an impact or scratch scene (one with [scratch]); results go to --out");
     run_cmd->add_option("scene", opt.scene, "scene file (TOML)")->required();
     run_cmd->add_option("--set", opt.sets,
                         "override a scene key, e.g. --set surface.hardness=\"3 GPa\" (repeatable)")
