@@ -43,7 +43,9 @@ struct IndentationResult {
     double dt = 0;
     double energy_balance_error = 0;  // external work of the prescribed motion included
     double wall_time = 0;
-    std::vector<SavedState> states;   // one per requested load, in the order given
+    // One per requested load reached in this run (a resumed run: past its start), in the
+    // order given.
+    std::vector<SavedState> states;
 };
 
 struct ScratchSample {

@@ -1,0 +1,352 @@
+// Scratching: indentation, saved states, constant-load scratch, shear hardness (MODEL.md
+// sections 4, 5; paper Secs. 3.1, 4.3; LAMMPS anchor scene C).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
+#include <string>
+
+#include "wearsim/error.hpp"
+#include "wearsim/scene_file.hpp"
+#include "wearsim/scratch.hpp"
+
+namespace {
+
+// Scene C of the LAMMPS anchor: the paper's indenter and surface, scratch at 0.2 m/s.
+wearsim::Scene scene_c(double distance) {
+    wearsim::Scene s;
+    s.projectile.radius = 0.01;
+    s.projectile.density = 8000;
+    s.surface.hardness = 1.7e9;
+    s.surface.shear_hardness_ratio = 0.25;
+    s.run.dt = 1e-6;
+    s.indentation.emplace();
+    s.indentation->dt = 2e-6;
+    s.scratch.emplace();
+    s.scratch->loads = {5000};
+    s.scratch->distance = distance;
+    return s;
+}
+
+std::map<std::string, double> anchor() {
+    std::ifstream in(std::string(WEARSIM_TEST_DATA) + "/lammps_anchor_scratch.csv");
+    std::map<std::string, double> v;
+    std::string line;
+    bool header = true;
+    while (std::getline(in, line)) {
+        if (line.empty() || line[0] == '#') continue;
+        if (header) {
+            header = false;
+            continue;
+        }
+        std::stringstream ss(line);
+        std::string name, value;
+        std::getline(ss, name, ',');
+        std::getline(ss, value, ',');
+        v[name] = std::stod(value);
+    }
+    return v;
+}
+
+// The anchor's run: 40 mm, fit over 10-40 mm. Tolerance 3 % (the issue's); the flow onset
+// differs most, since the anchor samples it every 50 steps (100 nm of indentation).
+TEST(ScratchAnchor, SceneCAgreesWithLammps) {
+    const auto a = anchor();
+    ASSERT_EQ(a.size(), 8u);
+    wearsim::Scene s = scene_c(40e-3);
+    s.scratch->fit_window = std::array<double, 2>{10e-3, 40e-3};
+    const wearsim::IndentationResult in = wearsim::run_indentation(s, s.scratch->loads);
+    const wearsim::ScratchResult r = wearsim::run_scratch(s, in.states.at(0));
+    std::printf("scene C: onset %.2f N (LAMMPS %.2f), steps %lld (%g), WV/x %.6e (%.6e), "
+                "F_x %.2f (%.2f), depth %.3f um (%.3f), %.2f s\n",
+                in.flow_onset_load, a.at("flow_onset_load"), static_cast<long long>(in.steps),
+                a.at("indentation_steps"), r.wear_rate, a.at("wear_rate"), r.mean_lateral_force,
+                a.at("mean_lateral_force"), r.steady_depth * 1e6, a.at("steady_depth") * 1e6,
+                r.wall_time + in.wall_time);
+    EXPECT_NEAR(in.flow_onset_load, a.at("flow_onset_load"), 0.03 * a.at("flow_onset_load"));
+    EXPECT_NEAR(r.wear_rate, a.at("wear_rate"), 0.03 * a.at("wear_rate"));
+    EXPECT_NEAR(r.mean_lateral_force, a.at("mean_lateral_force"), 0.03 * a.at("mean_lateral_force"));
+    EXPECT_NEAR(r.steady_depth, a.at("steady_depth"), 0.03 * a.at("steady_depth"));
+    // The same model and steps: the indentation agrees step for step.
+    EXPECT_EQ(in.steps, static_cast<std::int64_t>(a.at("indentation_steps")));
+    EXPECT_NEAR(in.final_load, a.at("held_load"), 1e-6 * a.at("held_load"));
+    EXPECT_NEAR(in.wear_volume, a.at("wear_volume_after_indentation"),
+                1e-6 * a.at("wear_volume_after_indentation"));
+    EXPECT_NEAR(r.wear_volume_added, a.at("wear_volume_added"), 1e-4 * a.at("wear_volume_added"));
+    EXPECT_LT(r.energy_balance_error, 0.01);
+    EXPECT_LT(in.energy_balance_error, 0.01);
+}
+
+// Below the flow onset the indentation is elastic: no sphere has moved, so unloading (Eq. 4
+// gives dz = 0 for an indenter moving up) leaves no wear.
+TEST(Indentation, ElasticBelowTheFlowThreshold) {
+    const wearsim::Scene s = scene_c(1e-3);
+    const wearsim::IndentationResult in = wearsim::run_indentation(s, {1000.0});
+    EXPECT_TRUE(std::isnan(in.flow_onset_load));
+    EXPECT_EQ(in.wear_volume, 0.0);
+    EXPECT_EQ(in.area_indented, 0.0);
+    EXPECT_GE(in.final_load, 1000.0);
+}
+
+// 21 kN, H = 1.7 GPa (Figs. 8b, 9): the indented area is close to F_z/H (a flowing sphere
+// carries a_i H, and nearly all the load is carried by flowing spheres), and once sliding
+// starts the vertical load-bearing area collapses while the indenter sinks.
+TEST(Indentation, At21kNTheIndentedAreaIsFzOverH) {
+    wearsim::Scene s = scene_c(6e-3);
+    s.scratch->loads = {21000};
+    s.indentation->aim = {-20e-3, 0.0};
+    s.scratch->record_every = 500;
+    const wearsim::IndentationResult in = wearsim::run_indentation(s, s.scratch->loads);
+    const double expected = 21000.0 / 1.7e9;
+    std::printf("21 kN: A_ind %.4f mm^2, F/H %.4f mm^2, depth %.2f um\n", in.area_indented * 1e6,
+                expected * 1e6, in.final_depth * 1e6);
+    EXPECT_NEAR(in.area_indented, expected, 0.15 * expected);
+    const wearsim::ScratchResult r = wearsim::run_scratch(s, in.states.at(0));
+    const wearsim::ScratchSample& late = r.samples.back();
+    std::printf("21 kN after %.1f mm: A_V,LB %.4f mm^2, A_L,LB %.4f mm^2, depth %.2f um\n",
+                late.distance * 1e3, late.area_vertical * 1e6, late.area_lateral * 1e6,
+                late.depth * 1e6);
+    EXPECT_LT(late.area_vertical, 0.5 * in.area_indented);
+    EXPECT_GT(late.area_lateral, 0.0);
+    EXPECT_GT(late.depth, in.final_depth + 50e-6);
+}
+
+// Figs. 3a, 10, 11 and Sec. 3.1 on the Fig. 3 scene's loads (shorter scratches).
+class ScratchLoads : public ::testing::Test {
+protected:
+    static void SetUpTestSuite() {
+        auto make = [](double mu_a) {
+            wearsim::Scene s = scene_c(12e-3);
+            s.surface.shear_hardness_ratio = mu_a;
+            s.scratch->loads = {250, 500, 750, 1000, 1250, 1500, 2000, 2500, 3000};
+            s.scratch->fit_window = std::array<double, 2>{4e-3, 12e-3};
+            s.indentation->aim = {-20e-3, 0.0};
+            return s;
+        };
+        soft_ = new wearsim::ScratchStudy(wearsim::run_scratch_study(make(0.25)));
+        hard_ = new wearsim::ScratchStudy(wearsim::run_scratch_study(make(0.4)));
+    }
+    static void TearDownTestSuite() {
+        delete soft_;
+        delete hard_;
+    }
+    static wearsim::ScratchStudy* soft_;
+    static wearsim::ScratchStudy* hard_;
+};
+wearsim::ScratchStudy* ScratchLoads::soft_ = nullptr;
+wearsim::ScratchStudy* ScratchLoads::hard_ = nullptr;
+
+TEST_F(ScratchLoads, WearStartsAboveAThreshold) {
+    bool worn = false;
+    for (const auto& r : soft_->scratches) {
+        std::printf("mu_a 0.25, %6.0f N: WV/x %.4e m^3/m, depth %.2f um, F_x %.1f N\n", r.load,
+                    r.wear_rate, r.steady_depth * 1e6, r.mean_lateral_force);
+        if (r.wear_rate > 0) worn = true;
+        if (worn) EXPECT_GT(r.wear_rate, 0.0) << "wear stopped again at " << r.load << " N";
+    }
+    EXPECT_EQ(soft_->scratches.front().wear_rate, 0.0);  // 250 N: no wear
+    EXPECT_GT(soft_->scratches.back().wear_rate, 0.0);
+}
+
+// Archard: just above the threshold the wear per distance grows linearly with the load. The
+// fit over the four smallest wearing loads is reported; r^2 >= 0.9 and a positive slope.
+TEST_F(ScratchLoads, NearlyLinearJustAboveTheThreshold) {
+    std::vector<double> f, w;
+    for (const auto& r : soft_->scratches)
+        if (r.wear_rate > 0 && f.size() < 4) f.push_back(r.load), w.push_back(r.wear_rate);
+    ASSERT_EQ(f.size(), 4u);
+    double mf = 0, mw = 0;
+    for (int k = 0; k < 4; ++k) mf += f[k] / 4, mw += w[k] / 4;
+    double sff = 0, sfw = 0, sww = 0;
+    for (int k = 0; k < 4; ++k) {
+        sff += (f[k] - mf) * (f[k] - mf);
+        sfw += (f[k] - mf) * (w[k] - mw);
+        sww += (w[k] - mw) * (w[k] - mw);
+    }
+    const double slope = sfw / sff, r2 = sfw * sfw / (sff * sww);
+    std::printf("Archard fit over %.0f-%.0f N: dWV/dx/dF = %.4e m^3/(m N), r^2 = %.4f\n", f[0],
+                f[3], slope, r2);
+    EXPECT_GT(slope, 0.0);
+    EXPECT_GE(r2, 0.9);
+}
+
+TEST_F(ScratchLoads, HigherShearHardnessRatioScratchesShallower) {
+    for (std::size_t k = 0; k < soft_->scratches.size(); ++k) {
+        const auto& soft = soft_->scratches[k];
+        const auto& hard = hard_->scratches[k];
+        if (soft.wear_rate > 0) {
+            EXPECT_LT(hard.steady_depth, soft.steady_depth) << soft.load << " N";
+            EXPECT_LT(hard.wear_rate, soft.wear_rate) << soft.load << " N";
+        }
+    }
+}
+
+// Sec. 3.1: H_l = dF_x/dA_z is close to mu_a H (the paper: 0.37 GPa for 0.425 GPa; A_z counts
+// every contact, also those at the rim and the trailing edge that carry no F_x, so H_l comes
+// out low). Within 30 %.
+TEST_F(ScratchLoads, ShearHardnessNearMuATimesH) {
+    for (const auto* study : {soft_, hard_}) {
+        const double mu_a = study == soft_ ? 0.25 : 0.4;
+        const auto& h = study->shear_hardness;
+        std::printf("mu_a %.2f: H_l = %.4g GPa (mu_a H = %.4g GPa), r^2 %.4f over %d loads\n",
+                    mu_a, h.value / 1e9, mu_a * 1.7, h.r_squared, h.points);
+        EXPECT_NEAR(h.value, mu_a * 1.7e9, 0.3 * mu_a * 1.7e9);
+        EXPECT_GE(h.points, 3);
+    }
+}
+
+TEST_F(ScratchLoads, EnergyBalanceWithExternalWork) {
+    EXPECT_LT(soft_->indentation.energy_balance_error, 0.01);
+    for (const auto& r : soft_->scratches) EXPECT_LT(r.energy_balance_error, 0.01) << r.load;
+}
+
+// The study's result does not depend on the thread count.
+TEST(ScratchStudy, OneThreadEqualsTwo) {
+    wearsim::Scene s = scene_c(2e-3);
+    s.scratch->loads = {2000, 5000};
+    const auto one = wearsim::run_scratch_study(s, 1), two = wearsim::run_scratch_study(s, 2);
+    for (std::size_t k = 0; k < 2; ++k) {
+        EXPECT_EQ(std::memcmp(&one.scratches[k].wear_rate, &two.scratches[k].wear_rate, 8), 0);
+        EXPECT_EQ(std::memcmp(&one.scratches[k].steady_depth, &two.scratches[k].steady_depth, 8), 0);
+    }
+}
+
+// Save, load and continue is bit-identical to not stopping.
+TEST(SavedState, ContinuingAnIndentationIsBitIdentical) {
+    const wearsim::Scene s = scene_c(1e-3);
+    const auto straight = wearsim::run_indentation(s, {2000, 4000});
+    ASSERT_EQ(straight.states.size(), 2u);
+    const auto file = std::filesystem::temp_directory_path() / "wearsim_test_2kN.state";
+    wearsim::write_state(file, straight.states[0]);
+    const wearsim::SavedState at2 = wearsim::read_state(file);
+    std::filesystem::remove(file);
+    EXPECT_EQ(at2.load, 2000.0);
+    EXPECT_EQ(at2.bytes, straight.states[0].bytes);
+    const auto resumed = wearsim::run_indentation(s, {2000, 4000}, &at2);
+    ASSERT_EQ(resumed.states.size(), 1u);  // 2 kN was reached before the resume point
+    EXPECT_EQ(resumed.states[0].load, 4000.0);
+    EXPECT_EQ(resumed.states[0].bytes, straight.states[1].bytes);
+    EXPECT_EQ(resumed.steps, straight.steps);
+}
+
+TEST(SavedState, ScratchFromAReadBackStateIsBitIdentical) {
+    const wearsim::Scene s = scene_c(1e-3);
+    const auto in = wearsim::run_indentation(s, {3000});
+    const auto file = std::filesystem::temp_directory_path() / "wearsim_test_3kN.state";
+    wearsim::write_state(file, in.states[0]);
+    const auto a = wearsim::run_scratch(s, in.states[0]);
+    const auto b = wearsim::run_scratch(s, wearsim::read_state(file));
+    std::filesystem::remove(file);
+    ASSERT_EQ(a.samples.size(), b.samples.size());
+    for (std::size_t k = 0; k < a.samples.size(); ++k) {
+        EXPECT_EQ(std::memcmp(&a.samples[k].depth, &b.samples[k].depth, 8), 0);
+        EXPECT_EQ(std::memcmp(&a.samples[k].wear_volume, &b.samples[k].wear_volume, 8), 0);
+    }
+}
+
+TEST(SavedState, ADamagedOrForeignStateIsRefused) {
+    const wearsim::Scene s = scene_c(1e-3);
+    auto in = wearsim::run_indentation(s, {1500});
+    wearsim::SavedState cut = in.states[0];
+    cut.bytes.resize(cut.bytes.size() / 2);
+    EXPECT_THROW(wearsim::run_scratch(s, cut), wearsim::RunError);
+    wearsim::Scene other = s;
+    other.surface.rows = 181;  // another lattice
+    try {
+        wearsim::run_scratch(other, in.states[0]);
+        FAIL() << "expected RunError";
+    } catch (const wearsim::RunError& e) {
+        EXPECT_NE(std::string(e.what()).find("another lattice"), std::string::npos);
+    }
+}
+
+// ---- bad input of a scratch scene --------------------------------------------------------
+
+const char* kScratchScene = R"(
+[surface]
+sphere_radius = "0.25 mm"
+spacing = "0.6 mm"
+rows = 179
+columns = 28
+hardness = "1.7 GPa"
+youngs_modulus = "200 GPa"
+poisson_ratio = 0.3
+friction = 0.5
+shear_hardness_ratio = 0.25
+[projectile]
+radius = "1 cm"
+density = "8 g/cm^3"
+[indentation]
+speed = "1 mm/s"
+dt = "2 us"
+[scratch]
+loads = ["2 kN", "5 kN"]
+speed = "0.2 m/s"
+distance = "10 mm"
+[run]
+dt = "1 us"
+)";
+
+std::string error_of(const std::vector<wearsim::Override>& o, std::string* key = nullptr) {
+    try {
+        wearsim::parse_scene(kScratchScene, o);
+    } catch (const wearsim::InputError& e) {
+        if (key) *key = e.key();
+        return e.what();
+    }
+    return "";
+}
+
+TEST(ScratchScene, ParsesWithUnits) {
+    const wearsim::Scene s = wearsim::parse_scene(kScratchScene);
+    ASSERT_TRUE(s.is_scratch());
+    EXPECT_EQ(s.scratch->loads, (std::vector<double>{2000, 5000}));
+    EXPECT_DOUBLE_EQ(*s.scratch->distance, 0.01);
+    EXPECT_DOUBLE_EQ(*s.indentation->dt, 2e-6);
+    EXPECT_DOUBLE_EQ(s.indentation->speed, 1e-3);
+}
+
+TEST(ScratchScene, BadInputNamesTheKey) {
+    std::string key;
+    EXPECT_NE(error_of({{"scratch.speed", "\"0 m/s\""}}, &key).find("> 0"), std::string::npos);
+    EXPECT_EQ(key, "scratch.speed");
+    EXPECT_NE(error_of({{"indentation.speed", "\"-1 mm/s\""}}, &key).find("> 0"), std::string::npos);
+    EXPECT_EQ(key, "indentation.speed");
+    EXPECT_NE(error_of({{"scratch.distance", "\"60 mm\""}}, &key).find("stays on the patch"),
+              std::string::npos);
+    EXPECT_EQ(key, "scratch.distance");
+    EXPECT_NE(error_of({{"scratch.duration", "\"0.1 s\""}}, &key).find("exactly one of"),
+              std::string::npos);
+    EXPECT_NE(error_of({{"run.dt", "\"auto\""}}, &key).find("scratch scene"), std::string::npos);
+    EXPECT_EQ(key, "run.dt");
+    EXPECT_NE(error_of({{"impact.speed", "\"35 m/s\""}}, &key).find("no [impact] table"),
+              std::string::npos);
+    EXPECT_NE(error_of({{"scratch.loads", "[\"2 mm\"]"}}, &key).find("force"), std::string::npos);
+    EXPECT_EQ(key, "scratch.loads");
+}
+
+TEST(ScratchScene, ALoadTheIndentationNeverReachesIsBadInput) {
+    wearsim::Scene s = wearsim::parse_scene(kScratchScene, {{"run.max_steps", "2000"}});
+    try {
+        wearsim::run_indentation(s, {5000});
+        FAIL() << "expected InputError";
+    } catch (const wearsim::InputError& e) {
+        EXPECT_EQ(e.key(), "scratch.loads");
+        EXPECT_NE(std::string(e.what()).find("a load the indentation reaches"), std::string::npos);
+    }
+}
+
+TEST(ScratchScene, ShearHardnessRatioAboveFrictionIsWarned) {
+    const wearsim::Scene s =
+        wearsim::parse_scene(kScratchScene, {{"surface.shear_hardness_ratio", "0.6"}});
+    const auto w = wearsim::scene_warnings(s);
+    ASSERT_EQ(w.size(), 1u);
+    EXPECT_NE(w[0].find("Sec. 3.1"), std::string::npos);
+    EXPECT_TRUE(wearsim::scene_warnings(wearsim::parse_scene(kScratchScene)).empty());
+}
+
+}  // namespace
