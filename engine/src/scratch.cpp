@@ -10,6 +10,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cstdio>
 #include <cmath>
 #include <numeric>
 #include <sstream>
@@ -28,7 +29,15 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-std::string newtons(double f) { return detail::shortest_number(f) + " N"; }
+// A scratch whose energy balance is off by more than this has gone unstable (a resolved run
+// closes to about 1e-4, tests/test_scratch.cpp).
+constexpr double kScratchBalanceLimit = 0.05;
+
+std::string newtons(double f) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.6g N", f);
+    return buf;
+}
 
 // A fresh surface, buffers and state for one run of a scratch scene.
 struct Run {
@@ -236,8 +245,23 @@ ScratchResult run_scratch(const Scene& scene, const SavedState& start) {
         };
         for (std::int64_t n = 1; n <= steps; ++n) {
             const detail::StepSums sums = stepper.step(motion, dt);
-            res.energy_balance_error = std::max(res.energy_balance_error, stepper.balance_error());
+            const double balance = stepper.balance_error();
+            res.energy_balance_error = std::max(res.energy_balance_error, balance);
             if (n % spec.record_every == 0 || n == steps) record(sums);
+            // Under a constant load the indenter stays on the surface and the energy balance
+            // closes to well under a percent; losing either means the vertical motion is not
+            // resolved (velocity Verlet is stable below dt = 2/omega of the indenter on its
+            // contacts: about 15 us at 5 kN for the paper's indenter).
+            if (sums.contacts == 0 || balance > kScratchBalanceLimit) {
+                std::ostringstream m;
+                m << "the scratch at " << newtons(start.load) << " became unstable at x = "
+                  << (p.x.x() - x_start) * 1e3 << " mm ("
+                  << (sums.contacts == 0 ? "the indenter left the surface"
+                                         : "energy balance error " + detail::shortest_number(balance))
+                  << "): run.dt = " << dt << " s does not resolve the indenter's vertical "
+                  << "motion on its contacts; reduce run.dt (the paper's scenes use 1 us)";
+                throw RunError(m.str());
+            }
         }
         res.steps = steps;
         res.wear_volume_added = wear_volume(run.surface) - wear_start;
