@@ -3,12 +3,13 @@
 # a minute. Only a short smoke run is a CTest test (label `bench`).
 find_package(benchmark REQUIRED)
 
-add_executable(wearsim_bench bench_kernels.cpp bench_impact.cpp)
+add_executable(wearsim_bench bench_kernels.cpp bench_impact.cpp bench_scratch.cpp)
 target_link_libraries(wearsim_bench PRIVATE wearsim::wearsim benchmark::benchmark_main)
 target_compile_options(wearsim_bench PRIVATE -Wall -Wextra)
 
 if(WEARSIM_BUILD_TESTS)
   add_test(NAME bench_smoke
-    COMMAND wearsim_bench --benchmark_min_time=0.01 --benchmark_repetitions=1)
+    COMMAND wearsim_bench --benchmark_min_time=0.01 --benchmark_repetitions=1
+            --benchmark_filter=-scratch)
   set_tests_properties(bench_smoke PROPERTIES LABELS bench TIMEOUT 300)
 endif()
