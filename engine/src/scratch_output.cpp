@@ -6,7 +6,6 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "text.hpp"
 #include "wearsim/error.hpp"
 
 namespace wearsim {
@@ -34,7 +33,9 @@ void put(std::string& line, long long v) { line += "," + std::to_string(v); }
 }  // namespace
 
 std::string scratch_file_name(double load, const std::string& extension) {
-    return "scratch_" + detail::shortest_number(load) + "N" + extension;
+    char buf[40];
+    std::snprintf(buf, sizeof buf, "scratch_%.12gN", load);  // 5000 -> scratch_5000N
+    return buf + extension;
 }
 
 std::string scratch_summary_json(const Scene& scene, const ScratchStudy& study) {

@@ -147,3 +147,23 @@ wearsim_cli_test(run_stopped 3 [=[^wearsim: run stopped: ]=]
   run ${TINY} --set run.max_steps=10 --out ${WORK}/out_run_stopped)
 set_tests_properties(cli.version cli.run_tiny_scene cli.run_tiny_scene_with_overrides PROPERTIES
   LABELS cli TIMEOUT 300)
+
+# ---- a scratch scene ------------------------------------------------------------------------
+set(SCRATCH ${DIR}/tiny_scratch.toml)
+add_test(NAME cli.run_scratch_scene
+  COMMAND ${CHECK} --status 0 --stdout "shear hardness H_l"
+    --out ${WORK}/out_scratch
+    --files summary.json,indentation.csv,scratch_20N.csv,scratch_300N.csv,scratch_600N.csv,scratch_300N.state
+    --json-keys indentation.flow_onset_load,scratch,shear_hardness.value,shear_hardness.r_squared
+    -- $<TARGET_FILE:wearsim_cli> run ${SCRATCH} --out ${WORK}/out_scratch
+  WORKING_DIRECTORY ${WORK})
+set_tests_properties(cli.run_scratch_scene PROPERTIES LABELS cli TIMEOUT 300)
+wearsim_cli_test(scratch_zero_speed 2 [=[^wearsim: error: scratch\.speed = 0 m/s: expected a value > 0]=]
+  run ${SCRATCH} --set "scratch.speed=0 m/s" --out ${WORK}/out_scratch_bad)
+wearsim_cli_test(scratch_auto_dt 2 [=[^wearsim: error: run\.dt = "auto": expected a time step for a scratch scene]=]
+  run ${SCRATCH} --set run.dt=auto --out ${WORK}/out_scratch_bad)
+wearsim_cli_test(scratch_too_long 2 [=[^wearsim: error: scratch\.distance = 0\.02 m: expected a scratch that stays on the patch]=]
+  run ${SCRATCH} --set "scratch.distance=20 mm" --out ${WORK}/out_scratch_bad)
+wearsim_cli_test(scratch_shear_ratio_warning 0 [=[^wearsim: warning: surface\.shear_hardness_ratio = 0\.6 is not below surface\.friction]=]
+  run ${SCRATCH} --set surface.shear_hardness_ratio=0.6 --set "scratch.loads=[\"300 N\"]"
+  --out ${WORK}/out_scratch_warn)
