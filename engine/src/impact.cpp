@@ -18,6 +18,9 @@ namespace {
 
 using detail::Vec3;
 constexpr double kPi = std::numbers::pi;
+// A run whose energy balance is off by more than this is not resolved (a resolved impact
+// closes to 1e-3 or better; the stability matrix test accepts up to 2 %).
+constexpr double kImpactBalanceLimit = 0.05;
 
 template <class Tangential>
 ImpactResult integrate(const Scene& scene, Surface& surface, const Tangential& tangential,
@@ -84,12 +87,21 @@ ImpactResult integrate(const Scene& scene, Surface& surface, const Tangential& t
             throw RunError(m.str());
         }
         const detail::StepSums sums = stepper.step(motion, dt);
-        res.energy_balance_error_max = std::max(res.energy_balance_error_max, stepper.balance_error());
+        const double balance = stepper.balance_error();
+        res.energy_balance_error_max = std::max(res.energy_balance_error_max, balance);
+        if (balance > kImpactBalanceLimit) {
+            std::ostringstream m;
+            m << "the energy balance is off by " << balance * 100 << " % of the impact energy "
+              << "at step " << st.step << ": the time step " << dt << " s does not resolve "
+              << "this impact; reduce run.dt or use run.dt = \"auto\"";
+            throw RunError(m.str());
+        }
         res.max_depth = std::max(res.max_depth, reach - p.x.z());
         res.max_contacts = std::max(res.max_contacts, sums.contacts);
         res.max_flowing_vertical = std::max(res.max_flowing_vertical, sums.flowing_vertical);
         res.max_flowing_lateral = std::max(res.max_flowing_lateral, sums.flowing_lateral);
         res.max_normal_force = std::max(res.max_normal_force, p.f.z());
+        res.max_omega_dt = std::max(res.max_omega_dt, sums.omega_dt);
         if (sums.contacts > 0) {
             if (first_contact < 0) first_contact = st.step;
             last_contact = st.step;

@@ -28,7 +28,10 @@ void put(std::string& line, double v) {
     std::snprintf(buf, sizeof buf, ",%.17g", v);
     line += buf;
 }
-void put(std::string& line, long long v) { line += "," + std::to_string(v); }
+void put(std::string& line, long long v) {
+    line += ',';
+    line += std::to_string(v);
+}
 
 }  // namespace
 

@@ -46,6 +46,7 @@ struct ContactBuffers {
     std::vector<double> dx, dy, dz, sphere_vz, xi_x, xi_y, xi_z, kt;  // gathered inputs
     std::vector<double> fx, fy, fz, tx, ty, tz;                       // forces, torques
     std::vector<double> strain_normal, strain_tangential, slip_work, stiffness_work;
+    std::vector<double> normal_stiffness;         // dF_n/d(delta) [N/m]
     std::vector<double> dz_normal, dz_scratch;    // wear displacement to apply next step [m]
     std::vector<std::uint8_t> vertical, lateral;  // flow flags iV, iL
     std::vector<std::int64_t> last_touch;         // per sphere: last step in contact
@@ -54,7 +55,7 @@ struct ContactBuffers {
         for (auto* v : {&sphere, &previous}) v->reserve(capacity);
         for (auto* v : {&dx, &dy, &dz, &sphere_vz, &xi_x, &xi_y, &xi_z, &kt, &fx, &fy, &fz, &tx,
                         &ty, &tz, &strain_normal, &strain_tangential, &slip_work,
-                        &stiffness_work, &dz_normal, &dz_scratch})
+                        &stiffness_work, &normal_stiffness, &dz_normal, &dz_scratch})
             v->resize(capacity);
         vertical.resize(capacity);
         lateral.resize(capacity);
@@ -65,7 +66,7 @@ struct ContactBuffers {
         return {dx.data(), dy.data(), dz.data(), sphere_vz.data(), xi_x.data(), xi_y.data(),
                 xi_z.data(), kt.data(), fx.data(), fy.data(), fz.data(), tx.data(), ty.data(),
                 tz.data(), strain_normal.data(), strain_tangential.data(), slip_work.data(),
-                stiffness_work.data()};
+                stiffness_work.data(), normal_stiffness.data()};
     }
     kernels::WearBatch wear_batch() {
         return {fx.data(), fy.data(), fz.data(), dz.data(), dz_normal.data(), dz_scratch.data(),
@@ -80,7 +81,13 @@ struct StepSums {
     double area_vertical = 0;  // A_V,LB = sum a_i iV (Eq. 19; A_ind in indentation)
     double area_lateral = 0;   // A_L,LB = sum a_i iL (Eq. 20)
     double area_contact = 0;   // sum a_i over the contacts (A_z)
+    double stiffness = 0;      // sum of the contacts' normal spring constants [N/m]
+    double omega_dt = 0;       // sqrt(stiffness / m) dt
 };
+
+// Largest omega dt a run may take (see Stepper::step): about 10 steps per oscillation period,
+// where velocity Verlet's energy error is still at the percent level.
+constexpr double kMaxOmegaDt = 0.6;
 
 // Everything besides the surface arrays that a run needs to go on exactly where it was: the
 // particle, the step counter, the energy bookkeeping and the wear still to be applied (the
@@ -108,6 +115,7 @@ inline std::string format_position(double x, double y) {
 
 // Impact: free translation and rotation, velocity Verlet (LAMMPS fix nve/sphere).
 struct FreeMotion {
+    static constexpr bool dynamic = true;  // the contact forces move the particle
     void first_half(Particle& p, double dt) {
         p.v += (0.5 * dt / p.mass) * p.f;
         p.x += dt * p.v;
@@ -123,6 +131,7 @@ struct FreeMotion {
 // Indentation: the whole velocity is prescribed (LAMMPS fix move linear), no rotation. What
 // holds it supplies -F, so its work over the step is -(F_n + F_n+1)/2 . v dt (trapezoid).
 struct PrescribedVelocity {
+    static constexpr bool dynamic = false;
     Vec3 force_before = Vec3::Zero();
     void first_half(Particle& p, double dt) {
         force_before = p.f;
@@ -137,6 +146,7 @@ struct PrescribedVelocity {
 // load (LAMMPS fix move variable with z NULL + fix addforce). External work: the x constraint's
 // -(F_x,n + F_x,n+1)/2 V_x dt plus the load's -load (z_n+1 - z_n).
 struct ScratchMotion {
+    static constexpr bool dynamic = true;  // z
     double load = 0;  // downward force on the indenter [N]
     double force_x_before = 0, z_before = 0;
     void first_half(Particle& p, double dt) {
@@ -230,6 +240,7 @@ public:
             sums.strain_tangential += cb_.strain_tangential[c];
             sums.slip_work += cb_.slip_work[c];
             sums.stiffness_work += cb_.stiffness_work[c];
+            sums.stiffness += cb_.normal_stiffness[c];
         }
         // springs of contacts that opened are cleared; their spheres no longer move
         for (const std::int32_t j : cb_.previous) {
@@ -240,6 +251,20 @@ public:
         }
         p.f = force;
         p.torque = torque;
+
+        // The particle on its contacts is a spring-mass system of angular frequency
+        // omega = sqrt(sum k_n / m); velocity Verlet is stable for omega dt < 2 and accurate
+        // only well below it.
+        const double omega_dt = std::sqrt(sums.stiffness / p.mass) * dt;
+        sums.omega_dt = omega_dt;
+        if (Motion::dynamic && omega_dt > kMaxOmegaDt) {
+            std::ostringstream m;
+            m << "the time step " << dt << " s is too large for the contact stiffness at step "
+              << state_.step << " (" << sums.contacts << " contacts, omega dt = " << omega_dt
+              << "; velocity Verlet needs it well below 2): use a time step of at most "
+              << 0.2 * dt / omega_dt << " s (omega dt = 0.2)";
+            throw RunError(m.str());
+        }
 
         // 4. second half step and the external work of the step
         state_.energy.external_work += motion.second_half(p, dt);

@@ -70,6 +70,9 @@ struct ImpactResult {
     int max_flowing_vertical = 0;
     int max_flowing_lateral = 0;
     double max_normal_force = 0;     // max over time of the particle's total F_z [N]
+    // Largest omega dt over the run, omega = sqrt(sum dF_n/d(delta) / m): how close the time
+    // step came to velocity Verlet's stability limit of 2 (runs stop above 0.6).
+    double max_omega_dt = 0;
     std::array<double, 3> rebound_velocity{};
     std::array<double, 3> rebound_angular_velocity{};
     EnergyTerms energy_initial;

@@ -34,6 +34,8 @@ struct ContactBatch {
     double *fx, *fy, *fz, *tx, *ty, *tz;
     // out: strain energies and the step's slip and stiffness work [J]
     double *strain_normal, *strain_tangential, *slip_work, *stiffness_work;
+    // out: normal spring constant dF_n/d(delta) [N/m]
+    double* normal_stiffness;
 };
 
 // The particle's state during the force computation (half-step velocities, as LAMMPS).
@@ -54,7 +56,8 @@ inline void contact_forces_loop(
     double* WEARSIM_RESTRICT kt, double* WEARSIM_RESTRICT fx, double* WEARSIM_RESTRICT fy,
     double* WEARSIM_RESTRICT fz, double* WEARSIM_RESTRICT tx, double* WEARSIM_RESTRICT ty,
     double* WEARSIM_RESTRICT tz, double* WEARSIM_RESTRICT e_n, double* WEARSIM_RESTRICT e_t,
-    double* WEARSIM_RESTRICT slip, double* WEARSIM_RESTRICT stiff, const Normal normal,
+    double* WEARSIM_RESTRICT slip, double* WEARSIM_RESTRICT stiff,
+    double* WEARSIM_RESTRICT kn, const Normal normal,
     const Tangential tangential, const ParticleKinematics p, const double dt) {
     WEARSIM_INDEPENDENT_ITERATIONS
     for (std::int32_t c = 0; c < n; ++c) {
@@ -83,6 +86,7 @@ inline void contact_forces_loop(
         e_t[c] = Tangential::strain_energy(ft);
         slip[c] = ft.slip_work;
         stiff[c] = ft.stiffness_work;
+        kn[c] = normal.stiffness(delta);
     }
 }
 
@@ -97,7 +101,8 @@ inline void contact_forces(const ContactBatch& b, std::int32_t n, const Normal& 
                            const Tangential& tangential, const ParticleKinematics& p, double dt) {
     detail::contact_forces_loop(n, b.dx, b.dy, b.dz, b.sphere_vz, b.xi_x, b.xi_y, b.xi_z, b.kt,
                                 b.fx, b.fy, b.fz, b.tx, b.ty, b.tz, b.strain_normal,
-                                b.strain_tangential, b.slip_work, b.stiffness_work, normal,
+                                b.strain_tangential, b.slip_work, b.stiffness_work,
+                                b.normal_stiffness, normal,
                                 tangential, p, dt);
 }
 

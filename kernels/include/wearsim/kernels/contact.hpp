@@ -41,6 +41,9 @@ struct HertzNormal {
         return {4.0 / 3.0 * e_star * std::sqrt(r_star)};
     }
     double force(double delta) const { return coeff * delta * std::sqrt(delta); }
+    // dF_n/d(delta) = 3/2 coeff sqrt(delta): the contact's spring constant now, which sets the
+    // stable time step (engine/src/stepper.hpp).
+    double stiffness(double delta) const { return 1.5 * coeff * std::sqrt(delta); }
     // integral of F_n d(delta) = 2/5 coeff delta^(5/2) = 8/15 E* sqrt(R*) delta^(5/2) (Sec. 4.4).
     double strain_energy(double delta) const {
         return 0.4 * coeff * delta * delta * std::sqrt(delta);
