@@ -156,7 +156,7 @@ void BM_batch_contact_forces(benchmark::State& state) {
     // particle centre minus sphere centre: along the contact normal at distance reach - delta
     const double reach = kRp + kRs;
     std::vector<double> dx(n), dy(n), dz(n), svz(n, 0.0), tx(n), ty(n), tz(n), en(n), et(n),
-        slip(n), stiff(n), kn(n);
+        slip(n), stiff(n), kn(n), lever(n);
     for (std::int32_t i = 0; i < n; ++i) {
         const double dist = reach - c.delta[i];
         dx[i] = c.nx[i] * dist;
@@ -167,7 +167,7 @@ void BM_batch_contact_forces(benchmark::State& state) {
                             c.xi_x.data(),  c.xi_y.data(),  c.xi_z.data(),   c.kt.data(),
                             c.out_x.data(), c.out_y.data(), c.out_z.data(),  tx.data(),
                             ty.data(),      tz.data(),      en.data(),       et.data(),
-                            slip.data(),    stiff.data(),   kn.data()};
+                            slip.data(),    stiff.data(),   kn.data(),       lever.data()};
     const k::ParticleKinematics p{kRp, reach, {24.7, 0.0, -24.7}, {0.0, 1000.0, 0.0}};
     for (auto _ : state) {
         k::contact_forces(b, n, hertz, mindlin, p, kDt);

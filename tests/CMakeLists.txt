@@ -8,7 +8,8 @@ add_executable(wearsim_tests
   test_impact_physics.cpp
   test_lammps_anchor.cpp
   test_scene_file.cpp
-  test_scratch.cpp)
+  test_scratch.cpp
+  test_stability.cpp)
 target_link_libraries(wearsim_tests PRIVATE wearsim::wearsim GTest::gtest_main)
 target_compile_definitions(wearsim_tests PRIVATE
   WEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -19,8 +19,8 @@ namespace {
 using detail::Vec3;
 constexpr double kPi = std::numbers::pi;
 // A run whose energy balance is off by more than this is not resolved (a resolved impact
-// closes to 1e-3 or better; the stability matrix test accepts up to 2 %).
-constexpr double kImpactBalanceLimit = 0.05;
+// closes to a few 1e-3 or better): it stops rather than return its numbers.
+constexpr double kImpactBalanceLimit = 0.02;
 
 template <class Tangential>
 ImpactResult integrate(const Scene& scene, Surface& surface, const Tangential& tangential,
@@ -50,6 +50,15 @@ ImpactResult integrate(const Scene& scene, Surface& surface, const Tangential& t
     st.energy.kinetic_translational = kernels::kinetic_energy(p.mass, p.v.x(), p.v.y(), p.v.z());
     st.initial_energy = st.energy.total();
 
+    // A particle that moves more than a tenth of a sphere radius per step could pass between
+    // contacts before the contact law sees them.
+    if (scene.impact.speed * dt > 0.1 * rs) {
+        std::ostringstream m;
+        m << "the particle moves " << scene.impact.speed * dt * 1e6 << " um per step, more "
+          << "than a tenth of surface.sphere_radius: it could pass through contacts; use a time "
+          << "step of at most " << 0.1 * rs / scene.impact.speed << " s (or run.dt = \"auto\")";
+        throw RunError(m.str());
+    }
     detail::ContactBuffers cb(static_cast<std::size_t>(surface.grid.max_in_box(reach)), sp.size());
     detail::Stepper<Tangential, true> stepper(scene, surface, tangential, st, cb);
     detail::FreeMotion motion;

@@ -1,4 +1,5 @@
 // Derived constants of a scene: contact material (MODEL.md section 2) and the time step.
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <limits>
@@ -29,7 +30,7 @@ ContactMaterial contact_material(const Scene& s) {
                                              nup)};
 }
 
-// dt = "auto": dt = min(t_c / 1000, 0.01 delta_f / V), where
+// dt = "auto": dt = min(t_c / 1000, 0.01 delta_f / V, 0.05 r_s / V), where
 //  - t_c is the Hertz contact time of the particle on a single fixed sphere at the impact
 //    speed V (MODEL.md section 6). 1000 steps per elastic contact keep the velocity-Verlet
 //    error of the rebound far below 1e-3 (it is of order (dt/t_c)^2);
@@ -37,6 +38,8 @@ ContactMaterial contact_material(const Scene& s) {
 //    flow force a_s H. The paper's flow rule moves a flowing sphere by |V_z| dt per step, so
 //    the force overshoots the cap by about 1.5 V dt / delta_f; 0.01 delta_f per step keeps that
 //    overshoot near 1.5 %.
+//  - and a step moves the particle by at most 0.05 r_s, half of what the tunnelling guard of
+//    the impact protocol allows (engine/src/impact.cpp).
 // For the paper's scenes this gives 8.4 ns (Fig. 4, set by delta_f) and 10.9 ns (Fig. 5, set
 // by t_c), close to the 10 ns that the LAMMPS anchor used.
 double particle_mass(const Scene& s) {
@@ -53,7 +56,8 @@ double auto_time_step(const Scene& s) {
     const double flow_force =
         kernels::lattice_area_per_sphere(s.surface.spacing) * s.surface.hardness;
     const double flow_overlap = std::pow(flow_force / normal.coeff, 2.0 / 3.0);
-    return std::min(t_contact / 1000.0, 0.01 * flow_overlap / speed);
+    return std::min({t_contact / 1000.0, 0.01 * flow_overlap / speed,
+                     0.05 * s.surface.sphere_radius / speed});
 }
 
 double time_step(const Scene& s) { return s.run.dt ? *s.run.dt : auto_time_step(s); }

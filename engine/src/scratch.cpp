@@ -211,7 +211,8 @@ ScratchResult run_scratch(const Scene& scene, const SavedState& start) {
     p.w.setZero();
     st.energy.kinetic_translational = kernels::kinetic_energy(p.mass, p.v.x(), p.v.y(), p.v.z());
     st.energy.kinetic_rotational = 0.0;
-    st.energy.friction = st.energy.wear = st.energy.external_work = st.energy.stiffness_work = 0;
+    st.energy.friction = st.energy.wear = st.energy.external_work = 0;
+    st.energy.stiffness_work = st.energy.lever_work = 0;
     st.initial_energy = st.energy.total();
     const double duration = spec.distance ? *spec.distance / spec.speed : *spec.duration;
     const auto steps = static_cast<std::int64_t>(std::llround(duration / dt));

@@ -104,7 +104,7 @@ void write_scratch_csv(const std::filesystem::path& file, const ScratchResult& r
     std::ofstream out = open_csv(file);
     out << "step,distance,depth,force_x,force_z,area_vertical,area_lateral,area_contact,"
            "wear_volume,contacts,flowing_vertical,flowing_lateral,kinetic_translational,"
-           "strain_normal,strain_tangential,friction,wear,external_work,stiffness_work\n";
+           "strain_normal,strain_tangential,friction,wear,external_work,stiffness_work,lever_work\n";
     for (const ScratchSample& s : r.samples) {
         std::string line = std::to_string(s.step);
         for (double v : {s.distance, s.depth, s.force_x, s.force_z, s.area_vertical,
@@ -114,7 +114,7 @@ void write_scratch_csv(const std::filesystem::path& file, const ScratchResult& r
             put(line, static_cast<long long>(c));
         const EnergyTerms& e = s.energy;
         for (double v : {e.kinetic_translational, e.strain_normal, e.strain_tangential,
-                         e.friction, e.wear, e.external_work, e.stiffness_work})
+                         e.friction, e.wear, e.external_work, e.stiffness_work, e.lever_work})
             put(line, v);
         out << line << '\n';
     }

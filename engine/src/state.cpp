@@ -1,4 +1,4 @@
-// Binary state image, version 1. Layout: magic "WEARSIM-STATE", u32 version, u32 byte-order
+// Binary state image, version 2. Layout: magic "WEARSIM-STATE", u32 version, u32 byte-order
 // mark, the lattice and particle it belongs to (checked on load), RunState, the per-sphere
 // arrays in storage order (which the lattice determines), the pending contacts. Doubles are
 // stored as their bytes, so a loaded state continues bit for bit.
@@ -14,7 +14,7 @@ namespace wearsim::detail {
 namespace {
 
 constexpr std::string_view kMagic = "WEARSIM-STATE";
-constexpr std::uint32_t kVersion = 1;
+constexpr std::uint32_t kVersion = 2;  // 2: EnergyTerms::lever_work
 constexpr std::uint32_t kByteOrder = 0x01020304;
 
 class Writer {
@@ -75,14 +75,15 @@ private:
 
 void put_energy(Writer& w, const EnergyTerms& e) {
     for (double v : {e.kinetic_translational, e.kinetic_rotational, e.strain_normal,
-                     e.strain_tangential, e.friction, e.wear, e.external_work, e.stiffness_work})
+                     e.strain_tangential, e.friction, e.wear, e.external_work, e.stiffness_work,
+                     e.lever_work})
         w.put(v);
 }
 EnergyTerms get_energy(Reader& r) {
     EnergyTerms e;
     for (double* v : {&e.kinetic_translational, &e.kinetic_rotational, &e.strain_normal,
                       &e.strain_tangential, &e.friction, &e.wear, &e.external_work,
-                      &e.stiffness_work})
+                      &e.stiffness_work, &e.lever_work})
         *v = r.get<double>();
     return e;
 }

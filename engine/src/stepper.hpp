@@ -47,6 +47,7 @@ struct ContactBuffers {
     std::vector<double> fx, fy, fz, tx, ty, tz;                       // forces, torques
     std::vector<double> strain_normal, strain_tangential, slip_work, stiffness_work;
     std::vector<double> normal_stiffness;         // dF_n/d(delta) [N/m]
+    std::vector<double> lever_work;               // [J]
     std::vector<double> dz_normal, dz_scratch;    // wear displacement to apply next step [m]
     std::vector<std::uint8_t> vertical, lateral;  // flow flags iV, iL
     std::vector<std::int64_t> last_touch;         // per sphere: last step in contact
@@ -55,7 +56,7 @@ struct ContactBuffers {
         for (auto* v : {&sphere, &previous}) v->reserve(capacity);
         for (auto* v : {&dx, &dy, &dz, &sphere_vz, &xi_x, &xi_y, &xi_z, &kt, &fx, &fy, &fz, &tx,
                         &ty, &tz, &strain_normal, &strain_tangential, &slip_work,
-                        &stiffness_work, &normal_stiffness, &dz_normal, &dz_scratch})
+                        &stiffness_work, &normal_stiffness, &lever_work, &dz_normal, &dz_scratch})
             v->resize(capacity);
         vertical.resize(capacity);
         lateral.resize(capacity);
@@ -66,7 +67,7 @@ struct ContactBuffers {
         return {dx.data(), dy.data(), dz.data(), sphere_vz.data(), xi_x.data(), xi_y.data(),
                 xi_z.data(), kt.data(), fx.data(), fy.data(), fz.data(), tx.data(), ty.data(),
                 tz.data(), strain_normal.data(), strain_tangential.data(), slip_work.data(),
-                stiffness_work.data(), normal_stiffness.data()};
+                stiffness_work.data(), normal_stiffness.data(), lever_work.data()};
     }
     kernels::WearBatch wear_batch() {
         return {fx.data(), fy.data(), fz.data(), dz.data(), dz_normal.data(), dz_scratch.data(),
@@ -78,6 +79,7 @@ struct ContactBuffers {
 struct StepSums {
     int contacts = 0, flowing_vertical = 0, flowing_lateral = 0;
     double strain_normal = 0, strain_tangential = 0, slip_work = 0, stiffness_work = 0;
+    double lever_work = 0;
     double area_vertical = 0;  // A_V,LB = sum a_i iV (Eq. 19; A_ind in indentation)
     double area_lateral = 0;   // A_L,LB = sum a_i iL (Eq. 20)
     double area_contact = 0;   // sum a_i over the contacts (A_z)
@@ -241,6 +243,7 @@ public:
             sums.slip_work += cb_.slip_work[c];
             sums.stiffness_work += cb_.stiffness_work[c];
             sums.stiffness += cb_.normal_stiffness[c];
+            sums.lever_work += cb_.lever_work[c];
         }
         // springs of contacts that opened are cleared; their spheres no longer move
         for (const std::int32_t j : cb_.previous) {
@@ -301,6 +304,7 @@ public:
         e.strain_tangential = sums.strain_tangential;
         e.friction += sums.slip_work;
         e.stiffness_work += sums.stiffness_work;
+        e.lever_work += sums.lever_work;
 
         if (!(p.x.allFinite() && p.v.allFinite() && p.w.allFinite())) {
             throw RunError("the particle state became non-finite at step " +
@@ -310,11 +314,12 @@ public:
         return sums;
     }
 
-    // |E - E_0 - W_ext - W_stiffness| / max(E_0, W_ext) now (MODEL.md section 5).
+    // |E - E_0 - W_ext - W_model| / max(E_0, W_ext) now (MODEL.md section 5), W_model the
+    // contact law's own sources (stiffness and lever work).
     double balance_error() const {
         const EnergyTerms& e = state_.energy;
         return kernels::balance_error(e.total(), state_.initial_energy, e.external_work,
-                                      e.stiffness_work);
+                                      e.stiffness_work + e.lever_work);
     }
 
 private:

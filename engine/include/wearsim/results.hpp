@@ -16,10 +16,14 @@ struct EnergyTerms {
     double friction = 0;               // dissipated by Coulomb slip so far
     double wear = 0;                   // dissipated by flow so far (Eqs. 21, 22)
     double external_work = 0;          // work of prescribed motion and applied loads so far
-    // Energy that the Mindlin law's overlap-dependent stiffness put into the tangential springs
-    // so far, sum (k_t,new - k_t,old)|xi|^2/2 (kernels/contact.hpp). A source term of the model,
-    // like external work: balance is total() = initial + external_work + stiffness_work.
+    // Two source terms of the contact law itself (LAMMPS's, MODEL.md section 2), like external
+    // work: the balance is total() = initial + external_work + stiffness_work + lever_work.
+    // stiffness_work: the Mindlin stiffness follows the overlap, so the spring energy changes by
+    // sum (k_t,new - k_t,old)|xi|^2/2 with no tangential motion (kernels/contact.hpp).
     double stiffness_work = 0;
+    // lever_work: the contact point moves with the particle's surface at R_p, the torque acts
+    // at R_p - delta/2; the spin gains sum (delta/2) w . (n x F_t) dt (kernels/batch.hpp).
+    double lever_work = 0;
 
     double total() const {
         return kinetic_translational + kinetic_rotational + strain_normal + strain_tangential +

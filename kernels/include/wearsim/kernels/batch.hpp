@@ -36,6 +36,8 @@ struct ContactBatch {
     double *strain_normal, *strain_tangential, *slip_work, *stiffness_work;
     // out: normal spring constant dF_n/d(delta) [N/m]
     double* normal_stiffness;
+    // out: energy the torque's lever arm R_p - delta/2 puts in this step [J] (below)
+    double* lever_work;
 };
 
 // The particle's state during the force computation (half-step velocities, as LAMMPS).
@@ -57,7 +59,7 @@ inline void contact_forces_loop(
     double* WEARSIM_RESTRICT fz, double* WEARSIM_RESTRICT tx, double* WEARSIM_RESTRICT ty,
     double* WEARSIM_RESTRICT tz, double* WEARSIM_RESTRICT e_n, double* WEARSIM_RESTRICT e_t,
     double* WEARSIM_RESTRICT slip, double* WEARSIM_RESTRICT stiff,
-    double* WEARSIM_RESTRICT kn, const Normal normal,
+    double* WEARSIM_RESTRICT kn, double* WEARSIM_RESTRICT lever, const Normal normal,
     const Tangential tangential, const ParticleKinematics p, const double dt) {
     WEARSIM_INDEPENDENT_ITERATIONS
     for (std::int32_t c = 0; c < n; ++c) {
@@ -79,9 +81,14 @@ inline void contact_forces_loop(
         fz[c] = fn * nz + ft.fz;
         // (-(R_p - delta/2) n) x F_t
         const double arm = -(p.radius - 0.5 * delta);
-        tx[c] = arm * (ny * ft.fz - nz * ft.fy);
-        ty[c] = arm * (nz * ft.fx - nx * ft.fz);
-        tz[c] = arm * (nx * ft.fy - ny * ft.fx);
+        const double cx = ny * ft.fz - nz * ft.fy, cy = nz * ft.fx - nx * ft.fz,
+                     cz = nx * ft.fy - ny * ft.fx;  // n x F_t
+        tx[c] = arm * cx;
+        ty[c] = arm * cy;
+        tz[c] = arm * cz;
+        // The contact point moves with w x (-R_p n) but the torque acts at R_p - delta/2, so
+        // the spin gains (delta/2) w . (n x F_t) dt more than the contact gives up.
+        lever[c] = 0.5 * delta * (p.w[0] * cx + p.w[1] * cy + p.w[2] * cz) * dt;
         e_n[c] = normal.strain_energy(delta);
         e_t[c] = Tangential::strain_energy(ft);
         slip[c] = ft.slip_work;
@@ -102,7 +109,7 @@ inline void contact_forces(const ContactBatch& b, std::int32_t n, const Normal& 
     detail::contact_forces_loop(n, b.dx, b.dy, b.dz, b.sphere_vz, b.xi_x, b.xi_y, b.xi_z, b.kt,
                                 b.fx, b.fy, b.fz, b.tx, b.ty, b.tz, b.strain_normal,
                                 b.strain_tangential, b.slip_work, b.stiffness_work,
-                                b.normal_stiffness, normal,
+                                b.normal_stiffness, b.lever_work, normal,
                                 tangential, p, dt);
 }
 
