@@ -185,8 +185,10 @@ void BM_batch_paper_wear_increments(benchmark::State& state) {
     std::vector<std::uint8_t> iv(n), il(n);
     // force on the particle = -(force on the sphere); the motion is along +x
     for (std::int32_t i = 0; i < n; ++i) fx_on_particle[i] = -c.fx[i];
+    std::vector<double> work(n);
     const k::WearBatch b{fx_on_particle.data(), zero.data(), c.fz.data(), c.gap.data(),
-                         dzn.data(),           dzs.data(),  iv.data(),   il.data()};
+                         dzn.data(),           dzs.data(),  iv.data(),   il.data(),
+                         work.data(),          zero.data(), zero.data()};
     const k::WearStep s{kRp + kRs, k::lattice_area_per_sphere(kSpacing), kHardness,
                         kMuA * kHardness, k::vertical_increment(-20.0, kDt), 20.0 * kDt, 1.0,
                         0.0};

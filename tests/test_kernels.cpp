@@ -156,3 +156,38 @@ TEST(Kernels, BalanceError) {
 }
 
 }  // namespace
+
+namespace {
+
+// The return map moves a flowing sphere exactly as far as brings its force back to the cap:
+// recompute the force at the new position and compare (Newton to 1e-15 in s).
+TEST(Kernels, ReturnMapBringsTheForceBackToTheCap) {
+    const double r = 3.25e-3, a_s = k::lattice_area_per_sphere(0.6e-3), H = 6.6e9, Hl = 0.25 * H;
+    const auto hertz = k::HertzNormal::from(k::effective_modulus(kE, kNu, kE, kNu),
+                                            k::effective_radius(3e-3, kRs));
+    // a sphere under and slightly behind the particle, overlap 120 um
+    const double dx = 0.4e-3, dy = 0.1e-3;
+    const double dz = std::sqrt((r - 120e-6) * (r - 120e-6) - dx * dx - dy * dy);
+    const double dist = std::sqrt(dx * dx + dy * dy + dz * dz), delta = r - dist;
+    const double fn = hertz.force(delta);
+    const double tx = -30.0, ty = 0.0, tz = 5.0;  // a tangential force, held during the move
+    const double fx = fn * dx / dist + tx, fy = fn * dy / dist + ty, fz = fn * dz / dist + tz;
+    ASSERT_GT(fz, k::effective_area(a_s, r, dz) * H);  // it flows vertically
+    const auto w = k::return_map_wear(dx, dy, dz, fx, fy, fz, r, hertz.coeff, a_s, H, Hl, 0, 0);
+    ASSERT_TRUE(w.vertical);
+    const double z = dz + w.dz_normal;
+    const double d2 = std::sqrt(dx * dx + dy * dy + z * z);
+    const double fz_after = hertz.force(r - d2) * z / d2 + tz;
+    EXPECT_NEAR(fz_after, k::effective_area(a_s, r, z) * H, 1e-9 * fz_after);
+    // its work is the strain energy released plus the held tangential part times the move
+    EXPECT_NEAR(w.work, hertz.strain_energy(delta) - hertz.strain_energy(r - d2) + tz * w.dz_normal,
+                1e-12 * w.work);
+    EXPECT_EQ(w.dz_scratch, 0.0);  // no horizontal motion: no lateral flow
+    // a sphere below its cap does not move
+    const auto none = k::return_map_wear(dx, dy, dz, 0.1 * fx, 0.1 * fy, 0.1 * fz, r, hertz.coeff,
+                                         a_s, H, Hl, 0, 0);
+    EXPECT_FALSE(none.vertical);
+    EXPECT_EQ(none.dz_normal + none.dz_scratch, 0.0);
+}
+
+}  // namespace

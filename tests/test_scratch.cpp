@@ -327,6 +327,9 @@ TEST(ScratchScene, BadInputNamesTheKey) {
               std::string::npos);
     EXPECT_NE(error_of({{"scratch.loads", "[\"2 mm\"]"}}, &key).find("force"), std::string::npos);
     EXPECT_EQ(key, "scratch.loads");
+    EXPECT_NE(error_of({{"wear.flow_rule", "\"return_map\""}}, &key).find("does not converge"),
+              std::string::npos);
+    EXPECT_EQ(key, "wear.flow_rule");
 }
 
 TEST(ScratchScene, ALoadTheIndentationNeverReachesIsBadInput) {

@@ -22,7 +22,7 @@ constexpr double kPi = std::numbers::pi;
 // closes to a few 1e-3 or better): it stops rather than return its numbers.
 constexpr double kImpactBalanceLimit = 0.02;
 
-template <class Tangential>
+template <class Flow, class Tangential>
 ImpactResult integrate(const Scene& scene, Surface& surface, const Tangential& tangential,
                        HistoryObserver* history) {
     const auto t_start = std::chrono::steady_clock::now();
@@ -60,7 +60,7 @@ ImpactResult integrate(const Scene& scene, Surface& surface, const Tangential& t
         throw RunError(m.str());
     }
     detail::ContactBuffers cb(static_cast<std::size_t>(surface.grid.max_in_box(reach)), sp.size());
-    detail::Stepper<Tangential, true> stepper(scene, surface, tangential, st, cb);
+    detail::Stepper<Tangential, Flow> stepper(scene, surface, tangential, st, cb);
     detail::FreeMotion motion;
     ImpactResult res;
     res.dt = dt;
@@ -185,9 +185,8 @@ ImpactResult run_impact(const Scene& scene, Workspace& workspace, HistoryObserve
         reset(storage->surface);
     }
     Surface& surface = storage->surface;
-    // FlowRule::paper is the only registered flow rule: kernels::paper_wear_increments.
-    return detail::with_tangential_law(scene, [&](const auto& tangential) {
-        return integrate(scene, surface, tangential, history);
+    return detail::with_models(scene, [&](const auto& tangential, auto flow) {
+        return integrate<decltype(flow)>(scene, surface, tangential, history);
     });
 }
 

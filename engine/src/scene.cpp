@@ -119,6 +119,12 @@ void validate_scratch(const Scene& scene) {
                 "[from, to] with 0 <= from < to (travelled distance)");
     }
     at_least("scratch.record_every", sc.record_every, 1);
+    // Measured on scene C: under a constant load the return map's large first moves kick the
+    // indenter, the balance misses by 1.5 % and WV/x changes by 12 % from dt = 1 us to 0.5 us.
+    require(scene.model.flow_rule == FlowRule::paper, "wear.flow_rule",
+            "\"" + std::string(model_name(kFlowRules, scene.model.flow_rule)) + "\"",
+            "\"paper\" in a scratch scene (\"return_map\" does not converge in the "
+            "constant-load scratch: see README, Flow rules)");
     require(scene.run.dt.has_value(), "run.dt", "\"auto\"",
             "a time step for a scratch scene (\"auto\" is defined for impacts; the LAMMPS "
             "anchor used \"1 us\" for the scratch and \"2 us\" for the indentation)");

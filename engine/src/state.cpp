@@ -14,7 +14,7 @@ namespace wearsim::detail {
 namespace {
 
 constexpr std::string_view kMagic = "WEARSIM-STATE";
-constexpr std::uint32_t kVersion = 2;  // 2: EnergyTerms::lever_work
+constexpr std::uint32_t kVersion = 2;  // 2: EnergyTerms::lever_work, pending wear work
 constexpr std::uint32_t kByteOrder = 0x01020304;
 
 class Writer {
@@ -132,7 +132,7 @@ SavedState save_state(const Scene& scene, const Surface& surface, const RunState
     w.put_array(cb.sphere, pending);
     w.put_array(cb.dz_normal, pending);
     w.put_array(cb.dz_scratch, pending);
-    w.put_array(cb.fz, pending);
+    w.put_array(cb.dz_work, pending);
     return saved;
 }
 
@@ -174,7 +174,7 @@ void load_state(const SavedState& saved, const Scene& scene, Surface& surface, R
     r.get_array(cb.sphere, pending);
     r.get_array(cb.dz_normal, pending);
     r.get_array(cb.dz_scratch, pending);
-    r.get_array(cb.fz, pending);
+    r.get_array(cb.dz_work, pending);
     for (const std::int32_t i : cb.sphere)
         if (i < 0 || static_cast<std::size_t>(i) >= surface.spheres.size())
             Reader::fail("a contact names a sphere that does not exist");

@@ -20,6 +20,7 @@
 #include <cstdint>
 #include <sstream>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "wearsim/error.hpp"
@@ -49,6 +50,7 @@ struct ContactBuffers {
     std::vector<double> normal_stiffness;         // dF_n/d(delta) [N/m]
     std::vector<double> lever_work;               // [J]
     std::vector<double> dz_normal, dz_scratch;    // wear displacement to apply next step [m]
+    std::vector<double> dz_work;                  // work of the force over that move [J]
     std::vector<std::uint8_t> vertical, lateral;  // flow flags iV, iL
     std::vector<std::int64_t> last_touch;         // per sphere: last step in contact
 
@@ -56,7 +58,8 @@ struct ContactBuffers {
         for (auto* v : {&sphere, &previous}) v->reserve(capacity);
         for (auto* v : {&dx, &dy, &dz, &sphere_vz, &xi_x, &xi_y, &xi_z, &kt, &fx, &fy, &fz, &tx,
                         &ty, &tz, &strain_normal, &strain_tangential, &slip_work,
-                        &stiffness_work, &normal_stiffness, &lever_work, &dz_normal, &dz_scratch})
+                        &stiffness_work, &normal_stiffness, &lever_work, &dz_normal, &dz_scratch,
+                        &dz_work})
             v->resize(capacity);
         vertical.resize(capacity);
         lateral.resize(capacity);
@@ -70,8 +73,9 @@ struct ContactBuffers {
                 stiffness_work.data(), normal_stiffness.data(), lever_work.data()};
     }
     kernels::WearBatch wear_batch() {
-        return {fx.data(), fy.data(), fz.data(), dz.data(), dz_normal.data(), dz_scratch.data(),
-                vertical.data(), lateral.data()};
+        return {fx.data(),       fy.data(),         fz.data(),     dz.data(),
+                dz_normal.data(), dz_scratch.data(), vertical.data(), lateral.data(),
+                dz_work.data(),  dx.data(),         dy.data()};
     }
 };
 
@@ -166,7 +170,11 @@ struct ScratchMotion {
 
 // ---- the step ----------------------------------------------------------------------------------
 
-template <class Tangential, bool Lateral>
+// Flow rules (wearsim/models.hpp FlowRule), as types for the step loop.
+struct PaperFlow {};      // Eqs. 4-9, kernels::paper_wear_increments
+struct ReturnMapFlow {};  // kernels::return_map_wear_increments
+
+template <class Tangential, class Flow>
 class Stepper {
 public:
     Stepper(const Scene& scene, Surface& surface, const Tangential& tangential, RunState& state,
@@ -196,7 +204,7 @@ public:
             sp.z[i] -= dz;
             sp.vz[i] = -dz / dt;
             state_.applied_sum += dz;
-            state_.energy.wear += cb_.fz[c] * dz;  // F_z,i times the displacement (Eqs. 21, 22)
+            state_.energy.wear += cb_.dz_work[c];  // the flow rule's work of the move (Eqs. 21, 22)
         }
         // 2. first half step of the particle
         motion.first_half(p, dt);
@@ -278,7 +286,10 @@ public:
         const kernels::WearStep ws{reach_, a_s, hardness_, shear_hardness_,
                                    kernels::vertical_increment(p.v.z(), dt), vh * dt, ex, ey};
         // the wear kernel reads z_p - z_i from dz: the positions of the force pass
-        kernels::paper_wear_increments<Lateral>(cb_.wear_batch(), nc, ws);
+        if constexpr (std::is_same_v<Flow, ReturnMapFlow>)
+            kernels::return_map_wear_increments(cb_.wear_batch(), nc, ws, normal_.coeff);
+        else
+            kernels::paper_wear_increments<true>(cb_.wear_batch(), nc, ws);
         for (std::int32_t c = 0; c < nc; ++c) {
             const std::int32_t i = cb_.sphere[c];
             sp.wear_normal[i] += cb_.dz_normal[c];
@@ -331,17 +342,25 @@ private:
     double reach_ = 0, hardness_ = 0, shear_hardness_ = 0;
 };
 
-// Calls f(tangential_law) with the scene's registered tangential law (wearsim/models.hpp),
-// once per run. A Mindlin contact with mu = 0 is frictionless and takes the loop without a
-// tangential law (the same forces: F_t is capped at 0).
+// Calls f(tangential_law, flow_rule) with the scene's registered models (wearsim/models.hpp),
+// once per run: each combination is its own instantiation of the step loop. A Mindlin contact
+// with mu = 0 is frictionless and takes the loop without a tangential law (the same forces:
+// F_t is capped at 0).
 template <class F>
-decltype(auto) with_tangential_law(const Scene& scene, F&& f) {
+decltype(auto) with_models(const Scene& scene, F&& f) {
+    auto with_flow = [&](const auto& tangential) {
+        switch (scene.model.flow_rule) {
+            case FlowRule::return_map: return f(tangential, ReturnMapFlow{});
+            case FlowRule::paper: break;
+        }
+        return f(tangential, PaperFlow{});
+    };
     if (scene.model.tangential == TangentialLaw::mindlin && scene.surface.friction > 0.0) {
         const ContactMaterial cm = contact_material(scene);
-        return f(kernels::MindlinTangential::from(cm.effective_shear_modulus,
-                                                  cm.effective_radius, scene.surface.friction));
+        return with_flow(kernels::MindlinTangential::from(
+            cm.effective_shear_modulus, cm.effective_radius, scene.surface.friction));
     }
-    return f(kernels::NoTangential{});
+    return with_flow(kernels::NoTangential{});
 }
 
 }  // namespace wearsim::detail

@@ -17,7 +17,8 @@ enum class TangentialLaw {
 
 // Flow rule: how a sphere whose force exceeds its cap moves (kernels/wear.hpp).
 enum class FlowRule {
-    paper,  // Eqs. 4-9: dz = |V_z| dt iV + dz_x iL (MODEL.md section 3)
+    paper,       // Eqs. 4-9: dz = |V_z| dt iV + dz_x iL (MODEL.md section 3)
+    return_map,  // a flowing sphere moves exactly as far as brings its force to the cap
 };
 
 struct ModelSpec {
@@ -37,8 +38,11 @@ inline constexpr std::array<RegisteredModel<TangentialLaw>, 2> kTangentialLaws{{
     {TangentialLaw::none, "none", "no tangential force (frictionless)"},
 }};
 
-inline constexpr std::array<RegisteredModel<FlowRule>, 1> kFlowRules{{
+inline constexpr std::array<RegisteredModel<FlowRule>, 2> kFlowRules{{
     {FlowRule::paper, "paper", "the paper's explicit flow rule, Eqs. 4-9 (MODEL.md section 3)"},
+    {FlowRule::return_map, "return_map",
+     "a flowing sphere moves exactly as far as brings its force back to a_i H (a_i mu_a H "
+     "laterally), so the cap does not depend on dt (an option, not the paper's)"},
 }};
 
 // Name -> model, empty if the name is not registered.

@@ -119,6 +119,8 @@ struct WearBatch {
     const double *gap;           // in: z_p - z_i = r - h_i [m]
     double *dz_normal, *dz_scratch;          // out: dz iV, dz_x iL [m]
     std::uint8_t *vertical, *lateral;        // out: iV, iL
+    double* dz_work;             // out: work of the force on the sphere over its move [J]
+    const double *dx, *dy;       // in: x_p - x_i, y_p - y_i (the return map needs them)
 };
 
 // The step's wear inputs shared by all contacts.
@@ -141,7 +143,8 @@ inline void paper_wear_loop(std::int32_t n, const double* WEARSIM_RESTRICT fx,
                             const double* WEARSIM_RESTRICT fy, const double* WEARSIM_RESTRICT fz,
                             const double* WEARSIM_RESTRICT gap, double* WEARSIM_RESTRICT dzn,
                             double* WEARSIM_RESTRICT dzs, std::uint8_t* WEARSIM_RESTRICT iv,
-                            std::uint8_t* WEARSIM_RESTRICT il, const WearStep s) {
+                            std::uint8_t* WEARSIM_RESTRICT il, double* WEARSIM_RESTRICT work,
+                            const WearStep s) {
     WEARSIM_INDEPENDENT_ITERATIONS
     for (std::int32_t c = 0; c < n; ++c) {
         const double fz_down = fz[c];
@@ -153,6 +156,7 @@ inline void paper_wear_loop(std::int32_t n, const double* WEARSIM_RESTRICT fx,
         dzs[c] = w.dz_scratch;
         iv[c] = w.vertical;
         il[c] = w.lateral;
+        work[c] = fz_down * (w.dz_normal + w.dz_scratch);  // F_z,i dz (Eqs. 21, 22)
     }
 }
 }  // namespace detail
@@ -161,7 +165,23 @@ inline void paper_wear_loop(std::int32_t n, const double* WEARSIM_RESTRICT fx,
 template <bool Lateral>
 inline void paper_wear_increments(const WearBatch& b, std::int32_t n, const WearStep& s) {
     detail::paper_wear_loop<Lateral>(n, b.fx, b.fy, b.fz, b.gap, b.dz_normal, b.dz_scratch,
-                                     b.vertical, b.lateral, s);
+                                     b.vertical, b.lateral, b.dz_work, s);
+}
+
+// The return-mapping flow rule (wear.hpp, return_map_wear) for the n contacts of `b`, with the
+// exact work of each move. Not vectorised: a few Newton iterations per flowing contact.
+inline void return_map_wear_increments(const WearBatch& b, std::int32_t n, const WearStep& s,
+                                       double fn_coeff) {
+    for (std::int32_t c = 0; c < n; ++c) {
+        const ReturnMapResult w =
+            return_map_wear(b.dx[c], b.dy[c], b.gap[c], b.fx[c], b.fy[c], b.fz[c], s.reach,
+                            fn_coeff, s.area_per_sphere, s.hardness, s.shear_hardness, s.ex, s.ey);
+        b.dz_normal[c] = w.dz_normal;
+        b.dz_scratch[c] = w.dz_scratch;
+        b.vertical[c] = w.vertical;
+        b.lateral[c] = w.lateral;
+        b.dz_work[c] = w.work;
+    }
 }
 
 }  // namespace wearsim::kernels

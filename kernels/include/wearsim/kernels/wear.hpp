@@ -80,3 +80,111 @@ inline WearIncrement paper_wear(double fz_down, double fx_along, double gap, dou
 }
 
 }  // namespace wearsim::kernels
+
+namespace wearsim::kernels {
+
+// ---- return mapping: the named option wear.flow_rule = "return_map" ----------------------------
+//
+// The paper's rule moves a flowing sphere by |V_z| dt (Eq. 4) or dz_x (Eq. 5) per step, so how
+// far the force overshoots its cap depends on dt. The return map instead moves the sphere down
+// by exactly the s that brings its force back to the cap, with the particle held where it is:
+//   vertical:  F_n(s) n_z(s) + t_z           = a(s) H            if iV
+//   lateral:  -F_n(s) n(s).e - t.e           = a(s) mu_a H       if iL
+// where d(s) = (dx, dy, dz + s) is the particle-sphere vector after the move, delta(s) =
+// r - |d(s)|, n(s) = d(s)/|d(s)|, F_n the Hertz force, t the contact's tangential force (held)
+// and a(s) = a_s r/(dz + s) (Eq. A.1). Both caps are met by the larger of the two moves. Newton
+// iterations from the linearised solution, kept inside [0, s_open] (s_open: the contact opens).
+struct ReturnMapResult {
+    double dz_normal, dz_scratch;  // the move, split as the flags say
+    // Work of the downward force over the move [J], exactly: along the move d(delta)/ds = -n_z,
+    // so the integral of F_n n_z ds is the Hertz strain energy released, plus t_z s.
+    double work;
+    bool vertical, lateral;
+};
+
+namespace detail {
+// g(s) = force - cap of one direction and its derivative, for the Newton iteration.
+struct CapResidual {
+    double dx, dy, dz, reach, coeff, t_along, cap_times_area;  // cap_times_area = a_s r H_cap
+    bool lateral;      // false: vertical (n_z), true: along e (-n.e)
+    double ex, ey;
+    void eval(double s, double& g, double& dg, double& force) const {
+        const double z = dz + s;
+        const double dist = std::sqrt(dx * dx + dy * dy + z * z);
+        const double delta = reach - dist;
+        const double dpos = delta > 0.0 ? delta : 0.0;
+        const double fn = coeff * dpos * std::sqrt(dpos);
+        const double dfn = -1.5 * coeff * std::sqrt(dpos) * (z / dist);  // dF_n/ds
+        double h, dh;  // the direction factor and its derivative
+        if (lateral) {
+            const double p = -(dx * ex + dy * ey);
+            h = p / dist;
+            dh = -h * z / (dist * dist);
+        } else {
+            h = z / dist;
+            dh = (1.0 - h * h) / dist;
+        }
+        force = fn * h + t_along;
+        const double cap = cap_times_area / z;
+        g = force - cap;
+        dg = dfn * h + fn * dh + cap_times_area / (z * z);
+    }
+};
+
+inline double solve_cap(const CapResidual& r, double s_open) {
+    double s = 0.0, lo = 0.0, hi = s_open;
+    for (int it = 0; it < 30; ++it) {
+        double g, dg, f;
+        r.eval(s, g, dg, f);
+        if (g > 0.0) lo = s; else hi = s;
+        double next = dg < 0.0 ? s - g / dg : 0.5 * (lo + hi);
+        if (!(next > lo && next < hi)) next = 0.5 * (lo + hi);  // keep Newton inside the bracket
+        if (std::abs(next - s) <= 1e-15 * (1.0 + s)) return next;
+        s = next;
+    }
+    return s;
+}
+}  // namespace detail
+
+// One contact: d = particle - sphere, f = contact force on the particle, fn_coeff the Hertz
+// coefficient 4/3 E* sqrt(R*), (ex, ey) the unit horizontal velocity (0 if none).
+inline ReturnMapResult return_map_wear(double dx, double dy, double dz, double fx, double fy,
+                                       double fz, double reach, double fn_coeff,
+                                       double area_per_sphere, double hardness,
+                                       double shear_hardness, double ex, double ey) {
+    const double area = effective_area(area_per_sphere, reach, dz);
+    const double fx_along = -(fx * ex + fy * ey);
+    ReturnMapResult out{0.0, 0.0, 0.0, flows_vertically(fz, area, hardness),
+                        flows_laterally(fx_along, area, shear_hardness)};
+    if (!out.vertical && !out.lateral) return out;
+    // the tangential part of the force, held during the move
+    const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double delta = reach - dist;
+    const double fn = fn_coeff * delta * std::sqrt(delta);
+    const double nx = dx / dist, ny = dy / dist, nz = dz / dist;
+    const double tx = fx - fn * nx, ty = fy - fn * ny, tz = fz - fn * nz;
+    const double rho2 = dx * dx + dy * dy;
+    const double s_open = std::sqrt(reach * reach - rho2) - dz;  // delta(s_open) = 0
+    double s_v = 0.0, s_l = 0.0;
+    if (out.vertical) {
+        const detail::CapResidual r{dx, dy, dz, reach, fn_coeff, tz,
+                                    area_per_sphere * reach * hardness, false, ex, ey};
+        s_v = detail::solve_cap(r, s_open);
+    }
+    if (out.lateral) {
+        const detail::CapResidual r{dx, dy, dz, reach, fn_coeff, -(tx * ex + ty * ey),
+                                    area_per_sphere * reach * shear_hardness, true, ex, ey};
+        s_l = detail::solve_cap(r, s_open);
+    }
+    const double s = s_v > s_l ? s_v : s_l;
+    out.dz_normal = out.vertical ? s_v : 0.0;
+    out.dz_scratch = s - out.dz_normal;
+    const double z = dz + s;
+    const double delta_after = reach - std::sqrt(rho2 + z * z);
+    const double d_after = delta_after > 0.0 ? delta_after : 0.0;
+    const auto strain = [&](double d) { return 0.4 * fn_coeff * d * d * std::sqrt(d); };
+    out.work = strain(delta) - strain(d_after) + tz * s;
+    return out;
+}
+
+}  // namespace wearsim::kernels
