@@ -217,15 +217,34 @@ TEST(Guards, StepCapStopsTheRun) {
 }
 
 TEST(AutoTimeStep, RuleOnThePaperScenes) {
-    // dt = min(t_c/1000, 0.01 delta_f/V) (engine/src/material.cpp)
+    // dt = min(t_c/1000, (tol/0.9) delta_f/V, 0.05 r_s/V) (engine/src/material.cpp)
     wearsim::Scene a = wearsim::test::fig4_normal(), b = wearsim::test::fig5_oblique();
-    EXPECT_NEAR(wearsim::auto_time_step(a), 8.4e-9, 0.1e-9);
-    EXPECT_NEAR(wearsim::auto_time_step(b), 10.9e-9, 0.1e-9);
+    EXPECT_NEAR(wearsim::auto_time_step(a), 0.931e-9, 0.01e-9);
+    EXPECT_NEAR(wearsim::auto_time_step(b), 3.01e-9, 0.01e-9);
     b.run.dt.reset();
     const wearsim::ImpactResult r = wearsim::run_impact(b);
     EXPECT_DOUBLE_EQ(r.dt, wearsim::auto_time_step(b));
     // auto-stepped Fig. 5 at 45 deg stays within the anchor's 2 % of the 10 ns LAMMPS result
     EXPECT_NEAR(r.wear_volume, 2.47848443564e-12, 0.02 * 2.47848443564e-12);
+}
+
+// run.tolerance: on the Fig. 4 scene the auto step meets the requested error of the wear
+// volume, measured against the Richardson limit of dt/8 and dt/64 (first order in dt).
+TEST(AutoTimeStep, MeetsTheToleranceOnTheFig4Scene) {
+    wearsim::Scene s = wearsim::test::fig4_normal();
+    s.run.dt.reset();
+    s.run.tolerance = 1e-2;
+    const wearsim::ImpactResult coarse = wearsim::run_impact(s);
+    s.run.dt = coarse.dt / 8;
+    const wearsim::ImpactResult fine = wearsim::run_impact(s);
+    s.run.dt = coarse.dt / 64;
+    const wearsim::ImpactResult finest = wearsim::run_impact(s);
+    const double limit = finest.wear_volume + (finest.wear_volume - fine.wear_volume) / 7.0;
+    const double error = std::abs(coarse.wear_volume / limit - 1.0);
+    std::printf("tolerance 1e-2: dt %.3g s, WV %.6e, limit %.6e, error %.2e\n", coarse.dt,
+                coarse.wear_volume, limit, error);
+    EXPECT_LT(error, 1e-2);
+    EXPECT_GT(error, 1e-3);  // and the step is not needlessly small
 }
 
 }  // namespace

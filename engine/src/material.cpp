@@ -30,22 +30,22 @@ ContactMaterial contact_material(const Scene& s) {
                                              nup)};
 }
 
-// dt = "auto": dt = min(t_c / 1000, 0.01 delta_f / V, 0.05 r_s / V), where
+// dt = "auto": dt = min(t_c / 1000, (tol / 0.9) delta_f / V, 0.05 r_s / V), where
 //  - t_c is the Hertz contact time of the particle on a single fixed sphere at the impact
 //    speed V (MODEL.md section 6). 1000 steps per elastic contact keep the velocity-Verlet
 //    error of the rebound far below 1e-3 (it is of order (dt/t_c)^2);
 //  - delta_f = (a_s H / (4/3 E* sqrt(R*)))^(2/3) is the overlap at which one sphere carries its
 //    flow force a_s H. The paper's flow rule moves a flowing sphere by |V_z| dt per step, so
-//    the force overshoots the cap by about 1.5 V dt / delta_f; 0.01 delta_f per step keeps that
-//    overshoot near 1.5 %.
+//    the force overshoots its cap by about 1.5 V dt / delta_f, and the wear volume converges to
+//    first order in dt with a relative error of c V dt / delta_f. Measured c (against the
+//    Richardson limit of dt and dt/8): 0.66 for the Fig. 4 scene and up to 0.8 at its other
+//    speeds and hardnesses; taking 0.9 keeps the error below tol = run.tolerance (default
+//    1e-3) on all of them. Single-aim oblique impacts near the flow threshold are not
+//    controlled this way (flow decisions jump with dt): README, "dt = auto";
 //  - and a step moves the particle by at most 0.05 r_s, half of what the tunnelling guard of
 //    the impact protocol allows (engine/src/impact.cpp).
-// For the paper's scenes this gives 8.4 ns (Fig. 4, set by delta_f) and 10.9 ns (Fig. 5, set
-// by t_c), close to the 10 ns that the LAMMPS anchor used.
-double particle_mass(const Scene& s) {
-    return s.projectile.density * 4.0 / 3.0 * kPi * std::pow(s.projectile.radius, 3);
-}
-
+// At the default tolerance this gives 0.93 ns for the Fig. 4 scene (set by delta_f) and
+// 3.3 ns for Fig. 5 (set by delta_f).
 double auto_time_step(const Scene& s) {
     const ContactMaterial cm = contact_material(s);
     const double mass = particle_mass(s);
@@ -56,8 +56,12 @@ double auto_time_step(const Scene& s) {
     const double flow_force =
         kernels::lattice_area_per_sphere(s.surface.spacing) * s.surface.hardness;
     const double flow_overlap = std::pow(flow_force / normal.coeff, 2.0 / 3.0);
-    return std::min({t_contact / 1000.0, 0.01 * flow_overlap / speed,
+    return std::min({t_contact / 1000.0, s.run.tolerance / 0.9 * flow_overlap / speed,
                      0.05 * s.surface.sphere_radius / speed});
+}
+
+double particle_mass(const Scene& s) {
+    return s.projectile.density * 4.0 / 3.0 * kPi * std::pow(s.projectile.radius, 3);
 }
 
 double time_step(const Scene& s) { return s.run.dt ? *s.run.dt : auto_time_step(s); }

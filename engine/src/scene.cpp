@@ -190,6 +190,9 @@ void validate(const Scene& scene) {
     non_negative("run.start_gap", r.start_gap, "m");
     at_least<std::int64_t>("run.max_steps", r.max_steps, 1);
     at_least("run.history_every", r.history_every, 1);
+    finite("run.tolerance", r.tolerance, "");
+    require(r.tolerance >= 1e-6 && r.tolerance <= 0.1, "run.tolerance", number(r.tolerance),
+            "a relative error from 1e-6 to 0.1 (the target of dt = \"auto\")");
     if (scene.is_scratch()) validate_scratch(scene);
 }
 

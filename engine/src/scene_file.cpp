@@ -396,6 +396,7 @@ const std::vector<Field>& fields() {
         {"run.start_gap", optional, quantity_of(&S::run, &RunSpec::start_gap, D::length)},
         {"run.max_steps", optional, integer_of(&S::run, &RunSpec::max_steps)},
         {"run.history_every", optional, integer_of(&S::run, &RunSpec::history_every)},
+        {"run.tolerance", optional, quantity_of(&S::run, &RunSpec::tolerance, D::dimensionless)},
         {"indentation.speed", optional, spec_quantity(&indentation, &IndentationSpec::speed, D::speed)},
         {"indentation.max_load", optional, spec_quantity(&indentation, &IndentationSpec::max_load, D::force)},
         {"indentation.dt", optional, indentation_dt()},

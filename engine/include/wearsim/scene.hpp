@@ -50,6 +50,7 @@ struct RunSpec {
     double start_gap = 10e-6;                 // particle bottom above the sphere tops at t=0 [m]
     std::int64_t max_steps = 20'000'000;      // step cap: a run that has not ended stops with an error
     int history_every = 1;                    // record one history sample every N steps
+    double tolerance = 1e-3;                  // target relative error of WV for dt = "auto"
 };
 
 // Scratching, first half (MODEL.md section 4, paper Sec. 4.3): the indenter ([projectile])
