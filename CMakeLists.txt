@@ -37,6 +37,7 @@ add_library(wearsim STATIC
   engine/src/impact.cpp
   engine/src/scene_file.cpp
   engine/src/output.cpp
+  engine/src/sweep.cpp
   engine/src/scratch.cpp
   engine/src/scratch_output.cpp
   engine/src/state.cpp)

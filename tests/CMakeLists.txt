@@ -9,7 +9,8 @@ add_executable(wearsim_tests
   test_lammps_anchor.cpp
   test_scene_file.cpp
   test_scratch.cpp
-  test_stability.cpp)
+  test_stability.cpp
+  test_sweep.cpp)
 target_link_libraries(wearsim_tests PRIVATE wearsim::wearsim GTest::gtest_main)
 target_compile_definitions(wearsim_tests PRIVATE
   WEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
@@ -18,5 +19,7 @@ gtest_discover_tests(wearsim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200)
 
 # Command-line tests: exit status and messages of the real binary (bad input -> status 2).
 add_subdirectory(cli)
+# `wearsim sweep` and `wearsim plot` through the real binary: threads, signals, resuming, SPECs.
+add_subdirectory(sweep)
 # Embedding: build a tiny program against an installed copy with find_package(wearsim CONFIG).
 add_subdirectory(install)

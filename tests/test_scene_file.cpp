@@ -708,7 +708,7 @@ TEST(scene_output, SurfaceAndHistoryCsv) {
     EXPECT_EQ(header.rfind("step,time,x,y,z,vx,vy,vz,wx,wy,wz,fx,fy,fz,contacts,", 0), 0u) << header;
     EXPECT_NE(header.find("wear_volume,kinetic_translational"), std::string::npos) << header;
     EXPECT_EQ(std::count(header.begin(), header.end(), ','), std::count(row.begin(), row.end(), ','));
-    EXPECT_EQ(row, "3,2.9999999999999997e-08,1,2,3,0,0,0,0,0,0,0,0,0,4,0,0,0,0.5,0,0,0,0,0.25,0,0,0.75\n");
+    EXPECT_EQ(row, "3,2.9999999999999997e-08,1,2,3,0,0,0,0,0,0,0,0,0,4,0,0,0,0.5,0,0,0,0,0.25,0,0,0,0.75\n");
     std::filesystem::remove_all(dir);
 }
 

@@ -1,10 +1,13 @@
 // wearsim: command-line front end.
 //
 //   wearsim run SCENE.toml [--set key=value]... [--out DIR]
+//   wearsim sweep SCENE.toml --vary KEY=SPEC... --out DIR [--aims N] [--threads N] (sweep_command.cpp)
+//   wearsim plot DIR [--y wear_parts] [--x KEY] [--curves KEY] [--where KEY=VALUE]... (plot_command.cpp)
 //   wearsim --version
 //
 // Exit status: 0 ok; 2 bad input (scene, override, command line, unreadable scene file);
-// 3 the run stopped (RunError); 1 anything else. Errors are one line on stderr.
+// 3 the run stopped (RunError); 130 a sweep interrupted by a signal (rerun to resume);
+// 1 anything else. Errors are one line on stderr.
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -23,6 +26,7 @@
 #include "wearsim/scene_file.hpp"
 #include "wearsim/scratch.hpp"
 #include "wearsim/scratch_output.hpp"
+#include "sweep_commands.hpp"
 
 #ifndef WEARSIM_VERSION
 #error "WEARSIM_VERSION (the project version) must be defined: see tools/CMakeLists.txt"
@@ -153,6 +157,10 @@ int main(int argc, char** argv) {
         ->allow_extra_args(false);
     run_cmd->add_option("--out,-o", opt.out,
                         "output directory (default: wearsim_out/<scene file stem>)");
+    wearsim::cli::SweepCommandOptions sweep_opt;
+    CLI::App* sweep_cmd = wearsim::cli::add_sweep_command(app, sweep_opt);
+    wearsim::cli::PlotCommandOptions plot_opt;
+    CLI::App* plot_cmd = wearsim::cli::add_plot_command(app, plot_opt);
 
     try {
         app.parse(argc, argv);
@@ -163,6 +171,8 @@ int main(int argc, char** argv) {
     }
 
     try {
+        if (sweep_cmd->parsed()) return wearsim::cli::run_sweep_command(sweep_opt);
+        if (plot_cmd->parsed()) return wearsim::cli::run_plot_command(plot_opt);
         return run(opt);
     } catch (const wearsim::InputError& e) {
         return fail(bad_input, "error", e.what());

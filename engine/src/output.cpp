@@ -3,7 +3,6 @@
 #include "wearsim/output.hpp"
 
 #include <cerrno>
-#include <cinttypes>
 #include <cstdio>
 #include <cstring>
 #include <stdexcept>
@@ -11,28 +10,27 @@
 #include <nlohmann/json.hpp>
 
 #include "wearsim/models.hpp"
+#include "text.hpp"
 
 namespace wearsim {
 
 namespace {
 
 using Json = nlohmann::ordered_json;  // keys in the order written, not sorted
+using detail::append_csv;
 
 Json vector_json(const std::array<double, 3>& v) { return Json::array({v[0], v[1], v[2]}); }
 
 Json energy_json(const EnergyTerms& e) {
     Json j;
-    j["kinetic_translational"] = e.kinetic_translational;
-    j["kinetic_rotational"] = e.kinetic_rotational;
-    j["strain_normal"] = e.strain_normal;
-    j["strain_tangential"] = e.strain_tangential;
-    j["friction"] = e.friction;
-    j["wear"] = e.wear;
-    j["external_work"] = e.external_work;
-    j["stiffness_work"] = e.stiffness_work;
-    j["total"] = e.total();
+    visit_energy_terms(e, [&](std::string_view name, double v) { j[std::string(name)] = v; });
     return j;
 }
+
+Json field_json(double v) { return v; }
+Json field_json(std::int64_t v) { return v; }
+Json field_json(const std::array<double, 3>& v) { return vector_json(v); }
+Json field_json(const EnergyTerms& e) { return energy_json(e); }
 
 // The scene in SI, with the key names of the scene file; dt is the time step actually used.
 Json scene_json(const Scene& scene) {
@@ -93,45 +91,14 @@ void check_written(std::ofstream& out, const std::filesystem::path& file) {
     if (!out) throw std::runtime_error("writing " + file.string() + " failed");
 }
 
-// Appends one CSV field: ",%.17g" (17 significant digits read back to the same double).
-void append(std::string& line, double v) {
-    char buf[40];
-    const int n = std::snprintf(buf, sizeof buf, ",%.17g", v);
-    line.append(buf, static_cast<std::size_t>(n));
-}
-
-void append(std::string& line, std::int64_t v) {
-    char buf[32];
-    const int n = std::snprintf(buf, sizeof buf, ",%" PRId64, v);
-    line.append(buf, static_cast<std::size_t>(n));
-}
-
 }  // namespace
 
 std::string summary_json(const Scene& scene, const ImpactResult& r) {
     Json j;
     j["wearsim_version"] = WEARSIM_VERSION;
-    j["wear_volume"] = r.wear_volume;
-    j["wear_volume_normal"] = r.wear_volume_normal;
-    j["wear_volume_scratch"] = r.wear_volume_scratch;
-    j["cor"] = r.cor;
-    j["rebound_angle_deg"] = r.rebound_angle_deg;
-    j["deviation_angle_deg"] = r.deviation_angle_deg;
-    j["max_depth"] = r.max_depth;
-    j["crater_depth"] = r.crater_depth;
-    j["contact_time"] = r.contact_time;
-    j["steps"] = r.steps;
-    j["dt"] = r.dt;
-    j["max_contacts"] = r.max_contacts;
-    j["max_flowing_vertical"] = r.max_flowing_vertical;
-    j["max_flowing_lateral"] = r.max_flowing_lateral;
-    j["max_normal_force"] = r.max_normal_force;
-    j["rebound_velocity"] = vector_json(r.rebound_velocity);
-    j["rebound_angular_velocity"] = vector_json(r.rebound_angular_velocity);
-    j["energy_initial"] = energy_json(r.energy_initial);
-    j["energy_final"] = energy_json(r.energy_final);
-    j["energy_balance_error"] = r.energy_balance_error;
-    j["energy_balance_error_max"] = r.energy_balance_error_max;
+    visit_impact_results(r, [&](std::string_view name, const auto& v) {
+        j[std::string(name)] = field_json(v);
+    });
     j["wall_time"] = r.wall_time;
     j["scene"] = scene_json(scene);
     return j.dump(2) + "\n";
@@ -153,11 +120,11 @@ void write_surface_csv(const std::filesystem::path& file, const SurfaceSnapshot&
     std::string line;
     for (std::size_t i = 0; i < n; ++i) {
         line = std::to_string(i);
-        append(line, surface.x[i]);
-        append(line, surface.y[i]);
-        append(line, surface.z[i]);
-        append(line, surface.z0[i]);
-        append(line, surface.z0[i] - surface.z[i]);
+        append_csv(line, surface.x[i]);
+        append_csv(line, surface.y[i]);
+        append_csv(line, surface.z[i]);
+        append_csv(line, surface.z0[i]);
+        append_csv(line, surface.z0[i] - surface.z[i]);
         line += '\n';
         out << line;
     }
@@ -169,23 +136,19 @@ HistoryCsvWriter::HistoryCsvWriter(const std::filesystem::path& file)
     out_ << "step,time,x,y,z,vx,vy,vz,wx,wy,wz,fx,fy,fz,contacts,flowing_vertical,"
             "flowing_lateral,wear_volume,kinetic_translational,kinetic_rotational,"
             "strain_normal,strain_tangential,friction,wear,external_work,stiffness_work,"
-            "energy_total\n";
+            "lever_work,energy_total\n";
 }
 
 void HistoryCsvWriter::on_sample(const HistorySample& s) {
     std::string line = std::to_string(s.step);
-    append(line, s.time);
+    append_csv(line, s.time);
     for (const auto* v : {&s.position, &s.velocity, &s.angular_velocity, &s.force})
-        for (double c : *v) append(line, c);
-    append(line, std::int64_t{s.contacts});
-    append(line, std::int64_t{s.flowing_vertical});
-    append(line, std::int64_t{s.flowing_lateral});
-    append(line, s.wear_volume);
-    const EnergyTerms& e = s.energy;
-    for (double v : {e.kinetic_translational, e.kinetic_rotational, e.strain_normal,
-                     e.strain_tangential, e.friction, e.wear, e.external_work, e.stiffness_work,
-                     e.total()})
-        append(line, v);
+        for (double c : *v) append_csv(line, c);
+    append_csv(line, std::int64_t{s.contacts});
+    append_csv(line, std::int64_t{s.flowing_vertical});
+    append_csv(line, std::int64_t{s.flowing_lateral});
+    append_csv(line, s.wear_volume);
+    visit_energy_terms(s.energy, [&](std::string_view, double v) { append_csv(line, v); });
     line += '\n';
     out_ << line;
     if (!out_) throw std::runtime_error("writing history.csv failed");

@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "wearsim/error.hpp"
+#include "wearsim/output.hpp"
 
 namespace wearsim {
 namespace {
@@ -102,9 +103,13 @@ void write_indentation_csv(const std::filesystem::path& file, const IndentationR
 
 void write_scratch_csv(const std::filesystem::path& file, const ScratchResult& r) {
     std::ofstream out = open_csv(file);
-    out << "step,distance,depth,force_x,force_z,area_vertical,area_lateral,area_contact,"
-           "wear_volume,contacts,flowing_vertical,flowing_lateral,kinetic_translational,"
-           "strain_normal,strain_tangential,friction,wear,external_work,stiffness_work,lever_work\n";
+    std::string header = "step,distance,depth,force_x,force_z,area_vertical,area_lateral,"
+                         "area_contact,wear_volume,contacts,flowing_vertical,flowing_lateral";
+    visit_energy_terms(EnergyTerms{}, [&](std::string_view name, double) {
+        header += ',';
+        header += name;
+    });
+    out << header << '\n';
     for (const ScratchSample& s : r.samples) {
         std::string line = std::to_string(s.step);
         for (double v : {s.distance, s.depth, s.force_x, s.force_z, s.area_vertical,
@@ -112,10 +117,7 @@ void write_scratch_csv(const std::filesystem::path& file, const ScratchResult& r
             put(line, v);
         for (int c : {s.contacts, s.flowing_vertical, s.flowing_lateral})
             put(line, static_cast<long long>(c));
-        const EnergyTerms& e = s.energy;
-        for (double v : {e.kinetic_translational, e.strain_normal, e.strain_tangential,
-                         e.friction, e.wear, e.external_work, e.stiffness_work, e.lever_work})
-            put(line, v);
+        visit_energy_terms(s.energy, [&](std::string_view, double v) { put(line, v); });
         out << line << '\n';
     }
     if (!out) throw RunError("cannot write " + file.string());

@@ -1,16 +1,84 @@
 // Result files of a run: summary.json, history.csv, surface.csv (SI units).
 #pragma once
 
+#include <array>
+#include <cstdint>
 #include <filesystem>
 #include <fstream>
 #include <string>
+#include <string_view>
+#include <type_traits>
 
 #include "wearsim/results.hpp"
 #include "wearsim/scene.hpp"
 
 namespace wearsim {
 
-// summary.json: the keys of ImpactResult (wear_volume, wear_volume_normal, ..., wall_time).
+// The results of an impact in summary.json order, without wall_time (it differs from run to run):
+// f(name, value), value a double, std::int64_t, std::array<double, 3> or EnergyTerms. The one
+// list behind summary.json and the sweep tables (wearsim/sweep.hpp), so that they cannot differ.
+template <class F>
+void visit_impact_results(const ImpactResult& r, F&& f) {
+    f("wear_volume", r.wear_volume);
+    f("wear_volume_normal", r.wear_volume_normal);
+    f("wear_volume_scratch", r.wear_volume_scratch);
+    f("cor", r.cor);
+    f("rebound_angle_deg", r.rebound_angle_deg);
+    f("deviation_angle_deg", r.deviation_angle_deg);
+    f("max_depth", r.max_depth);
+    f("crater_depth", r.crater_depth);
+    f("contact_time", r.contact_time);
+    f("steps", r.steps);
+    f("dt", r.dt);
+    f("max_contacts", std::int64_t{r.max_contacts});
+    f("max_flowing_vertical", std::int64_t{r.max_flowing_vertical});
+    f("max_flowing_lateral", std::int64_t{r.max_flowing_lateral});
+    f("max_normal_force", r.max_normal_force);
+    f("max_omega_dt", r.max_omega_dt);
+    f("rebound_velocity", r.rebound_velocity);
+    f("rebound_angular_velocity", r.rebound_angular_velocity);
+    f("energy_initial", r.energy_initial);
+    f("energy_final", r.energy_final);
+    f("energy_balance_error", r.energy_balance_error);
+    f("energy_balance_error_max", r.energy_balance_error_max);
+}
+
+// The terms of EnergyTerms in summary.json order, the total last: f(name, value).
+template <class F>
+void visit_energy_terms(const EnergyTerms& e, F&& f) {
+    f("kinetic_translational", e.kinetic_translational);
+    f("kinetic_rotational", e.kinetic_rotational);
+    f("strain_normal", e.strain_normal);
+    f("strain_tangential", e.strain_tangential);
+    f("friction", e.friction);
+    f("wear", e.wear);
+    f("external_work", e.external_work);
+    f("stiffness_work", e.stiffness_work);
+    f("lever_work", e.lever_work);
+    f("total", e.total());
+}
+
+// visit_impact_results flattened to scalars, named by their summary.json path
+// ("rebound_velocity.x", "energy_final.total"): f(name, value), value a double or std::int64_t.
+template <class F>
+void visit_scalar_results(const ImpactResult& r, F&& f) {
+    visit_impact_results(r, [&](std::string_view name, const auto& v) {
+        using T = std::decay_t<decltype(v)>;
+        if constexpr (std::is_same_v<T, std::array<double, 3>>) {
+            constexpr std::array<std::string_view, 3> axes{"x", "y", "z"};
+            for (std::size_t k = 0; k < 3; ++k)
+                f(std::string(name) + '.' + std::string(axes[k]), v[k]);
+        } else if constexpr (std::is_same_v<T, EnergyTerms>) {
+            visit_energy_terms(v, [&](std::string_view term, double t) {
+                f(std::string(name) + '.' + std::string(term), t);
+            });
+        } else {
+            f(std::string(name), v);
+        }
+    });
+}
+
+// summary.json: wearsim_version, visit_impact_results, wall_time and the scene as run. (wear_volume, wear_volume_normal, ..., wall_time).
 std::string summary_json(const Scene& scene, const ImpactResult& result);
 void write_summary_json(const std::filesystem::path& file, const Scene& scene,
                         const ImpactResult& result);

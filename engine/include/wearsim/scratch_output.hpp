@@ -19,7 +19,7 @@ std::string scratch_summary_json(const Scene& scene, const ScratchStudy& study);
 void write_indentation_csv(const std::filesystem::path& file, const IndentationResult& r);
 
 // scratch_<load>.csv: step, distance, depth, force_x, force_z, area_vertical, area_lateral,
-// area_contact, wear_volume, contacts, flowing counts, energy terms.
+// area_contact, wear_volume, contacts, flowing counts, the energy terms of summary.json.
 void write_scratch_csv(const std::filesystem::path& file, const ScratchResult& r);
 
 // "scratch_5000N.csv" for a load of 5 kN (the load in newtons, shortest exact text).

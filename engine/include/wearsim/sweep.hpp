@@ -1,0 +1,176 @@
+// Sweeps: many independent impacts of one scene, each case with its own overrides, run in
+// parallel and streamed to DIR/results.csv (one row per case, written as cases finish), then
+// summarised per parameter point in DIR/points.csv (mean, standard deviation and standard error
+// over the point's aim points). A case is exactly `wearsim run SCENE --set ...` with its
+// overrides: the scene text parsed with base + case overrides (what load_scene does), then
+// run_impact. An interrupted sweep resumes from results.csv, skipping the finished cases.
+#pragma once
+
+#include <array>
+#include <atomic>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "wearsim/impact.hpp"
+#include "wearsim/results.hpp"
+#include "wearsim/scene.hpp"
+#include "wearsim/scene_file.hpp"
+
+namespace wearsim {
+
+// One value of a swept key.
+struct SweepValue {
+    std::string text;  // given to the scene as the override's value: "22.5 deg", "0.1", "rigid"
+    std::string si;    // written to the tables: the value in SI, shortest exact form ("0.1"), or the word
+};
+
+// Keys varied together: the one key of a --vary KEY=SPEC, or the columns of a --cases file.
+struct SweepAxis {
+    std::string source;                           // as given: "impact.angle=15:90:7.5 deg", a file
+    std::vector<std::string> keys;
+    std::vector<std::vector<SweepValue>> points;  // points[p][k] is the value of keys[k]
+};
+
+// SPEC is a list "30,35,40" or an inclusive range "start:stop:step" ("15:90:5", a negative step
+// counts down), optionally followed by a unit that applies to every number written without one
+// ("1,2,4 GPa", "15:90:7.5 deg"). A list element may also be a word ("rigid", "auto"). Range
+// values are start + k step (no accumulated rounding); stop is included when it lies within
+// 1e-9 steps of one. Throws InputError("--vary", KEY=SPEC, what was expected).
+std::vector<SweepValue> parse_sweep_spec(std::string_view key, std::string_view spec);
+SweepAxis parse_vary(std::string_view key_equals_spec);
+
+// A CSV file of cases: the header names scene keys, each row is one parameter point. A value is
+// a number with an optional unit (30 deg) or else given to the scene as written (rigid; quote
+// one that holds a comma: "[""1 mm"", ""0 mm""]"). Lines starting with '#' and blank lines are
+// skipped. Throws InputError naming the file and line.
+SweepAxis read_cases_csv(const std::filesystem::path& file);
+
+inline constexpr std::uint64_t kDefaultAimSeed = 1;
+
+// Aim point `index` for `seed`: uniform over the lattice's primitive cell, spanned by (0, d) and
+// (d sqrt(3)/2, d/2) from the origin sphere (d = surface.spacing). Counter-based (splitmix64 of
+// seed and index), so it depends on nothing else: not on the thread or order of the cases.
+std::array<double, 2> aim_point(std::uint64_t seed, std::uint64_t index, double spacing);
+
+// The cases of a sweep: the Cartesian product of the axes (the first axis varies slowest),
+// times `aims` aim points per parameter point (innermost). Case id = point id * aims + aim.
+class SweepPlan {
+public:
+    // Reads the scene file (InputError as load_scene: missing, unreadable, invalid with the base
+    // overrides). Throws InputError for an unknown varied key, a key varied twice or also given
+    // with --set, impact.aim together with aims > 0, a scratch scene, or too many cases.
+    // aims = 0: the scene's own aim, no aim columns.
+    SweepPlan(std::filesystem::path scene, std::vector<Override> base, std::vector<SweepAxis> axes,
+              int aims = 0, std::uint64_t seed = kDefaultAimSeed);
+
+    const std::filesystem::path& scene_path() const { return scene_path_; }
+    const std::vector<Override>& base() const { return base_; }
+    const std::vector<SweepAxis>& axes() const { return axes_; }
+    const std::vector<std::string>& varied_keys() const { return varied_keys_; }
+    int aims() const { return aims_; }
+    std::uint64_t seed() const { return seed_; }
+
+    std::size_t points() const { return points_; }
+    std::size_t aims_per_point() const { return aims_ > 0 ? static_cast<std::size_t>(aims_) : 1; }
+    std::size_t cases() const { return points_ * aims_per_point(); }
+
+    // Values of varied_keys() at parameter point `point`.
+    std::vector<const SweepValue*> point_values(std::size_t point) const;
+
+    // Case `id` as `wearsim run` would take it: the overrides in order (base, the point's
+    // values, then impact.aim with aims > 0) and the scene they give. The aim needs the case's
+    // lattice spacing, so when surface.spacing is varied case_overrides parses the scene too.
+    // Both throw InputError for an impossible case.
+    std::vector<Override> case_overrides(std::size_t id) const;
+    Scene case_scene(std::size_t id) const;
+
+    // The '#' lines that open both tables: engine version, scene (path and a hash of its text),
+    // overrides, axes, aims, number of cases. A resumed sweep must have the same lines.
+    std::vector<std::string> header() const;
+    // Columns of results.csv: case, the varied keys, [aim, aim_x, aim_y], the scalar results
+    // (visit_scalar_results), wall_time, status.
+    std::vector<std::string> results_columns() const;
+
+private:
+    Scene parse(const std::vector<Override>& overrides) const;
+
+    std::filesystem::path scene_path_;
+    std::string scene_text_;
+    std::vector<Override> base_;
+    std::vector<SweepAxis> axes_;
+    std::vector<std::string> varied_keys_;
+    int aims_ = 0;
+    std::uint64_t seed_ = kDefaultAimSeed;
+    std::size_t points_ = 1;
+    double base_spacing_ = 0;  // surface.spacing with the base overrides
+};
+
+// The outcome of one case: its results, or why it has none.
+struct CaseOutcome {
+    std::optional<std::array<double, 2>> aim;  // with aims > 0, once the scene could be read
+    std::optional<ImpactResult> result;        // empty when the case failed
+    std::string status;                        // "ok", "error: <message>", "run stopped: <message>"
+    double wall_time = 0;                      // reading the scene and running it [s]
+};
+
+// Runs case `id` in `workspace`. InputError and RunError become the status; anything else
+// (out of memory, a bug) is thrown.
+CaseOutcome run_case(const SweepPlan& plan, std::size_t id, Workspace& workspace);
+
+// Its results.csv row, '\n'-terminated. Numbers are written so that they read back to the same
+// doubles (%.17g); only wall_time differs between two runs of the same case.
+std::string results_row(const SweepPlan& plan, std::size_t id, const CaseOutcome& outcome);
+
+struct SweepProgress {
+    std::size_t total = 0;    // cases of the sweep
+    std::size_t done = 0;     // finished, this call and earlier ones
+    std::size_t failed = 0;   // of those, with a status other than "ok"
+    std::size_t ran = 0;      // finished in this call
+    double elapsed = 0;       // seconds since this call started
+};
+
+struct SweepOptions {
+    std::filesystem::path out;                // DIR: results.csv, points.csv
+    int threads = 0;                          // worker threads; 0: all cores
+    const std::atomic<bool>* stop = nullptr;  // once true (a signal handler), no new case starts
+    // Called after each finished case, one call at a time (under the results writer's lock).
+    std::function<void(const SweepProgress&)> on_progress;
+};
+
+struct SweepSummary {
+    SweepProgress progress;
+    std::size_t resumed = 0;  // cases found finished in DIR/results.csv at the start
+    bool complete = false;    // every case has a row; results.csv is sorted, points.csv written
+};
+
+// Runs the sweep into options.out. Resumes from an existing DIR/results.csv of the same sweep
+// (same header; a torn last row, as a kill can leave, is dropped and run again); a results.csv
+// of another sweep is an InputError. When every case has a row, results.csv is rewritten in
+// case order (so it is byte-identical for any thread count apart from wall_time) and points.csv
+// is written. Memory does not grow with the number of cases beyond a few bytes per case.
+SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options);
+
+// ---- reading the tables ------------------------------------------------------------------------
+
+// One CSV line split into fields (RFC 4180 quotes); empty if a quote is not closed.
+std::optional<std::vector<std::string>> split_csv_line(std::string_view line);
+
+// A whole results.csv or points.csv: the '#' lines (without "# "), the columns, the rows.
+struct SweepTable {
+    std::vector<std::string> header;
+    std::vector<std::string> columns;
+    std::vector<std::vector<std::string>> rows;
+
+    // Index of a column; std::out_of_range naming it if there is none.
+    std::size_t column(std::string_view name) const;
+    // header line "<label>: <value>" -> every value of that label, in order ("set" -> overrides).
+    std::vector<std::string> header_values(std::string_view label) const;
+};
+SweepTable read_sweep_table(const std::filesystem::path& file);
+
+}  // namespace wearsim

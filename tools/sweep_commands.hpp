@@ -1,0 +1,47 @@
+// `wearsim sweep` (sweep_command.cpp) and `wearsim plot` (plot_command.cpp): the command-line
+// front end of wearsim/sweep.hpp. main() registers them and runs the one parsed, inside its own
+// error handling (InputError -> status 2, RunError -> 3).
+#pragma once
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include <CLI/CLI.hpp>
+
+#include "wearsim/sweep.hpp"
+
+namespace wearsim::cli {
+
+// Exit status of a sweep stopped by SIGINT or SIGTERM (128 + SIGINT, as a shell reports it).
+inline constexpr int kExitInterrupted = 130;
+
+struct SweepCommandOptions {
+    std::filesystem::path scene;
+    std::vector<std::string> vary;  // KEY=SPEC
+    std::filesystem::path cases;    // CSV of cases, or empty
+    std::vector<std::string> sets;  // KEY=VALUE, for every case
+    std::filesystem::path out;
+    int threads = 0;  // 0: all cores
+    int aims = 0;     // 0: the scene's aim
+    std::uint64_t seed = kDefaultAimSeed;
+    bool quiet = false;
+};
+CLI::App* add_sweep_command(CLI::App& app, SweepCommandOptions& options);
+int run_sweep_command(const SweepCommandOptions& options);
+
+struct PlotCommandOptions {
+    std::filesystem::path dir;          // the sweep's --out
+    std::string y = "wear_parts";       // wear, wear_parts, cor, deviation
+    std::string x;                      // a varied key; default: the first
+    std::string curves;                 // a varied key, one curve per value; default: none
+    std::vector<std::string> where;     // KEY=VALUE: the value of each other varied key
+    bool eq16 = false;                  // add Eq. 16, m V_z^2 / (2 H)
+    std::string title;
+    std::filesystem::path out;          // PNG; default DIR/<y>_vs_<x>.png
+};
+CLI::App* add_plot_command(CLI::App& app, PlotCommandOptions& options);
+int run_plot_command(const PlotCommandOptions& options);
+
+}  // namespace wearsim::cli
