@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <sstream>
 
 #include "stepper.hpp"
@@ -23,7 +24,8 @@ constexpr double kPi = std::numbers::pi;
 constexpr double kImpactBalanceLimit = 0.02;
 
 template <class Flow, class Tangential>
-ImpactResult integrate(const Scene& scene, Surface& surface, const Tangential& tangential,
+ImpactResult integrate(const Scene& scene, Surface& surface, detail::ContactBuffers& cb,
+                       const Tangential& tangential,
                        HistoryObserver* history) {
     const auto t_start = std::chrono::steady_clock::now();
     const double dt = time_step(scene);
@@ -59,7 +61,6 @@ ImpactResult integrate(const Scene& scene, Surface& surface, const Tangential& t
           << "step of at most " << 0.1 * rs / scene.impact.speed << " s (or run.dt = \"auto\")";
         throw RunError(m.str());
     }
-    detail::ContactBuffers cb(static_cast<std::size_t>(surface.grid.max_in_box(reach)), sp.size());
     detail::Stepper<Tangential, Flow> stepper(scene, surface, tangential, st, cb);
     detail::FreeMotion motion;
     ImpactResult res;
@@ -151,6 +152,7 @@ ImpactResult integrate(const Scene& scene, Surface& surface, const Tangential& t
 struct Workspace::Storage {
     SurfaceSpec lattice;  // the lattice `surface` was built for
     Surface surface;
+    std::optional<detail::ContactBuffers> buffers;  // sized for the largest particle so far
 };
 
 Workspace::Workspace() = default;
@@ -185,8 +187,21 @@ ImpactResult run_impact(const Scene& scene, Workspace& workspace, HistoryObserve
         reset(storage->surface);
     }
     Surface& surface = storage->surface;
+    // The per-contact buffers are kept too: a run on a reused workspace allocates nothing but
+    // its result. Their only state across steps is last_touch, which restarts with the steps.
+    const auto capacity = static_cast<std::size_t>(
+        surface.grid.max_in_box(scene.projectile.radius + scene.surface.sphere_radius));
+    if (!storage->buffers || storage->buffers->capacity() < capacity ||
+        storage->buffers->last_touch.size() != surface.spheres.size()) {
+        storage->buffers.emplace(capacity, surface.spheres.size());
+    } else {
+        storage->buffers->sphere.clear();
+        storage->buffers->previous.clear();
+        std::fill(storage->buffers->last_touch.begin(), storage->buffers->last_touch.end(), -1);
+    }
+    detail::ContactBuffers& buffers = *storage->buffers;
     return detail::with_models(scene, [&](const auto& tangential, auto flow) {
-        return integrate<decltype(flow)>(scene, surface, tangential, history);
+        return integrate<decltype(flow)>(scene, surface, buffers, tangential, history);
     });
 }
 
