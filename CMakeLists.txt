@@ -38,6 +38,7 @@ add_library(wearsim STATIC
   engine/src/scene_file.cpp
   engine/src/output.cpp
   engine/src/sweep.cpp
+  engine/src/converge.cpp
   engine/src/scratch.cpp
   engine/src/scratch_output.cpp
   engine/src/state.cpp)

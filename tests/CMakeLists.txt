@@ -10,6 +10,7 @@ add_executable(wearsim_tests
   test_scene_file.cpp
   test_scratch.cpp
   test_stability.cpp
+  test_converge.cpp
   test_sweep.cpp)
 target_link_libraries(wearsim_tests PRIVATE wearsim::wearsim GTest::gtest_main)
 target_compile_definitions(wearsim_tests PRIVATE

@@ -1,5 +1,6 @@
 find_package(CLI11 2 REQUIRED)
-add_executable(wearsim_cli wearsim_main.cpp sweep_command.cpp plot_command.cpp)
+add_executable(wearsim_cli wearsim_main.cpp sweep_command.cpp plot_command.cpp
+  converge_command.cpp)
 set_target_properties(wearsim_cli PROPERTIES OUTPUT_NAME wearsim
   RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 target_link_libraries(wearsim_cli PRIVATE wearsim::wearsim CLI11::CLI11)

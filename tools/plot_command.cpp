@@ -139,6 +139,8 @@ double eq16(const SweepTable& t, const std::vector<std::string>& keys,
     return particle_mass(s) * vz * vz / (2 * s.surface.hardness);
 }
 
+}  // namespace
+
 void run_gnuplot(const fs::path& script) {
     const std::string file = script.string();
     char* argv[] = {const_cast<char*>("gnuplot"), const_cast<char*>(file.c_str()), nullptr};
@@ -153,8 +155,6 @@ void run_gnuplot(const fs::path& script) {
     if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
         throw RunError("gnuplot failed on " + file);
 }
-
-}  // namespace
 
 CLI::App* add_plot_command(CLI::App& app, PlotCommandOptions& o) {
     CLI::App* cmd = app.add_subcommand(

@@ -29,6 +29,20 @@ struct SweepCommandOptions {
     bool quiet = false;
 };
 CLI::App* add_sweep_command(CLI::App& app, SweepCommandOptions& options);
+
+// Runs gnuplot on a script (RunError if gnuplot is missing or fails).
+void run_gnuplot(const std::filesystem::path& script);
+
+// `wearsim converge` (converge_command.cpp): error against run time, wearsim/converge.hpp.
+struct ConvergeCommandOptions {
+    std::filesystem::path scene;
+    std::vector<std::string> sets;
+    std::filesystem::path out;
+    int dt_levels = 5, resolution_levels = 3, aims = 0, threads = 0;
+    bool plot = true;
+};
+CLI::App* add_converge_command(CLI::App& app, ConvergeCommandOptions& options);
+int run_converge_command(const ConvergeCommandOptions& options);
 int run_sweep_command(const SweepCommandOptions& options);
 
 struct PlotCommandOptions {

@@ -161,6 +161,8 @@ int main(int argc, char** argv) {
     CLI::App* sweep_cmd = wearsim::cli::add_sweep_command(app, sweep_opt);
     wearsim::cli::PlotCommandOptions plot_opt;
     CLI::App* plot_cmd = wearsim::cli::add_plot_command(app, plot_opt);
+    wearsim::cli::ConvergeCommandOptions converge_opt;
+    CLI::App* converge_cmd = wearsim::cli::add_converge_command(app, converge_opt);
 
     try {
         app.parse(argc, argv);
@@ -173,6 +175,7 @@ int main(int argc, char** argv) {
     try {
         if (sweep_cmd->parsed()) return wearsim::cli::run_sweep_command(sweep_opt);
         if (plot_cmd->parsed()) return wearsim::cli::run_plot_command(plot_opt);
+        if (converge_cmd->parsed()) return wearsim::cli::run_converge_command(converge_opt);
         return run(opt);
     } catch (const wearsim::InputError& e) {
         return fail(bad_input, "error", e.what());

@@ -167,3 +167,14 @@ wearsim_cli_test(scratch_too_long 2 [=[^wearsim: error: scratch\.distance = 0\.0
 wearsim_cli_test(scratch_shear_ratio_warning 0 [=[^wearsim: warning: surface\.shear_hardness_ratio = 0\.6 is not below surface\.friction]=]
   run ${SCRATCH} --set surface.shear_hardness_ratio=0.6 --set "scratch.loads=[\"300 N\"]"
   --out ${WORK}/out_scratch_warn)
+
+# ---- wearsim converge -------------------------------------------------------------------------
+add_test(NAME cli.converge_tiny_scene
+  COMMAND ${CHECK} --status 0 --stdout "reference WV" --out ${WORK}/out_converge
+    --files converge.csv
+    -- $<TARGET_FILE:wearsim_cli> converge ${TINY} --dt-levels 3 --resolution-levels 2 --no-plot
+    --out ${WORK}/out_converge
+  WORKING_DIRECTORY ${WORK})
+set_tests_properties(cli.converge_tiny_scene PROPERTIES LABELS cli TIMEOUT 300)
+wearsim_cli_test(converge_bad_levels 2 [=[^wearsim: error: --dt-levels = 40: expected 0 to 12 rungs]=]
+  converge ${TINY} --dt-levels 40 --out ${WORK}/out_converge_bad)
