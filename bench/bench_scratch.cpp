@@ -4,35 +4,29 @@
 // Run: build/bench/wearsim_bench --benchmark_filter=scratch
 #include <benchmark/benchmark.h>
 
-#include <array>
 #include <cstdint>
 
+#include <string>
+#include <vector>
+
+#include <wearsim/scene_file.hpp>
 #include <wearsim/scratch.hpp>
 
 namespace {
 
-// The Fig. 10 scene (scenes/paper_fig10_scratch.toml), built in code.
-wearsim::Scene fig10_scene(std::vector<double> loads, double duration) {
-    wearsim::Scene s;
-    s.projectile.radius = 0.01;
-    s.projectile.density = 8000;
-    s.surface.hardness = 1.7e9;
-    s.surface.shear_hardness_ratio = 0.25;
-    s.run.dt = 1e-6;
-    s.indentation.emplace();
-    s.indentation->dt = 2e-6;
-    s.indentation->aim = {-40e-3, 0.0};
-    s.scratch.emplace();
-    s.scratch->loads = std::move(loads);
-    s.scratch->duration = duration;
-    s.scratch->fit_window = std::array<double, 2>{20e-3, 80e-3};
-    return s;
+// The shipped Fig. 10 scene with the given loads (scenes/paper_fig10_scratch.toml: 0.4 s at
+// 0.2 m/s, dt 1 us, indentation at 2 us).
+wearsim::Scene fig10_scene(const std::vector<double>& loads) {
+    std::string list = "[";
+    for (double l : loads) list += (list.size() > 1 ? ", " : "") + std::to_string(l);
+    return wearsim::load_scene(std::string(WEARSIM_SOURCE_DIR) + "/scenes/paper_fig10_scratch.toml",
+                               {{"scratch.loads", list + "]"}});
 }
 
 // One load's scratch from its saved state, 0.4 s of simulated time (400,000 steps).
 void BM_scratch_one_load(benchmark::State& state) {
     const double load = static_cast<double>(state.range(0));
-    const wearsim::Scene scene = fig10_scene({load}, 0.4);
+    const wearsim::Scene scene = fig10_scene({load});
     const wearsim::IndentationResult in = wearsim::run_indentation(scene, {load});
     std::int64_t steps = 0;
     double rate = 0;
@@ -52,7 +46,7 @@ BENCHMARK(BM_scratch_one_load)->Arg(5000)->Arg(21000)->Unit(benchmark::kSecond)-
 // The whole Fig. 10 study: indentation once, every load's scratch concurrently.
 void BM_scratch_fig10_study(benchmark::State& state) {
     const wearsim::Scene scene =
-        fig10_scene({500, 1000, 1500, 2000, 3000, 5000, 8000, 12000, 16000, 21000}, 0.4);
+        fig10_scene({500, 1000, 1500, 2000, 3000, 5000, 8000, 12000, 16000, 21000});
     for (auto _ : state) {
         const wearsim::ScratchStudy study =
             wearsim::run_scratch_study(scene, static_cast<int>(state.range(0)));

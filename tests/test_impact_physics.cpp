@@ -60,15 +60,19 @@ TEST(HertzClosedForm, RigidParticle) {
     expect_hertz(s, 200e9 / (1 - 0.3 * 0.3));
 }
 
-TEST(HertzClosedForm, ObliqueFrictionlessKeepsTangentialVelocity) {
+// No friction, elastic, one sphere, 60 deg: the rebound mirrors the approach about the contact
+// normal. The path aims at the sphere's top, but the first touch (10 um above it) is slightly
+// before it, which tilts the normal: measured deviation -0.20 deg. No tangential law, so no spin
+// at all, and nothing sideways.
+TEST(HertzClosedForm, ObliqueFrictionlessReboundMirrorsTheApproach) {
     wearsim::Scene s = single_sphere(0);
     s.impact.angle = 60 * kDeg;
     const wearsim::ImpactResult r = wearsim::run_impact(s);
-    // no friction, elastic: the rebound mirrors the approach about the contact normal; a head-on
-    // contact at the aimed sphere's top would give theta_r = theta exactly, the slightly
-    // off-centre first contact (start gap) tilts it by little
     EXPECT_NEAR(r.cor, 1.0, 1e-3);
-    EXPECT_NEAR(r.energy_final.kinetic_rotational, 0.0, 1e-30);
+    EXPECT_NEAR(r.deviation_angle_deg, 0.0, 0.5);
+    EXPECT_LT(r.deviation_angle_deg, 0.0);  // the early touch tilts the rebound flatter
+    EXPECT_EQ(r.energy_final.kinetic_rotational, 0.0);
+    EXPECT_EQ(r.rebound_velocity[1], 0.0);
 }
 
 // Eq. 16: WV ~ m V^2/(2H), held between bounds that follow from the model itself:

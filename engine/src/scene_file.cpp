@@ -33,12 +33,7 @@ constexpr double kHalfPi = std::numbers::pi / 2;
 
 // ---- small text helpers --------------------------------------------------------------------
 
-std::string_view trim(std::string_view s) {
-    const auto space = [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; };
-    while (!s.empty() && space(s.front())) s.remove_prefix(1);
-    while (!s.empty() && space(s.back())) s.remove_suffix(1);
-    return s;
-}
+using detail::trim;
 
 std::string lower(std::string_view s) {
     std::string out(s);

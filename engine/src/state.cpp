@@ -89,8 +89,8 @@ EnergyTerms get_energy(Reader& r) {
 }
 
 // The per-sphere arrays that change during a run, in one list for saving and loading.
-template <class F>
-void for_each_dynamic_array(SurfaceArrays& a, F&& f) {
+template <class Arrays, class F>  // Arrays: SurfaceArrays or const SurfaceArrays
+void for_each_dynamic_array(Arrays& a, F&& f) {
     for (auto* v : {&a.z, &a.vz, &a.xi_x, &a.xi_y, &a.xi_z, &a.kt, &a.wear_normal,
                     &a.wear_scratch})
         f(*v);
@@ -98,7 +98,34 @@ void for_each_dynamic_array(SurfaceArrays& a, F&& f) {
     f(a.flow_lateral);
 }
 
+// What the image starts with: format checks, the lattice and indenter it belongs to, the load.
+struct Header {
+    std::int32_t rows, columns;
+    double spacing, sphere_radius, particle_radius, load;
+};
+Header read_header(Reader& r) {
+    for (char c : kMagic)
+        if (r.get<char>() != c) Reader::fail("it is not a wearsim state file");
+    if (const auto v = r.get<std::uint32_t>(); v != kVersion)
+        Reader::fail("version " + std::to_string(v) + ", this engine reads version " +
+                     std::to_string(kVersion));
+    if (r.get<std::uint32_t>() != kByteOrder) Reader::fail("it was written with another byte order");
+    Header h;
+    h.rows = r.get<std::int32_t>();
+    h.columns = r.get<std::int32_t>();
+    h.spacing = r.get<double>();
+    h.sphere_radius = r.get<double>();
+    h.particle_radius = r.get<double>();
+    h.load = r.get<double>();
+    return h;
+}
+
 }  // namespace
+
+double saved_load(const std::vector<std::uint8_t>& bytes) {
+    Reader r(bytes);
+    return read_header(r).load;
+}
 
 SavedState save_state(const Scene& scene, const Surface& surface, const RunState& st,
                       const ContactBuffers& cb, double load) {
@@ -126,8 +153,7 @@ SavedState save_state(const Scene& scene, const Surface& surface, const RunState
     w.put(st.wear_normal_sum);
     w.put(st.wear_scratch_sum);
     w.put(st.applied_sum);
-    auto& arrays = const_cast<SurfaceArrays&>(surface.spheres);  // read only
-    for_each_dynamic_array(arrays, [&](const auto& v) { w.put_array(v, v.size()); });
+    for_each_dynamic_array(surface.spheres, [&](const auto& v) { w.put_array(v, v.size()); });
     const auto pending = static_cast<std::size_t>(st.pending);
     w.put_array(cb.sphere, pending);
     w.put_array(cb.dz_normal, pending);
@@ -139,20 +165,13 @@ SavedState save_state(const Scene& scene, const Surface& surface, const RunState
 void load_state(const SavedState& saved, const Scene& scene, Surface& surface, RunState& st,
                 ContactBuffers& cb) {
     Reader r(saved.bytes);
-    for (char c : kMagic)
-        if (r.get<char>() != c) Reader::fail("it is not a wearsim state file");
-    if (const auto v = r.get<std::uint32_t>(); v != kVersion)
-        Reader::fail("version " + std::to_string(v) + ", this engine reads version " +
-                     std::to_string(kVersion));
-    if (r.get<std::uint32_t>() != kByteOrder) Reader::fail("it was written with another byte order");
+    const Header h = read_header(r);
     const SurfaceSpec& ss = scene.surface;
-    const auto rows = r.get<std::int32_t>(), columns = r.get<std::int32_t>();
-    const auto spacing = r.get<double>(), radius = r.get<double>(), rp = r.get<double>();
-    if (rows != ss.rows || columns != ss.columns || spacing != ss.spacing ||
-        radius != ss.sphere_radius || rp != scene.projectile.radius)
-        Reader::fail("it belongs to another lattice or indenter (" + std::to_string(rows) + " x " +
-                     std::to_string(columns) + " spheres)");
-    r.get<double>();  // load, kept in SavedState::load
+    if (h.rows != ss.rows || h.columns != ss.columns || h.spacing != ss.spacing ||
+        h.sphere_radius != ss.sphere_radius || h.particle_radius != scene.projectile.radius)
+        Reader::fail("it belongs to another lattice or indenter (" + std::to_string(h.rows) +
+                     " x " + std::to_string(h.columns) + " spheres)");
+    const double rp = h.particle_radius;
     Particle& p = st.particle;
     p.radius = rp;
     p.mass = r.get<double>();
@@ -198,10 +217,7 @@ SavedState read_state(const std::filesystem::path& file) {
     if (!in) throw RunError("cannot read the state file " + file.string());
     SavedState s;
     s.bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    // the load sits after magic, version, byte order, rows, columns and three doubles
-    const std::size_t at = 13 + 4 + 4 + 4 + 4 + 3 * 8;
-    if (s.bytes.size() < at + 8) throw RunError("the state file " + file.string() + " is too short");
-    std::memcpy(&s.load, s.bytes.data() + at, sizeof(double));
+    s.load = detail::saved_load(s.bytes);
     return s;
 }
 

@@ -11,6 +11,9 @@ namespace wearsim::detail {
 SavedState save_state(const Scene& scene, const Surface& surface, const RunState& state,
                       const ContactBuffers& buffers, double load);
 
+// The load a state image was saved at (RunError if the image's header is not readable).
+double saved_load(const std::vector<std::uint8_t>& bytes);
+
 // Restores into a surface built from `scene` (same lattice and particle radius, else
 // InputError) and buffers sized for it.
 void load_state(const SavedState& saved, const Scene& scene, Surface& surface, RunState& state,
