@@ -34,6 +34,7 @@ add_library(wearsim STATIC
   engine/src/scene.cpp
   engine/src/material.cpp
   engine/src/surface.cpp
+  engine/src/neighbour_list.cpp
   engine/src/impact.cpp
   engine/src/scene_file.cpp
   engine/src/output.cpp

@@ -11,7 +11,8 @@ add_executable(wearsim_tests
   test_scratch.cpp
   test_stability.cpp
   test_converge.cpp
-  test_sweep.cpp)
+  test_sweep.cpp
+  test_step_loops.cpp)
 target_link_libraries(wearsim_tests PRIVATE wearsim::wearsim GTest::gtest_main)
 target_compile_definitions(wearsim_tests PRIVATE
   WEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"

@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 
+#include "list_stepper.hpp"
 #include "stepper.hpp"
 #include "wearsim/error.hpp"
 #include "wearsim/surface.hpp"
@@ -23,16 +24,16 @@ constexpr double kPi = std::numbers::pi;
 // closes to a few 1e-3 or better): it stops rather than return its numbers.
 constexpr double kImpactBalanceLimit = 0.02;
 
-template <class Flow, class Tangential>
-ImpactResult integrate(const Scene& scene, Surface& surface, detail::ContactBuffers& cb,
-                       const Tangential& tangential,
-                       HistoryObserver* history) {
+// One impact with the step loop that make_stepper(run_state) builds (stepper.hpp or
+// list_stepper.hpp); `touched`, when given, lists the only spheres that can have changed.
+template <class MakeStepper>
+ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_stepper,
+                       std::vector<std::int32_t>* touched, HistoryObserver* history) {
     const auto t_start = std::chrono::steady_clock::now();
     const double dt = time_step(scene);
     const double rs = scene.surface.sphere_radius;
     const double reach = scene.projectile.radius + rs;  // r = R_p + r_s: contact distance
     const double a_s = surface.area_per_sphere;
-    SurfaceArrays& sp = surface.spheres;
 
     detail::RunState st;
     detail::Particle& p = st.particle;
@@ -61,7 +62,7 @@ ImpactResult integrate(const Scene& scene, Surface& surface, detail::ContactBuff
           << "step of at most " << 0.1 * rs / scene.impact.speed << " s (or run.dt = \"auto\")";
         throw RunError(m.str());
     }
-    detail::Stepper<Tangential, Flow> stepper(scene, surface, tangential, st, cb);
+    auto stepper = make_stepper(st);
     detail::FreeMotion motion;
     ImpactResult res;
     res.dt = dt;
@@ -126,10 +127,12 @@ ImpactResult integrate(const Scene& scene, Surface& surface, detail::ContactBuff
         if (done) break;
     }
 
+    stepper.finish();
+    if (touched) std::sort(touched->begin(), touched->end());  // the sums below: index order
     res.steps = st.step;
     res.energy_final = st.energy;
     res.energy_balance_error = stepper.balance_error();
-    res.wear_volume = wear_volume(surface);
+    res.wear_volume = touched ? wear_volume(surface, *touched) : wear_volume(surface);
     res.wear_volume_normal = a_s * st.wear_normal_sum;
     res.wear_volume_scratch = a_s * st.wear_scratch_sum;
     res.cor = p.v.norm() / scene.impact.speed;
@@ -141,8 +144,8 @@ ImpactResult integrate(const Scene& scene, Surface& surface, detail::ContactBuff
         res.rebound_velocity[k] = p.v[k];
         res.rebound_angular_velocity[k] = p.w[k];
     }
-    res.crater_depth = crater_depth(surface);
-    res.surface = snapshot(surface);
+    res.crater_depth = touched ? crater_depth(surface, *touched) : crater_depth(surface);
+    if (scene.run.surface_snapshot) res.surface = snapshot(surface);
     res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
     return res;
 }
@@ -153,6 +156,8 @@ struct Workspace::Storage {
     SurfaceSpec lattice;  // the lattice `surface` was built for
     Surface surface;
     std::optional<detail::ContactBuffers> buffers;  // sized for the largest particle so far
+    std::optional<detail::NeighbourList> list;      // of the fast loop, ditto
+    bool all_touched = false;  // a reference-loop run may have changed any sphere
 };
 
 Workspace::Workspace() = default;
@@ -183,17 +188,46 @@ ImpactResult run_impact(const Scene& scene, Workspace& workspace, HistoryObserve
         storage = std::make_unique<Workspace::Storage>();
         storage->lattice = scene.surface;
         storage->surface = make_lattice_surface(scene.surface);
-    } else {
+    } else if (storage->all_touched || !storage->list) {
         reset(storage->surface);
+    } else {
+        reset(storage->surface, storage->list->touched);  // only what the last run changed
     }
+    if (storage->list) storage->list->clear();
+    storage->all_touched = false;
     Surface& surface = storage->surface;
-    // The per-contact buffers are kept too: a run on a reused workspace allocates nothing but
-    // its result. Their only state across steps is last_touch, which restarts with the steps.
-    const auto capacity = static_cast<std::size_t>(
-        surface.grid.max_in_box(scene.projectile.radius + scene.surface.sphere_radius));
+    const std::size_t spheres = surface.spheres.size();
+    const double reach = scene.projectile.radius + scene.surface.sphere_radius;
+
+    const bool reference = scene.model.step_loop == StepLoop::reference ||
+                           scene.model.flow_rule != FlowRule::paper;
+    if (!reference) {
+        // The fast loop (engine/src/list_stepper.hpp); its buffers are kept from run to run, so
+        // a run on a reused workspace allocates nothing but its result.
+        const double skin = detail::kSkinPerSphereRadius * scene.surface.sphere_radius;
+        const auto capacity = static_cast<std::size_t>(surface.grid.max_in_box(reach + skin));
+        if (!storage->list || storage->list->capacity() < capacity ||
+            storage->list->is_touched.size() != spheres || storage->list->skin != skin) {
+            storage->list.emplace(capacity, spheres, reach + skin, skin);
+        }
+        storage->list->radius = reach + skin;
+        detail::NeighbourList& list = *storage->list;
+        return detail::with_tangential(scene, [&](const auto& tangential) {
+            using T = std::decay_t<decltype(tangential)>;
+            auto make = [&](detail::RunState& st) {
+                return detail::ListStepper<T, kernels::KeepEnergy, false>(scene, surface,
+                                                                        tangential, st, list);
+            };
+            return integrate(scene, surface, make, &list.touched, history);
+        });
+    }
+
+    // The reference loop (engine/src/stepper.hpp): grid search, gather, batched kernels.
+    storage->all_touched = true;
+    const auto capacity = static_cast<std::size_t>(surface.grid.max_in_box(reach));
     if (!storage->buffers || storage->buffers->capacity() < capacity ||
-        storage->buffers->last_touch.size() != surface.spheres.size()) {
-        storage->buffers.emplace(capacity, surface.spheres.size());
+        storage->buffers->last_touch.size() != spheres) {
+        storage->buffers.emplace(capacity, spheres);
     } else {
         storage->buffers->sphere.clear();
         storage->buffers->previous.clear();
@@ -201,7 +235,11 @@ ImpactResult run_impact(const Scene& scene, Workspace& workspace, HistoryObserve
     }
     detail::ContactBuffers& buffers = *storage->buffers;
     return detail::with_models(scene, [&](const auto& tangential, auto flow) {
-        return integrate<decltype(flow)>(scene, surface, buffers, tangential, history);
+        using T = std::decay_t<decltype(tangential)>;
+        auto make = [&](detail::RunState& st) {
+            return detail::Stepper<T, decltype(flow)>(scene, surface, tangential, st, buffers);
+        };
+        return integrate(scene, surface, make, nullptr, history);
     });
 }
 

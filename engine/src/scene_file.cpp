@@ -408,6 +408,7 @@ const std::vector<Field>& fields() {
         {"scratch.record_every", optional, spec_integer(&scratch, &ScratchSpec::record_every)},
         {"contact.tangential", optional, model_of(&ModelSpec::tangential, kTangentialLaws)},
         {"wear.flow_rule", optional, model_of(&ModelSpec::flow_rule, kFlowRules)},
+        {"run.step_loop", optional, model_of(&ModelSpec::step_loop, kStepLoops)},
     };
     return all;
 }

@@ -117,6 +117,23 @@ inline std::string format_position(double x, double y) {
     return s.str();
 }
 
+// The guards' messages, shared by both step loops (this one and list_stepper.hpp).
+[[noreturn]] inline void throw_edge_contact(double x, double y) {
+    throw RunError("the contact reached the edge of the surface patch at sphere " +
+                   format_position(x, y) +
+                   ": the result would be wrong; enlarge surface.rows / surface.columns or move "
+                   "the aim away from the edge");
+}
+[[noreturn]] inline void throw_time_step_too_large(double dt, double omega_dt, int contacts,
+                                                   std::int64_t step) {
+    std::ostringstream m;
+    m << "the time step " << dt << " s is too large for the contact stiffness at step " << step
+      << " (" << contacts << " contacts, omega dt = " << omega_dt
+      << "; velocity Verlet needs it well below 2): use a time step of at most "
+      << 0.2 * dt / omega_dt << " s (omega dt = 0.2)";
+    throw RunError(m.str());
+}
+
 // ---- particle motion, one policy per protocol ------------------------------------------------
 
 // Impact: free translation and rotation, velocity Verlet (LAMMPS fix nve/sphere).
@@ -227,12 +244,7 @@ public:
             cb_.xi_z[c] = sp.xi_z[i];
             cb_.kt[c] = sp.kt[i];
             cb_.last_touch[i] = state_.step;
-            if (sp.on_edge[i]) {
-                throw RunError("the contact reached the edge of the surface patch at sphere " +
-                               format_position(sp.x[i], sp.y[i]) +
-                               ": the result would be wrong; enlarge surface.rows / "
-                               "surface.columns or move the aim away from the edge");
-            }
+            if (sp.on_edge[i]) throw_edge_contact(sp.x[i], sp.y[i]);
         }
         const kernels::ParticleKinematics kin{
             p.radius, reach_, {p.v.x(), p.v.y(), p.v.z()}, {p.w.x(), p.w.y(), p.w.z()}};
@@ -268,14 +280,8 @@ public:
         // only well below it.
         const double omega_dt = std::sqrt(sums.stiffness / p.mass) * dt;
         sums.omega_dt = omega_dt;
-        if (Motion::dynamic && omega_dt > kMaxOmegaDt) {
-            std::ostringstream m;
-            m << "the time step " << dt << " s is too large for the contact stiffness at step "
-              << state_.step << " (" << sums.contacts << " contacts, omega dt = " << omega_dt
-              << "; velocity Verlet needs it well below 2): use a time step of at most "
-              << 0.2 * dt / omega_dt << " s (omega dt = 0.2)";
-            throw RunError(m.str());
-        }
+        if (Motion::dynamic && omega_dt > kMaxOmegaDt)
+            throw_time_step_too_large(dt, omega_dt, sums.contacts, state_.step);
 
         // 4. second half step and the external work of the step
         state_.energy.external_work += motion.second_half(p, dt);
@@ -325,6 +331,8 @@ public:
         return sums;
     }
 
+    void finish() {}  // the surface arrays are always complete
+
     // |E - E_0 - W_ext - W_model| / max(E_0, W_ext) now (MODEL.md section 5), W_model the
     // contact law's own sources (stiffness and lever work).
     double balance_error() const {
@@ -347,20 +355,23 @@ private:
 // with mu = 0 is frictionless and takes the loop without a tangential law (the same forces:
 // F_t is capped at 0).
 template <class F>
+decltype(auto) with_tangential(const Scene& scene, F&& f) {
+    if (scene.model.tangential == TangentialLaw::mindlin && scene.surface.friction > 0.0) {
+        const ContactMaterial cm = contact_material(scene);
+        return f(kernels::MindlinTangential::from(cm.effective_shear_modulus,
+                                                  cm.effective_radius, scene.surface.friction));
+    }
+    return f(kernels::NoTangential{});
+}
+template <class F>
 decltype(auto) with_models(const Scene& scene, F&& f) {
-    auto with_flow = [&](const auto& tangential) {
+    return with_tangential(scene, [&](const auto& tangential) {
         switch (scene.model.flow_rule) {
             case FlowRule::return_map: return f(tangential, ReturnMapFlow{});
             case FlowRule::paper: break;
         }
         return f(tangential, PaperFlow{});
-    };
-    if (scene.model.tangential == TangentialLaw::mindlin && scene.surface.friction > 0.0) {
-        const ContactMaterial cm = contact_material(scene);
-        return with_flow(kernels::MindlinTangential::from(
-            cm.effective_shear_modulus, cm.effective_radius, scene.surface.friction));
-    }
-    return with_flow(kernels::NoTangential{});
+    });
 }
 
 }  // namespace wearsim::detail

@@ -108,6 +108,30 @@ void reset(Surface& surface) {
     std::fill(a.flow_lateral.begin(), a.flow_lateral.end(), 0);
 }
 
+double wear_volume(const Surface& surface, std::span<const std::int32_t> changed) {
+    const auto& a = surface.spheres;
+    double sum = 0.0;
+    for (const std::int32_t i : changed) sum += a.z0[i] - a.z[i];
+    return surface.area_per_sphere * sum;
+}
+
+double crater_depth(const Surface& surface, std::span<const std::int32_t> changed) {
+    const auto& a = surface.spheres;
+    double deepest = 0;
+    for (const std::int32_t i : changed) deepest = std::max(deepest, a.z0[i] - a.z[i]);
+    return deepest;
+}
+
+void reset(Surface& surface, std::span<const std::int32_t> changed) {
+    SurfaceArrays& a = surface.spheres;
+    for (const std::int32_t i : changed) {
+        a.z[i] = a.z0[i];
+        a.vz[i] = a.xi_x[i] = a.xi_y[i] = a.xi_z[i] = a.kt[i] = 0.0;
+        a.wear_normal[i] = a.wear_scratch[i] = 0.0;
+        a.flow_vertical[i] = a.flow_lateral[i] = 0;
+    }
+}
+
 SurfaceSnapshot snapshot(const Surface& surface) {
     const SurfaceArrays& a = surface.spheres;
     const std::size_t n = a.size();

@@ -21,9 +21,17 @@ enum class FlowRule {
     return_map,  // a flowing sphere moves exactly as far as brings its force to the cap
 };
 
+// Step loop of an impact (engine/src/list_stepper.hpp, engine/src/stepper.hpp). Both give the
+// same numbers bit for bit; the reference is kept to check the fast one against.
+enum class StepLoop {
+    neighbour_list,  // working set of a neighbour list, masked kernels (fast; the default)
+    reference,       // grid search, gather, batched kernels and scatter every step
+};
+
 struct ModelSpec {
     TangentialLaw tangential = TangentialLaw::mindlin;
     FlowRule flow_rule = FlowRule::paper;
+    StepLoop step_loop = StepLoop::neighbour_list;
 };
 
 template <class Model>
@@ -43,6 +51,13 @@ inline constexpr std::array<RegisteredModel<FlowRule>, 2> kFlowRules{{
     {FlowRule::return_map, "return_map",
      "a flowing sphere moves exactly as far as brings its force back to a_i H (a_i mu_a H "
      "laterally), so the cap does not depend on dt (an option, not the paper's)"},
+}};
+
+inline constexpr std::array<RegisteredModel<StepLoop>, 2> kStepLoops{{
+    {StepLoop::neighbour_list, "neighbour_list",
+     "neighbour list with a skin and masked SIMD kernels (fast; impacts with the paper flow rule)"},
+    {StepLoop::reference, "reference",
+     "grid search and gathered contacts every step (the scalar reference, same numbers)"},
 }};
 
 // Name -> model, empty if the name is not registered.

@@ -51,6 +51,9 @@ struct RunSpec {
     std::int64_t max_steps = 20'000'000;      // step cap: a run that has not ended stops with an error
     int history_every = 1;                    // record one history sample every N steps
     double tolerance = 1e-3;                  // target relative error of WV for dt = "auto"
+    // Library only: false leaves ImpactResult::surface empty (its copy of the whole surface
+    // costs more than a small impact itself; sweeps do not need it).
+    bool surface_snapshot = true;
 };
 
 // Scratching, first half (MODEL.md section 4, paper Sec. 4.3): the indenter ([projectile])

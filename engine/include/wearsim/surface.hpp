@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstdint>
+#include <span>
 #include <vector>
 
 #include "wearsim/results.hpp"
@@ -90,12 +91,18 @@ void find_contacts(const Surface& surface, double px, double py, double pz, doub
 
 // Wear volume a_s sum_i (z0 - z_i) (Eq. 6).
 double wear_volume(const Surface& surface);
+// The same over the spheres `changed` (ascending), when no other sphere has moved: the same
+// number bit for bit (the others add exact zeros), in time independent of the patch size.
+double wear_volume(const Surface& surface, std::span<const std::int32_t> changed);
 
-// Deepest point of the worn surface, max_i (z0 - z_i) [m].
+// Deepest point of the worn surface, max_i (z0 - z_i) [m]; and over `changed` as above.
 double crater_depth(const Surface& surface);
+double crater_depth(const Surface& surface, std::span<const std::int32_t> changed);
 
-// Every per-sphere state back to t = 0 (x, y, z0, the grid and the edge flags do not change).
+// Every per-sphere state back to t = 0 (x, y, z0, the grid and the edge flags do not change);
+// or only the spheres `changed`, when no other sphere has changed since the last reset.
 void reset(Surface& surface);
+void reset(Surface& surface, std::span<const std::int32_t> changed);
 
 // The surface in lattice order (row-major), for output.
 SurfaceSnapshot snapshot(const Surface& surface);

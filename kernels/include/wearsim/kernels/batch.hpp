@@ -47,6 +47,69 @@ struct ParticleKinematics {
     double v[3], w[3];  // velocity, angular velocity
 };
 
+// Everything one contact contributes in a step: force and torque on the particle, energies.
+struct ContactTerms {
+    double fx, fy, fz;          // F_n n + F_t on the particle [N]
+    double tx, ty, tz;          // torque on the particle [N m]
+    double strain_normal, strain_tangential, slip_work, stiffness_work;  // [J]
+    double normal_stiffness;    // dF_n/d(delta) [N/m]
+    double lever_work;          // [J] (below)
+};
+
+// One contact (MODEL.md section 2): n = (x_p - x_i)/|x_p - x_i|, delta = r - |x_p - x_i|,
+// contact-point velocity v_p + w_p x (-R_p n) - v_i, force F_n n + F_t on the particle, torque
+// (-(R_p - delta/2) n) x F_t. (dx, dy, dz) = x_p - x_i; the spring (xi, kt) is updated in
+// place. Every loop of contacts (batched or masked) calls this one function, so they agree
+// bit for bit.
+template <class Normal, class Tangential>
+inline ContactTerms contact_terms(double dx, double dy, double dz, double sphere_vz,
+                                  double& xi_x, double& xi_y, double& xi_z, double& kt,
+                                  const Normal& normal, const Tangential& tangential,
+                                  const ParticleKinematics& p, double dt) {
+    const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double nx = dx / dist, ny = dy / dist, nz = dz / dist;
+    const double delta = p.reach - dist;
+    const double fn = normal.force(delta);
+    ContactTerms t;
+    if constexpr (Tangential::has_force) {
+        // w x (-R_p n)
+        const double rx = -p.radius * nx, ry = -p.radius * ny, rz = -p.radius * nz;
+        const double vx = p.v[0] + (p.w[1] * rz - p.w[2] * ry);
+        const double vy = p.v[1] + (p.w[2] * rx - p.w[0] * rz);
+        const double vz = p.v[2] + (p.w[0] * ry - p.w[1] * rx) - sphere_vz;
+        const double vn = vx * nx + vy * ny + vz * nz;
+        const TangentialForce ft = tangential.update(xi_x, xi_y, xi_z, kt, nx, ny, nz,
+                                                     vx - vn * nx, vy - vn * ny, vz - vn * nz,
+                                                     delta, fn, dt);
+        t.fx = fn * nx + ft.fx;
+        t.fy = fn * ny + ft.fy;
+        t.fz = fn * nz + ft.fz;
+        // (-(R_p - delta/2) n) x F_t
+        const double arm = -(p.radius - 0.5 * delta);
+        const double cx = ny * ft.fz - nz * ft.fy, cy = nz * ft.fx - nx * ft.fz,
+                     cz = nx * ft.fy - ny * ft.fx;  // n x F_t
+        t.tx = arm * cx;
+        t.ty = arm * cy;
+        t.tz = arm * cz;
+        // The contact point moves with w x (-R_p n) but the torque acts at R_p - delta/2, so
+        // the spin gains (delta/2) w . (n x F_t) dt more than the contact gives up.
+        t.lever_work = 0.5 * delta * (p.w[0] * cx + p.w[1] * cy + p.w[2] * cz) * dt;
+        t.strain_tangential = Tangential::strain_energy(ft);
+        t.slip_work = ft.slip_work;
+        t.stiffness_work = ft.stiffness_work;
+    } else {  // normal force only: no torque, the spin stays zero and is not needed
+        (void)sphere_vz, (void)xi_x, (void)xi_y, (void)xi_z, (void)kt, (void)tangential, (void)dt;
+        t.fx = fn * nx;
+        t.fy = fn * ny;
+        t.fz = fn * nz;
+        t.tx = t.ty = t.tz = 0.0;
+        t.lever_work = t.strain_tangential = t.slip_work = t.stiffness_work = 0.0;
+    }
+    t.strain_normal = normal.strain_energy(delta);
+    t.normal_stiffness = normal.stiffness(delta);
+    return t;
+}
+
 namespace detail {
 // The loop itself, with the views as restrict-qualified parameters (GCC honours restrict only
 // there) and the particle by value, so nothing in the loop can alias anything else.
@@ -63,37 +126,20 @@ inline void contact_forces_loop(
     const Tangential tangential, const ParticleKinematics p, const double dt) {
     WEARSIM_INDEPENDENT_ITERATIONS
     for (std::int32_t c = 0; c < n; ++c) {
-        const double dist = std::sqrt(dx[c] * dx[c] + dy[c] * dy[c] + dz[c] * dz[c]);
-        const double nx = dx[c] / dist, ny = dy[c] / dist, nz = dz[c] / dist;
-        const double delta = p.reach - dist;
-        const double fn = normal.force(delta);
-        // w x (-R_p n)
-        const double rx = -p.radius * nx, ry = -p.radius * ny, rz = -p.radius * nz;
-        const double vx = p.v[0] + (p.w[1] * rz - p.w[2] * ry);
-        const double vy = p.v[1] + (p.w[2] * rx - p.w[0] * rz);
-        const double vz = p.v[2] + (p.w[0] * ry - p.w[1] * rx) - svz[c];
-        const double vn = vx * nx + vy * ny + vz * nz;
-        const TangentialForce ft =
-            tangential.update(xi_x[c], xi_y[c], xi_z[c], kt[c], nx, ny, nz, vx - vn * nx,
-                              vy - vn * ny, vz - vn * nz, delta, fn, dt);
-        fx[c] = fn * nx + ft.fx;
-        fy[c] = fn * ny + ft.fy;
-        fz[c] = fn * nz + ft.fz;
-        // (-(R_p - delta/2) n) x F_t
-        const double arm = -(p.radius - 0.5 * delta);
-        const double cx = ny * ft.fz - nz * ft.fy, cy = nz * ft.fx - nx * ft.fz,
-                     cz = nx * ft.fy - ny * ft.fx;  // n x F_t
-        tx[c] = arm * cx;
-        ty[c] = arm * cy;
-        tz[c] = arm * cz;
-        // The contact point moves with w x (-R_p n) but the torque acts at R_p - delta/2, so
-        // the spin gains (delta/2) w . (n x F_t) dt more than the contact gives up.
-        lever[c] = 0.5 * delta * (p.w[0] * cx + p.w[1] * cy + p.w[2] * cz) * dt;
-        e_n[c] = normal.strain_energy(delta);
-        e_t[c] = Tangential::strain_energy(ft);
-        slip[c] = ft.slip_work;
-        stiff[c] = ft.stiffness_work;
-        kn[c] = normal.stiffness(delta);
+        const ContactTerms t = contact_terms(dx[c], dy[c], dz[c], svz[c], xi_x[c], xi_y[c],
+                                             xi_z[c], kt[c], normal, tangential, p, dt);
+        fx[c] = t.fx;
+        fy[c] = t.fy;
+        fz[c] = t.fz;
+        tx[c] = t.tx;
+        ty[c] = t.ty;
+        tz[c] = t.tz;
+        lever[c] = t.lever_work;
+        e_n[c] = t.strain_normal;
+        e_t[c] = t.strain_tangential;
+        slip[c] = t.slip_work;
+        stiff[c] = t.stiffness_work;
+        kn[c] = t.normal_stiffness;
     }
 }
 

@@ -78,6 +78,7 @@ struct TangentialForce {
 // LAMMPS skips step 1 when |xi.n| k_t < 1e-10 mu F_n; turning such a spring changes it by
 // less than a part in 1e10, so it is always turned here (keeps the loop branch-free).
 struct MindlinTangential {
+    static constexpr bool has_force = true;
     double stiffness_coeff;  // 8 G* sqrt(R*): k_t = stiffness_coeff sqrt(delta) [N m^-3/2]
     double friction;         // mu
 
@@ -127,6 +128,8 @@ struct MindlinTangential {
 
 // mu = 0: no tangential force and no spring. Selected at compile time for frictionless scenes.
 struct NoTangential {
+    // No tangential force, hence no torque: loops skip the particle's spin at compile time.
+    static constexpr bool has_force = false;
     TangentialForce update(double&, double&, double&, double&, double, double, double, double,
                            double, double, double, double, double) const {
         return {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};

@@ -1,0 +1,206 @@
+// The fast step loop (run.step_loop = "neighbour_list", the default for impacts): the step of
+// engine/src/stepper.hpp, same order of operations and same arithmetic, on the working set of
+// a neighbour list (engine/src/neighbour_list.hpp) with the masked kernels of
+// kernels/masked.hpp instead of a grid search, a gather and a scatter per step. Its results are
+// bit-identical to the reference loop (tests/test_step_loops.cpp): sums run over the candidates
+// in ascending surface index, adding exact zeros where there is no contact.
+//
+// What a scene does not need is left out at compile time, chosen once per run:
+//  - Tangential = NoTangential: no spring, torque or spin terms (kernels/batch.hpp);
+//  - Energy = DropEnergy: no strain, slip, stiffness or lever energy (run.energy = false);
+//  - Areas = false: no load-bearing area sums (only history samples and scratches use them);
+//  - the lateral part of the flow rule (Eqs. 5, 8) is skipped in a step where the particle has
+//    no horizontal velocity at all (it gives exactly zero there).
+#pragma once
+
+#include "neighbour_list.hpp"
+#include "stepper.hpp"
+#include "wearsim/kernels/masked.hpp"
+
+namespace wearsim::detail {
+
+// Skin of the neighbour list: a quarter of a sphere radius. The tunnelling guard keeps a step
+// below 0.1 r_s, so a list lasts at least 2.5 steps and, in the paper's impacts (a step moves
+// 0.3-1 um), a few hundred; a larger skin only adds candidates that are never in contact.
+constexpr double kSkinPerSphereRadius = 0.25;
+
+template <class Tangential, class Energy, bool Areas>
+class ListStepper {
+public:
+    ListStepper(const Scene& scene, Surface& surface, const Tangential& tangential,
+                RunState& state, NeighbourList& list)
+        : surface_(surface), tangential_(tangential), state_(state), list_(list) {
+        const ContactMaterial cm = contact_material(scene);
+        normal_ = kernels::HertzNormal::from(cm.effective_modulus, cm.effective_radius);
+        reach_ = scene.projectile.radius + scene.surface.sphere_radius;
+        hardness_ = scene.surface.hardness;
+        shear_hardness_ = scene.surface.shear_hardness_ratio * scene.surface.hardness;
+    }
+
+    template <class Motion>
+    StepSums step(Motion& motion, double dt) {
+        NeighbourList& L = list_;
+        Particle& p = state_.particle;
+        const double a_s = surface_.area_per_sphere;
+        ++state_.step;
+        state_.time += dt;
+
+        // 1. apply the wear displacements decided at the end of the last step (Eq. 9); dz is 0
+        //    off the last step's contacts, so the sums are those of the reference loop
+        for (std::int32_t k = 0; k < L.n; ++k) {
+            const double dz = L.dz_normal[k] + L.dz_scratch[k];
+            L.z[k] -= dz;
+            L.vz[k] = -dz / dt;
+        }
+        for (std::int32_t k = 0; k < L.n; ++k) {
+            state_.applied_sum += L.dz_normal[k] + L.dz_scratch[k];
+            state_.energy.wear += L.dz_work[k];
+        }
+        // 2. first half step of the particle; a new list if it may have left the old one
+        motion.first_half(p, dt);
+        if (L.stale(p.x)) L.build(surface_, p.x);
+
+        // 3. contact test and forces at t_{n+1} over the candidates
+        const std::int32_t n = L.n;
+        const kernels::ParticleKinematics kin{
+            p.radius, reach_, {p.v.x(), p.v.y(), p.v.z()}, {p.w.x(), p.w.y(), p.w.z()}};
+        kernels::masked_contact_forces<Energy>(candidates(), n, normal_, tangential_, kin,
+                                               p.x.x(), p.x.y(), p.x.z(), dt);
+        StepSums sums;
+        double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
+        int contacts = 0;
+        bool edge = false;
+        for (std::int32_t k = 0; k < n; ++k) {
+            contacts += L.contact[k];
+            edge |= L.contact[k] & L.on_edge[k];
+            fx += L.fx[k];
+            fy += L.fy[k];
+            fz += L.fz[k];
+            sums.stiffness += L.normal_stiffness[k];
+        }
+        if constexpr (Tangential::has_force) {
+            for (std::int32_t k = 0; k < n; ++k) {
+                tx += L.tx[k];
+                ty += L.ty[k];
+                tz += L.tz[k];
+            }
+        }
+        if constexpr (Energy::value) {
+            for (std::int32_t k = 0; k < n; ++k) sums.strain_normal += L.strain_normal[k];
+            if constexpr (Tangential::has_force) {
+                for (std::int32_t k = 0; k < n; ++k) {
+                    sums.strain_tangential += L.strain_tangential[k];
+                    sums.slip_work += L.slip_work[k];
+                    sums.stiffness_work += L.stiffness_work[k];
+                    sums.lever_work += L.lever_work[k];
+                }
+            }
+        }
+        sums.contacts = contacts;
+        if (edge) edge_error();
+        p.f = Vec3(fx, fy, fz);
+        p.torque = Vec3(tx, ty, tz);
+
+        // the stability guard of the reference loop (stepper.hpp)
+        const double omega_dt = std::sqrt(sums.stiffness / p.mass) * dt;
+        sums.omega_dt = omega_dt;
+        if (Motion::dynamic && omega_dt > kMaxOmegaDt)
+            throw_time_step_too_large(dt, omega_dt, contacts, state_.step);
+
+        // 4. second half step and the external work of the step
+        state_.energy.external_work += motion.second_half(p, dt);
+
+        // 5. wear evaluation at t_{n+1} (Eqs. 4-9)
+        const double vh = std::hypot(p.v.x(), p.v.y());
+        const double ex = vh > 0.0 ? p.v.x() / vh : 0.0, ey = vh > 0.0 ? p.v.y() / vh : 0.0;
+        const kernels::WearStep ws{reach_, a_s, hardness_, shear_hardness_,
+                                   kernels::vertical_increment(p.v.z(), dt), vh * dt, ex, ey};
+        // With no horizontal velocity F_x,i = 0 and Eq. 8 never fires: the lateral part of the
+        // rule gives exactly zero and is left out.
+        if (vh > 0.0)
+            kernels::masked_paper_wear<true>(candidate_wear(), n, ws);
+        else
+            kernels::masked_paper_wear<false>(candidate_wear(), n, ws);
+        for (std::int32_t k = 0; k < n; ++k) {
+            L.wear_normal[k] += L.dz_normal[k];
+            L.wear_scratch[k] += L.dz_scratch[k];
+        }
+        for (std::int32_t k = 0; k < n; ++k) {
+            state_.wear_normal_sum += L.dz_normal[k];
+            state_.wear_scratch_sum += L.dz_scratch[k];
+            const int in = L.contact[k];
+            sums.flowing_vertical += in & L.flow_vertical[k];
+            sums.flowing_lateral += in & L.flow_lateral[k];
+        }
+        if constexpr (Areas) {
+            for (std::int32_t k = 0; k < n; ++k) {
+                if (!L.contact[k]) continue;
+                const double area = kernels::effective_area(a_s, reach_, L.gap[k]);  // Eq. A.1
+                sums.area_contact += area;
+                sums.area_vertical += L.flow_vertical[k] ? area : 0.0;
+                sums.area_lateral += L.flow_lateral[k] ? area : 0.0;
+            }
+        }
+
+        // energy terms at t_{n+1}
+        EnergyTerms& e = state_.energy;
+        e.kinetic_translational = kernels::kinetic_energy(p.mass, p.v.x(), p.v.y(), p.v.z());
+        e.kinetic_rotational = kernels::rotational_energy(p.inertia, p.w.x(), p.w.y(), p.w.z());
+        if constexpr (Energy::value) {
+            e.strain_normal = sums.strain_normal;
+            e.strain_tangential = sums.strain_tangential;
+            e.friction += sums.slip_work;
+            e.stiffness_work += sums.stiffness_work;
+            e.lever_work += sums.lever_work;
+        }
+
+        if (!(p.x.allFinite() && p.v.allFinite() && p.w.allFinite())) {
+            throw RunError("the particle state became non-finite at step " +
+                           std::to_string(state_.step) + "; reduce the time step (now " +
+                           std::to_string(dt) + " s)");
+        }
+        return sums;
+    }
+
+    // As Stepper::balance_error (only meaningful with KeepEnergy).
+    double balance_error() const {
+        const EnergyTerms& e = state_.energy;
+        return kernels::balance_error(e.total(), state_.initial_energy, e.external_work,
+                                      e.stiffness_work + e.lever_work);
+    }
+
+    // Writes the working set back: the surface arrays are then complete (call before reading
+    // them, e.g. for the wear volume).
+    void finish() { list_.write_back(surface_); }
+
+private:
+    kernels::CandidateBatch candidates() {
+        NeighbourList& L = list_;
+        return {L.x.data(), L.y.data(), L.z.data(), L.vz.data(), L.xi_x.data(), L.xi_y.data(),
+                L.xi_z.data(), L.kt.data(), L.contact.data(), L.gap.data(), L.fx.data(),
+                L.fy.data(), L.fz.data(), L.tx.data(), L.ty.data(), L.tz.data(),
+                L.strain_normal.data(), L.strain_tangential.data(), L.slip_work.data(),
+                L.stiffness_work.data(), L.normal_stiffness.data(), L.lever_work.data()};
+    }
+    kernels::CandidateWear candidate_wear() {
+        NeighbourList& L = list_;
+        return {L.contact.data(), L.fx.data(), L.fy.data(), L.fz.data(), L.gap.data(),
+                L.dz_normal.data(), L.dz_scratch.data(), L.flow_vertical.data(),
+                L.flow_lateral.data(), L.dz_work.data()};
+    }
+    [[noreturn]] void edge_error() const {
+        const NeighbourList& L = list_;
+        for (std::int32_t k = 0; k < L.n; ++k)
+            if (L.contact[k] && L.on_edge[k]) throw_edge_contact(L.x[k], L.y[k]);
+        throw_edge_contact(0, 0);
+    }
+
+    Surface& surface_;
+    Tangential tangential_;
+    RunState& state_;
+    NeighbourList& list_;
+    kernels::HertzNormal normal_{};
+    double reach_ = 0, hardness_ = 0, shear_hardness_ = 0;
+};
+
+}  // namespace wearsim::detail

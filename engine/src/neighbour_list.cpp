@@ -1,0 +1,88 @@
+// The fast step loop's working set (engine/src/neighbour_list.hpp).
+#include "neighbour_list.hpp"
+
+#include <algorithm>
+
+namespace wearsim::detail {
+
+NeighbourList::NeighbourList(std::size_t capacity, std::size_t spheres, double list_radius,
+                             double list_skin)
+    : radius(list_radius), skin(list_skin) {
+    index.resize(capacity);
+    for (auto* v : {&x, &y, &z, &vz, &xi_x, &xi_y, &xi_z, &kt, &wear_normal, &wear_scratch, &gap,
+                    &fx, &fy, &fz, &tx, &ty, &tz, &strain_normal, &strain_tangential, &slip_work,
+                    &stiffness_work, &normal_stiffness, &lever_work, &dz_normal, &dz_scratch,
+                    &dz_work})
+        v->assign(capacity, 0.0);
+    for (auto* v : {&flow_vertical, &flow_lateral, &on_edge, &contact}) v->assign(capacity, 0);
+    touched.reserve(std::min(spheres, 8 * capacity));
+    is_touched.assign(spheres, 0);
+}
+
+void NeighbourList::write_back(Surface& surface) const {
+    SurfaceArrays& a = surface.spheres;
+    for (std::int32_t k = 0; k < n; ++k) {
+        const std::int32_t i = index[k];
+        a.z[i] = z[k];
+        a.vz[i] = vz[k];
+        a.xi_x[i] = xi_x[k];
+        a.xi_y[i] = xi_y[k];
+        a.xi_z[i] = xi_z[k];
+        a.kt[i] = kt[k];
+        a.wear_normal[i] = wear_normal[k];
+        a.wear_scratch[i] = wear_scratch[k];
+        a.flow_vertical[i] = flow_vertical[k];
+        a.flow_lateral[i] = flow_lateral[k];
+    }
+}
+
+void NeighbourList::build(Surface& surface, const Eigen::Vector3d& p) {
+    write_back(surface);
+    const SurfaceArrays& a = surface.spheres;
+    const double r2 = radius * radius;
+    std::int32_t m = 0;
+    surface.grid.for_each_range(p.x() - radius, p.x() + radius, p.y() - radius, p.y() + radius,
+                                [&](std::int32_t begin, std::int32_t end) {
+        for (std::int32_t i = begin; i < end; ++i) {
+            const double dx = p.x() - a.x[i], dy = p.y() - a.y[i], dz = p.z() - a.z[i];
+            if (dx * dx + dy * dy + dz * dz < r2) index[m++] = i;
+        }
+    });
+    n = m;
+    for (std::int32_t k = 0; k < n; ++k) {
+        const std::int32_t i = index[k];
+        x[k] = a.x[i];
+        y[k] = a.y[i];
+        z[k] = a.z[i];
+        vz[k] = a.vz[i];
+        xi_x[k] = a.xi_x[i];
+        xi_y[k] = a.xi_y[i];
+        xi_z[k] = a.xi_z[i];
+        kt[k] = a.kt[i];
+        wear_normal[k] = a.wear_normal[i];
+        wear_scratch[k] = a.wear_scratch[i];
+        flow_vertical[k] = a.flow_vertical[i];
+        flow_lateral[k] = a.flow_lateral[i];
+        on_edge[k] = a.on_edge[i];
+        // The wear still to apply is applied at the start of a step, before a rebuild, so
+        // nothing is pending here.
+        dz_normal[k] = dz_scratch[k] = dz_work[k] = 0.0;
+        if (!is_touched[i]) {
+            is_touched[i] = 1;
+            touched.push_back(i);
+        }
+    }
+    centre = p;
+    built = true;
+    ++builds;
+}
+
+void NeighbourList::clear() {
+    for (const std::int32_t i : touched) is_touched[i] = 0;
+    touched.clear();
+    n = 0;
+    built = false;
+    builds = 0;
+}
+
+}  // namespace wearsim::detail

@@ -1,0 +1,65 @@
+// Data layout of the fast step loop: the spheres near the particle, copied out of the surface
+// arrays into a small dense structure of arrays (the working set), so that every step reads and
+// writes contiguous memory at the loop index with no gathers. Internal to the engine.
+//
+// The list holds every sphere whose centre is within R_p + r_s + skin of where the particle
+// was when the list was built, in ascending surface index (the order find_contacts gives, so
+// sums over contacts come out in the same order). It is exact, not approximate, as long as the
+// particle has moved less than the skin since the build: a sphere outside the list was at
+// least R_p + r_s + skin away, and it cannot have moved, because only spheres in contact flow.
+// So the list is rebuilt only when the particle has moved a skin (every few hundred steps in
+// an impact), and a rebuild writes the working set back first.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+#include "wearsim/surface.hpp"
+
+namespace wearsim::detail {
+
+struct NeighbourList {
+    // Working set, SoA, length n (capacity fixed at construction: nothing allocates per step).
+    std::int32_t n = 0;
+    std::vector<std::int32_t> index;        // surface index of each candidate, ascending
+    std::vector<double> x, y, z, vz;        // copies of the surface arrays
+    std::vector<double> xi_x, xi_y, xi_z, kt;
+    std::vector<double> wear_normal, wear_scratch;
+    std::vector<std::uint8_t> flow_vertical, flow_lateral, on_edge;
+    // Per-step values: the contact loop's outputs and the wear to apply next step.
+    std::vector<std::uint8_t> contact;
+    std::vector<double> gap, fx, fy, fz, tx, ty, tz;
+    std::vector<double> strain_normal, strain_tangential, slip_work, stiffness_work;
+    std::vector<double> normal_stiffness, lever_work;
+    std::vector<double> dz_normal, dz_scratch, dz_work;
+
+    Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // particle position at the build
+    double radius = 0;                                  // R_p + r_s + skin
+    double skin = 0;
+    bool built = false;
+    std::int64_t builds = 0;  // for the benchmarks' profile
+
+    // Spheres ever copied into the list since the last reset, unsorted, and their flags: only
+    // these can differ from the initial surface.
+    std::vector<std::int32_t> touched;
+    std::vector<std::uint8_t> is_touched;
+
+    NeighbourList() = default;
+    // capacity: the most spheres a box of half-width `radius` can hold (CellGrid::max_in_box).
+    NeighbourList(std::size_t capacity, std::size_t spheres, double list_radius, double list_skin);
+    std::size_t capacity() const { return index.size(); }
+
+    // True if the particle at p may have a contact the list does not hold.
+    bool stale(const Eigen::Vector3d& p) const {
+        return !built || (p - centre).squaredNorm() >= skin * skin;
+    }
+    // Writes the working set back to the surface and copies in the spheres near p.
+    void build(Surface& surface, const Eigen::Vector3d& p);
+    // Writes the working set back to the surface arrays (which are then complete).
+    void write_back(Surface& surface) const;
+    // Forgets the working set without writing it back, and clears the touched set.
+    void clear();
+};
+
+}  // namespace wearsim::detail

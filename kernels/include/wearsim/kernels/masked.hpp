@@ -1,0 +1,150 @@
+// Masked kernels: the per-contact laws of batch.hpp evaluated over all candidate spheres near
+// the particle (a neighbour list's working set, engine/src/neighbour_list.hpp), with the
+// contact test in the same loop. Lanes that are not in contact compute a throw-away value that
+// a select replaces with zero, so the loop has no branches and no gathers: every array is read
+// and written at the loop index. The per-contact arithmetic is the one function of batch.hpp
+// (contact_terms, paper_wear), so a masked loop gives the batched loop's numbers bit for bit.
+#pragma once
+
+#include <cstdint>
+
+#include "wearsim/kernels/batch.hpp"
+
+namespace wearsim::kernels {
+
+// Candidate spheres of one step and what the step computes for them (views, length n). The
+// spring (xi, kt) is updated where there is a contact and cleared where there is none (a
+// contact that opened loses its spring, MODEL.md section 2); the outputs are 0 off contact.
+struct CandidateBatch {
+    const double *x, *y, *z;  // in: sphere centres [m]
+    double* vz;  // in/out: sphere wear velocity of this step [m/s], cleared off contact
+    double *xi_x, *xi_y, *xi_z, *kt;  // in/out: tangential spring
+    std::uint8_t* contact;            // out: 1 if |x_p - x_i| < R_p + r_s
+    double* gap;                      // out: z_p - z_i [m]
+    double *fx, *fy, *fz, *tx, *ty, *tz;  // out: force and torque on the particle
+    double *strain_normal, *strain_tangential, *slip_work, *stiffness_work;  // out [J]
+    double *normal_stiffness, *lever_work;  // out [N/m], [J]
+};
+
+// Which outputs a loop computes (chosen at compile time, once per run): the energy terms are
+// left out when the run keeps no energy bookkeeping; dF_n/d(delta), which the stability guard
+// needs, always is.
+struct KeepEnergy {
+    static constexpr bool value = true;
+};
+struct DropEnergy {
+    static constexpr bool value = false;
+};
+
+namespace detail {
+template <class Energy, class Normal, class Tangential>
+inline void masked_contact_loop(
+    std::int32_t n, const double* WEARSIM_RESTRICT x, const double* WEARSIM_RESTRICT y,
+    const double* WEARSIM_RESTRICT z, double* WEARSIM_RESTRICT svz,
+    double* WEARSIM_RESTRICT xi_x, double* WEARSIM_RESTRICT xi_y, double* WEARSIM_RESTRICT xi_z,
+    double* WEARSIM_RESTRICT kt, std::uint8_t* WEARSIM_RESTRICT contact,
+    double* WEARSIM_RESTRICT gap, double* WEARSIM_RESTRICT fx, double* WEARSIM_RESTRICT fy,
+    double* WEARSIM_RESTRICT fz, double* WEARSIM_RESTRICT tx, double* WEARSIM_RESTRICT ty,
+    double* WEARSIM_RESTRICT tz, double* WEARSIM_RESTRICT e_n, double* WEARSIM_RESTRICT e_t,
+    double* WEARSIM_RESTRICT slip, double* WEARSIM_RESTRICT stiff,
+    double* WEARSIM_RESTRICT kn, double* WEARSIM_RESTRICT lever, const Normal normal,
+    const Tangential tangential, const ParticleKinematics p, const double px, const double py,
+    const double pz, const double dt) {
+    const double reach2 = p.reach * p.reach;
+    WEARSIM_INDEPENDENT_ITERATIONS
+    for (std::int32_t k = 0; k < n; ++k) {
+        // the contact test of find_contacts (surface.hpp), in the same arithmetic
+        const double dx = px - x[k], dy = py - y[k], dz = pz - z[k];
+        const bool in = dx * dx + dy * dy + dz * dz < reach2;
+        double sx = xi_x[k], sy = xi_y[k], sz = xi_z[k], sk = kt[k];
+        const ContactTerms t =
+            contact_terms(dx, dy, dz, svz[k], sx, sy, sz, sk, normal, tangential, p, dt);
+        contact[k] = in;
+        svz[k] = in ? svz[k] : 0.0;  // a sphere out of contact does not flow
+        gap[k] = dz;
+        fx[k] = in ? t.fx : 0.0;
+        fy[k] = in ? t.fy : 0.0;
+        fz[k] = in ? t.fz : 0.0;
+        kn[k] = in ? t.normal_stiffness : 0.0;
+        if constexpr (Tangential::has_force) {
+            xi_x[k] = in ? sx : 0.0;
+            xi_y[k] = in ? sy : 0.0;
+            xi_z[k] = in ? sz : 0.0;
+            kt[k] = in ? sk : 0.0;
+            tx[k] = in ? t.tx : 0.0;
+            ty[k] = in ? t.ty : 0.0;
+            tz[k] = in ? t.tz : 0.0;
+        }
+        if constexpr (Energy::value) {
+            e_n[k] = in ? t.strain_normal : 0.0;
+            if constexpr (Tangential::has_force) {
+                e_t[k] = in ? t.strain_tangential : 0.0;
+                slip[k] = in ? t.slip_work : 0.0;
+                stiff[k] = in ? t.stiffness_work : 0.0;
+                lever[k] = in ? t.lever_work : 0.0;
+            }
+        }
+    }
+}
+}  // namespace detail
+
+// Contact test and contact law (batch.hpp contact_terms) for the n candidates of `b`, with the
+// particle centre at (px, py, pz). Outputs that the template leaves out (torques and spring
+// without a tangential force, energies with DropEnergy) are not written.
+template <class Energy, class Normal, class Tangential>
+inline void masked_contact_forces(const CandidateBatch& b, std::int32_t n, const Normal& normal,
+                                  const Tangential& tangential, const ParticleKinematics& p,
+                                  double px, double py, double pz, double dt) {
+    detail::masked_contact_loop<Energy>(
+        n, b.x, b.y, b.z, b.vz, b.xi_x, b.xi_y, b.xi_z, b.kt, b.contact, b.gap, b.fx, b.fy, b.fz,
+        b.tx, b.ty, b.tz, b.strain_normal, b.strain_tangential, b.slip_work, b.stiffness_work,
+        b.normal_stiffness, b.lever_work, normal, tangential, p, px, py, pz, dt);
+}
+
+// The paper's flow rule (Eqs. 4-9) for the candidates of a step: as paper_wear_increments
+// (batch.hpp) where contact[k] = 1, and dz = 0, flags unchanged off contact.
+namespace detail {
+template <bool Lateral>
+inline void masked_paper_wear_loop(std::int32_t n, const std::uint8_t* WEARSIM_RESTRICT contact,
+                                   const double* WEARSIM_RESTRICT fx,
+                                   const double* WEARSIM_RESTRICT fy,
+                                   const double* WEARSIM_RESTRICT fz,
+                                   const double* WEARSIM_RESTRICT gap,
+                                   double* WEARSIM_RESTRICT dzn, double* WEARSIM_RESTRICT dzs,
+                                   std::uint8_t* WEARSIM_RESTRICT iv,
+                                   std::uint8_t* WEARSIM_RESTRICT il,
+                                   double* WEARSIM_RESTRICT work, const WearStep s) {
+    WEARSIM_INDEPENDENT_ITERATIONS
+    for (std::int32_t k = 0; k < n; ++k) {
+        const bool in = contact[k] != 0;
+        const double fz_down = fz[k];
+        const double fx_along = -(fx[k] * s.ex + fy[k] * s.ey);
+        const WearIncrement w =
+            paper_wear<Lateral>(fz_down, fx_along, gap[k], s.reach, s.area_per_sphere,
+                                s.hardness, s.shear_hardness, s.dz_vertical, s.dx);
+        dzn[k] = in ? w.dz_normal : 0.0;
+        dzs[k] = in ? w.dz_scratch : 0.0;
+        iv[k] = in ? static_cast<std::uint8_t>(w.vertical) : iv[k];
+        il[k] = in ? static_cast<std::uint8_t>(w.lateral) : il[k];
+        work[k] = in ? fz_down * (w.dz_normal + w.dz_scratch) : 0.0;  // F_z,i dz (Eqs. 21, 22)
+    }
+}
+}  // namespace detail
+
+// Per-candidate wear outputs (views, length n); fx, fy, fz, gap and contact as the contact
+// loop left them.
+struct CandidateWear {
+    const std::uint8_t* contact;
+    const double *fx, *fy, *fz, *gap;
+    double *dz_normal, *dz_scratch;    // out: dz iV, dz_x iL [m], 0 off contact
+    std::uint8_t *vertical, *lateral;  // out where in contact: iV, iL
+    double* dz_work;                   // out: F_z,i (dz iV + dz_x iL) [J]
+};
+
+template <bool Lateral>
+inline void masked_paper_wear(const CandidateWear& b, std::int32_t n, const WearStep& s) {
+    detail::masked_paper_wear_loop<Lateral>(n, b.contact, b.fx, b.fy, b.fz, b.gap, b.dz_normal,
+                                            b.dz_scratch, b.vertical, b.lateral, b.dz_work, s);
+}
+
+}  // namespace wearsim::kernels

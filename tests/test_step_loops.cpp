@@ -1,0 +1,139 @@
+// The fast step loop (run.step_loop = "neighbour_list") against the scalar reference loop
+// ("reference"): every result and every sphere of the final surface bit for bit, on the paper's
+// scenes and on scenes that exercise each compile-time specialisation (no friction, no
+// horizontal motion, list rebuilds, a crater at the patch edge). The fast loop evaluates the
+// same per-contact functions and sums in the same order (engine/src/list_stepper.hpp), so no
+// tolerance is needed: any difference is a bug.
+#include <gtest/gtest.h>
+
+#include <bit>
+#include <cstdint>
+#include <functional>
+#include <string>
+
+#include "paper_scenes.hpp"
+#include "wearsim/error.hpp"
+#include "wearsim/impact.hpp"
+#include "wearsim/output.hpp"
+
+namespace {
+
+using wearsim::test::kDeg;
+
+std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
+
+wearsim::ImpactResult run_with(wearsim::Scene s, wearsim::StepLoop loop,
+                               wearsim::Workspace* workspace = nullptr) {
+    s.model.step_loop = loop;
+    return workspace ? wearsim::run_impact(s, *workspace) : wearsim::run_impact(s);
+}
+
+void expect_identical(const wearsim::ImpactResult& fast, const wearsim::ImpactResult& ref) {
+    std::vector<std::pair<std::string, double>> a, b;
+    auto collect = [](std::vector<std::pair<std::string, double>>& out) {
+        return [&out](const std::string& name, auto v) {
+            out.emplace_back(name, static_cast<double>(v));
+        };
+    };
+    wearsim::visit_scalar_results(fast, collect(a));
+    wearsim::visit_scalar_results(ref, collect(b));
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k)
+        EXPECT_EQ(bits(a[k].second), bits(b[k].second))
+            << a[k].first << ": fast " << a[k].second << ", reference " << b[k].second;
+    ASSERT_EQ(fast.surface.z.size(), ref.surface.z.size());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < ref.surface.z.size(); ++i)
+        differ += bits(fast.surface.z[i]) != bits(ref.surface.z[i]);
+    EXPECT_EQ(differ, 0u) << "spheres whose final height differs";
+}
+
+struct LoopCase {
+    std::string name;
+    std::function<wearsim::Scene()> scene;
+};
+void PrintTo(const LoopCase& c, std::ostream* os) { *os << c.name; }
+
+class StepLoops : public ::testing::TestWithParam<LoopCase> {};
+
+TEST_P(StepLoops, FastLoopIsBitIdenticalToTheReference) {
+    const wearsim::Scene s = GetParam().scene();
+    const auto ref = run_with(s, wearsim::StepLoop::reference);
+    const auto fast = run_with(s, wearsim::StepLoop::neighbour_list);
+    ASSERT_GT(ref.wear_volume, 0.0) << "a case without wear would test little";
+    expect_identical(fast, ref);
+}
+
+wearsim::Scene fig5_at(double angle) { return wearsim::test::fig5_oblique(angle); }
+
+INSTANTIATE_TEST_SUITE_P(
+    Scenes, StepLoops,
+    ::testing::Values(
+        LoopCase{"fig4_normal", [] { return wearsim::test::fig4_normal(); }},
+        LoopCase{"fig4_normal_off_axis", [] {
+                     auto s = wearsim::test::fig4_normal(30.0);
+                     s.impact.aim = {0.17e-3, -0.09e-3};
+                     return s;
+                 }},
+        LoopCase{"fig5_30deg", [] { return fig5_at(30); }},
+        LoopCase{"fig5_45deg", [] { return fig5_at(45); }},
+        LoopCase{"fig5_45deg_off_axis", [] {
+                     auto s = fig5_at(45);
+                     s.impact.aim = {0.05e-3, 0.08e-3};  // off the lattice's symmetry lines
+                     return s;
+                 }},
+        LoopCase{"fig5_75deg", [] { return fig5_at(75); }},
+        LoopCase{"fig5_90deg", [] { return fig5_at(90); }},
+        LoopCase{"fig5_frictionless", [] {
+                     auto s = wearsim::test::fig5_oblique(60, 60);
+                     s.surface.friction = 0.0;
+                     return s;
+                 }},
+        LoopCase{"fig5_auto_dt_mu_a_0_1", [] {
+                     auto s = wearsim::test::fig5_oblique(22.5, 40.0, 0.1);
+                     s.run.dt.reset();
+                     return s;
+                 }},
+        LoopCase{"small_particle_many_rebuilds", [] {
+                     auto s = fig5_at(45);  // a list lasts ~150 of its 1400 steps
+                     s.projectile.radius = 2 * s.surface.sphere_radius;
+                     s.impact.speed = 200;
+                     s.surface.hardness = 3e8;
+                     s.run.dt = 2e-9;
+                     return s;
+                 }}),
+    [](const auto& info) { return info.param.name; });
+
+// Both loops stop at the same step with the same message when the crater reaches the edge.
+TEST(StepLoops, EdgeGuardIsTheSame) {
+    wearsim::Scene s = wearsim::test::fig5_oblique(45);
+    s.surface.rows = 3;  // a strip 1 mm long: the contact reaches its end
+    std::string messages[2];
+    int k = 0;
+    for (const auto loop : {wearsim::StepLoop::reference, wearsim::StepLoop::neighbour_list}) {
+        try {
+            run_with(s, loop);
+        } catch (const wearsim::RunError& e) {
+            messages[k] = e.what();
+        }
+        ++k;
+    }
+    EXPECT_NE(messages[0].find("edge of the surface patch"), std::string::npos) << messages[0];
+    EXPECT_EQ(messages[0], messages[1]);
+}
+
+// A workspace reused across runs and loops gives each run's numbers unchanged: the fast loop
+// resets only the spheres it touched, so this checks that nothing else changed.
+TEST(StepLoops, ReusedWorkspaceGivesTheSameNumbers) {
+    const wearsim::Scene a = fig5_at(45), b = fig5_at(75);
+    const auto a_alone = run_with(a, wearsim::StepLoop::neighbour_list);
+    const auto b_alone = run_with(b, wearsim::StepLoop::neighbour_list);
+    wearsim::Workspace w;
+    expect_identical(run_with(a, wearsim::StepLoop::neighbour_list, &w), a_alone);
+    expect_identical(run_with(b, wearsim::StepLoop::neighbour_list, &w), b_alone);
+    expect_identical(run_with(a, wearsim::StepLoop::reference, &w), a_alone);
+    expect_identical(run_with(b, wearsim::StepLoop::neighbour_list, &w), b_alone);
+    expect_identical(run_with(a, wearsim::StepLoop::neighbour_list, &w), a_alone);
+}
+
+}  // namespace
