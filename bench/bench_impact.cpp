@@ -1,5 +1,10 @@
-// A whole impact: the paper's Fig. 5 oblique scene (Capozza et al. 2022), built in code.
-// Counters: steps per impact, time per step, impacts per second (wall clock: UseRealTime).
+// Whole impacts: the paper's Fig. 5 oblique scene and Fig. 4 normal scene (Capozza et al. 2022),
+// built in code, on one thread with a reused Workspace (what a sweep does), with each step
+// loop: Arg 0 = neighbour list (the default), 1 = reference (grid search every step).
+// Counters: steps per impact, wall time per step and per contact-step, contacts and candidate
+// spheres per step, list builds, impacts per second. The first impact (surface set-up) is
+// left out of the timing; BM_impact_fig5_cold times it with set-up.
+//   build/bench/wearsim_bench --benchmark_filter=impact --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
 #include <cstdint>
@@ -11,6 +16,9 @@
 
 namespace {
 
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// Fig. 5: R_p = 3 mm, 2.5 g/cm^3, H = 6.6 GPa, 35 m/s at 45 deg, mu_a = 0.25, dt = 10 ns.
 wearsim::Scene fig5_scene() {
     wearsim::Scene s;
     s.surface.sphere_radius = 0.25e-3;
@@ -25,35 +33,77 @@ wearsim::Scene fig5_scene() {
     s.projectile.radius = 3e-3;
     s.projectile.density = 2500.0;
     s.impact.speed = 35.0;
-    s.impact.angle = 45.0 * std::numbers::pi / 180.0;
+    s.impact.angle = 45.0 * kDeg;
     s.run.dt = 1e-8;
-    s.run.history_every = 1'000'000;  // no observer is given anyway
+    s.run.surface_snapshot = false;  // as a sweep runs it
     return s;
 }
 
-void BM_impact_fig5(benchmark::State& state) {
-    const wearsim::Scene scene = fig5_scene();
-    std::int64_t steps = 0;
-    double wear = 0.0, cor = 0.0;
-    for (auto _ : state) {
-        const wearsim::ImpactResult r = wearsim::run_impact(scene);
-        // The const overload: benchmark 1.7's non-const DoNotOptimize("+m,r") can hand a double
-        // through a general-purpose register under GCC and corrupt it.
-        benchmark::DoNotOptimize(r);
-        steps += r.steps;
-        wear = r.wear_volume;
-        cor = r.cor;
-    }
+// Fig. 4: R_p = 1 cm, 8 g/cm^3, H = 1.7 GPa, 45 m/s normal, dt = 10 ns.
+wearsim::Scene fig4_scene() {
+    wearsim::Scene s = fig5_scene();
+    s.surface.hardness = 1.7e9;
+    s.projectile.radius = 0.01;
+    s.projectile.density = 8000.0;
+    s.impact.speed = 45.0;
+    s.impact.angle = 90.0 * kDeg;
+    return s;
+}
+
+wearsim::Scene with_loop(wearsim::Scene s, std::int64_t arg) {
+    s.model.step_loop = arg == 0 ? wearsim::StepLoop::neighbour_list : wearsim::StepLoop::reference;
+    return s;
+}
+
+void report(benchmark::State& state, std::int64_t steps, const wearsim::ImpactResult& r) {
     using C = benchmark::Counter;
     const auto total = static_cast<double>(steps);
+    const auto impacts = static_cast<double>(state.iterations());
+    const auto per_impact = [&](std::int64_t v) { return static_cast<double>(v) * impacts; };
     state.counters["steps_per_impact"] = C(total, C::kAvgIterations);
     // Inverted rate: wall seconds per step, printed with an SI prefix ("2.7us"; JSON: seconds).
     state.counters["time_per_step"] = C(total, C::kIsRate | C::kInvert);
-    state.counters["steps_per_s"] = C(total, C::kIsRate);
-    state.counters["impacts_per_s"] = C(static_cast<double>(state.iterations()), C::kIsRate);
-    state.counters["wear_volume_mm3"] = wear * 1e9;
-    state.counters["cor"] = cor;
+    state.counters["time_per_contact"] =
+        C(per_impact(r.counters.contacts), C::kIsRate | C::kInvert);
+    state.counters["contacts_per_step"] = static_cast<double>(r.counters.contacts) / r.steps;
+    state.counters["candidates_per_step"] = static_cast<double>(r.counters.candidates) / r.steps;
+    state.counters["list_builds"] = static_cast<double>(r.counters.list_builds);
+    state.counters["impacts_per_s"] = C(impacts, C::kIsRate);
+    state.counters["wear_volume_mm3"] = r.wear_volume * 1e9;
 }
-BENCHMARK(BM_impact_fig5)->Unit(benchmark::kMillisecond)->UseRealTime();
+
+void run(benchmark::State& state, const wearsim::Scene& scene) {
+    wearsim::Workspace workspace;
+    wearsim::ImpactResult r = wearsim::run_impact(scene, workspace);  // set-up, not timed
+    std::int64_t steps = 0;
+    for (auto _ : state) {
+        r = wearsim::run_impact(scene, workspace);
+        // The const overload: benchmark 1.7's non-const DoNotOptimize("+m,r") can hand a double
+        // through a general-purpose register under GCC and corrupt it.
+        benchmark::DoNotOptimize(static_cast<const wearsim::ImpactResult&>(r));
+        steps += r.steps;
+    }
+    report(state, steps, r);
+}
+
+void BM_impact_fig5(benchmark::State& state) { run(state, with_loop(fig5_scene(), state.range(0))); }
+void BM_impact_fig4(benchmark::State& state) { run(state, with_loop(fig4_scene(), state.range(0))); }
+BENCHMARK(BM_impact_fig5)->ArgName("reference")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_impact_fig4)->ArgName("reference")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+// With the surface built for every impact and its snapshot copied (run_impact(scene) alone).
+void BM_impact_fig5_cold(benchmark::State& state) {
+    wearsim::Scene scene = fig5_scene();
+    scene.run.surface_snapshot = true;
+    std::int64_t steps = 0;
+    wearsim::ImpactResult r;
+    for (auto _ : state) {
+        r = wearsim::run_impact(scene);
+        benchmark::DoNotOptimize(static_cast<const wearsim::ImpactResult&>(r));
+        steps += r.steps;
+    }
+    report(state, steps, r);
+}
+BENCHMARK(BM_impact_fig5_cold)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 }  // namespace

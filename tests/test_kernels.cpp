@@ -69,7 +69,7 @@ TEST(Kernels, MindlinCoulombCapAndSlipWork) {
     // dissipated: mean force (|F_old| + mu F_n)/2 = (200 + 50)/2 N times the slip
     // (|F_trial| - mu F_n)/k_t = 150 N / 1e7 N/m
     EXPECT_NEAR(f.slip_work, 125.0 * 1.5e-5, 1e-15);
-    EXPECT_NEAR(k::MindlinTangential::strain_energy(f), 50.0 * 50.0 / 2e7, 1e-15);
+    EXPECT_NEAR(f.strain_energy, 50.0 * 50.0 / 2e7, 1e-15);  // |F_t|^2 / (2 k_t)
     EXPECT_EQ(f.stiffness_work, 0.0);
 }
 

@@ -1,12 +1,22 @@
 // The fast step loop (run.step_loop = "neighbour_list") against the scalar reference loop
-// ("reference"): every result and every sphere of the final surface bit for bit, on the paper's
-// scenes and on scenes that exercise each compile-time specialisation (no friction, no
-// horizontal motion, list rebuilds, a crater at the patch edge). The fast loop evaluates the
-// same per-contact functions and sums in the same order (engine/src/list_stepper.hpp), so no
-// tolerance is needed: any difference is a bug.
+// ("reference"): every result and every sphere of the final surface, on the paper's scenes and
+// on scenes that exercise each compile-time specialisation (no friction, no horizontal motion,
+// list rebuilds, a crater at the patch edge).
+//
+// Per contact both loops call the same functions (kernels/batch.hpp contact_terms, wear.hpp
+// paper_wear), so they differ only in the order of the sums over the contacts (the fast loop
+// adds in 8 lanes, kernels/masked.hpp): a relative rounding of ~1e-16 per step. Over a run of
+// a few thousand steps that grows to ~1e-13 at most through the particle's trajectory; a flow
+// decision that flips at its threshold moves one sphere by |V_z| dt (~1e-7 of WV in the Fig. 5
+// scene). The bound 1e-9 (relative; scaled by the impact energy, speed or 1 degree for terms
+// that can be ~0) is far above rounding and far below any real difference in the physics (a
+// missed contact or a wrong spring changes WV at the 1e-3 level or more). Reruns of the same
+// loop are compared bit for bit.
 #include <gtest/gtest.h>
 
 #include <bit>
+#include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <functional>
 #include <string>
@@ -28,15 +38,44 @@ wearsim::ImpactResult run_with(wearsim::Scene s, wearsim::StepLoop loop,
     return workspace ? wearsim::run_impact(s, *workspace) : wearsim::run_impact(s);
 }
 
+using Fields = std::vector<std::pair<std::string, double>>;
+Fields scalar_fields(const wearsim::ImpactResult& r) {
+    Fields out;
+    wearsim::visit_scalar_results(r, [&out](const std::string& name, auto v) {
+        out.emplace_back(name, static_cast<double>(v));
+    });
+    return out;
+}
+
+constexpr double kAgreement = 1e-9;
+
+void expect_agree(const wearsim::ImpactResult& fast, const wearsim::ImpactResult& ref,
+                  const wearsim::Scene& s) {
+    const Fields a = scalar_fields(fast), b = scalar_fields(ref);
+    ASSERT_EQ(a.size(), b.size());
+    const double e0 = ref.energy_initial.total();
+    for (std::size_t k = 0; k < a.size(); ++k) {
+        const std::string& name = a[k].first;
+        if (name == "wall_time") continue;
+        double scale = 0.0;  // for results that can be ~0
+        if (name.starts_with("energy_balance")) scale = 1e-3;
+        else if (name.starts_with("energy")) scale = e0;
+        else if (name.starts_with("rebound_velocity")) scale = s.impact.speed;
+        else if (name.starts_with("rebound_angular")) scale = s.impact.speed / s.projectile.radius;
+        else if (name.find("angle") != std::string::npos) scale = 1.0;
+        else if (name.starts_with("wear_volume")) scale = ref.wear_volume;
+        EXPECT_NEAR(a[k].second, b[k].second, kAgreement * (std::abs(b[k].second) + scale))
+            << name;
+    }
+    ASSERT_EQ(fast.surface.z.size(), ref.surface.z.size());
+    std::size_t differ = 0;
+    for (std::size_t i = 0; i < ref.surface.z.size(); ++i)
+        differ += std::abs(fast.surface.z[i] - ref.surface.z[i]) > kAgreement * ref.crater_depth;
+    EXPECT_EQ(differ, 0u) << "spheres whose final height differs";
+}
+
 void expect_identical(const wearsim::ImpactResult& fast, const wearsim::ImpactResult& ref) {
-    std::vector<std::pair<std::string, double>> a, b;
-    auto collect = [](std::vector<std::pair<std::string, double>>& out) {
-        return [&out](const std::string& name, auto v) {
-            out.emplace_back(name, static_cast<double>(v));
-        };
-    };
-    wearsim::visit_scalar_results(fast, collect(a));
-    wearsim::visit_scalar_results(ref, collect(b));
+    const Fields a = scalar_fields(fast), b = scalar_fields(ref);
     ASSERT_EQ(a.size(), b.size());
     for (std::size_t k = 0; k < a.size(); ++k)
         EXPECT_EQ(bits(a[k].second), bits(b[k].second))
@@ -56,12 +95,15 @@ void PrintTo(const LoopCase& c, std::ostream* os) { *os << c.name; }
 
 class StepLoops : public ::testing::TestWithParam<LoopCase> {};
 
-TEST_P(StepLoops, FastLoopIsBitIdenticalToTheReference) {
+TEST_P(StepLoops, FastLoopAgreesWithTheReference) {
     const wearsim::Scene s = GetParam().scene();
     const auto ref = run_with(s, wearsim::StepLoop::reference);
     const auto fast = run_with(s, wearsim::StepLoop::neighbour_list);
     ASSERT_GT(ref.wear_volume, 0.0) << "a case without wear would test little";
-    expect_identical(fast, ref);
+    std::printf("%-28s WV fast %.17g reference %.17g (%+.1e)\n", GetParam().name.c_str(),
+                fast.wear_volume, ref.wear_volume, fast.wear_volume / ref.wear_volume - 1);
+    expect_agree(fast, ref, s);
+    expect_identical(run_with(s, wearsim::StepLoop::neighbour_list), fast);  // reproducible
 }
 
 wearsim::Scene fig5_at(double angle) { return wearsim::test::fig5_oblique(angle); }
@@ -122,8 +164,9 @@ TEST(StepLoops, EdgeGuardIsTheSame) {
     EXPECT_EQ(messages[0], messages[1]);
 }
 
-// A workspace reused across runs and loops gives each run's numbers unchanged: the fast loop
-// resets only the spheres it touched, so this checks that nothing else changed.
+// A workspace reused across runs and loops gives each run's numbers unchanged (bit for bit for
+// the same loop): the fast loop resets only the spheres it touched, so this checks that
+// nothing else changed.
 TEST(StepLoops, ReusedWorkspaceGivesTheSameNumbers) {
     const wearsim::Scene a = fig5_at(45), b = fig5_at(75);
     const auto a_alone = run_with(a, wearsim::StepLoop::neighbour_list);
@@ -131,7 +174,7 @@ TEST(StepLoops, ReusedWorkspaceGivesTheSameNumbers) {
     wearsim::Workspace w;
     expect_identical(run_with(a, wearsim::StepLoop::neighbour_list, &w), a_alone);
     expect_identical(run_with(b, wearsim::StepLoop::neighbour_list, &w), b_alone);
-    expect_identical(run_with(a, wearsim::StepLoop::reference, &w), a_alone);
+    expect_agree(run_with(a, wearsim::StepLoop::reference, &w), a_alone, a);
     expect_identical(run_with(b, wearsim::StepLoop::neighbour_list, &w), b_alone);
     expect_identical(run_with(a, wearsim::StepLoop::neighbour_list, &w), a_alone);
 }

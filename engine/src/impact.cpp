@@ -113,6 +113,8 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         res.max_flowing_lateral = std::max(res.max_flowing_lateral, sums.flowing_lateral);
         res.max_normal_force = std::max(res.max_normal_force, p.f.z());
         res.max_omega_dt = std::max(res.max_omega_dt, sums.omega_dt);
+        res.counters.contacts += sums.contacts;
+        res.counters.candidates += sums.candidates;
         if (sums.contacts > 0) {
             if (first_contact < 0) first_contact = st.step;
             last_contact = st.step;
@@ -128,6 +130,7 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
     }
 
     stepper.finish();
+    res.counters.list_builds = stepper.list_builds();
     if (touched) std::sort(touched->begin(), touched->end());  // the sums below: index order
     res.steps = st.step;
     res.energy_final = st.energy;

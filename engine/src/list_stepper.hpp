@@ -1,9 +1,11 @@
 // The fast step loop (run.step_loop = "neighbour_list", the default for impacts): the step of
 // engine/src/stepper.hpp, same order of operations and same arithmetic, on the working set of
 // a neighbour list (engine/src/neighbour_list.hpp) with the masked kernels of
-// kernels/masked.hpp instead of a grid search, a gather and a scatter per step. Its results are
-// bit-identical to the reference loop (tests/test_step_loops.cpp): sums run over the candidates
-// in ascending surface index, adding exact zeros where there is no contact.
+// kernels/masked.hpp instead of a grid search, a gather and a scatter per step. Per contact it
+// computes the same numbers as the reference loop (the same functions); its sums over the
+// contacts are formed in kLanes lanes (kernels/masked.hpp), so whole runs agree with the
+// reference to rounding (tests/test_step_loops.cpp bounds it), and are the same on every
+// machine and instruction set.
 //
 // What a scene does not need is left out at compile time, chosen once per run:
 //  - Tangential = NoTangential: no spring, torque or spin terms (kernels/batch.hpp);
@@ -46,60 +48,59 @@ public:
         state_.time += dt;
 
         // 1. apply the wear displacements decided at the end of the last step (Eq. 9); dz is 0
-        //    off the last step's contacts, so the sums are those of the reference loop
-        for (std::int32_t k = 0; k < L.n; ++k) {
+        //    off the last step's contacts
+        for (std::int32_t k = 0; k < L.np; ++k) {
             const double dz = L.dz_normal[k] + L.dz_scratch[k];
             L.z[k] -= dz;
             L.vz[k] = -dz / dt;
         }
-        for (std::int32_t k = 0; k < L.n; ++k) {
-            state_.applied_sum += L.dz_normal[k] + L.dz_scratch[k];
-            state_.energy.wear += L.dz_work[k];
+        {
+            const auto [n_sum, s_sum, work] =
+                kernels::lane_sums(L.np, L.dz_normal.data(), L.dz_scratch.data(), L.dz_work.data());
+            state_.applied_sum += n_sum + s_sum;
+            state_.energy.wear += work;  // the flow rule's work of the move (Eqs. 21, 22)
         }
         // 2. first half step of the particle; a new list if it may have left the old one
         motion.first_half(p, dt);
         if (L.stale(p.x)) L.build(surface_, p.x);
 
         // 3. contact test and forces at t_{n+1} over the candidates
-        const std::int32_t n = L.n;
+        const std::int32_t np = L.np;
         const kernels::ParticleKinematics kin{
             p.radius, reach_, {p.v.x(), p.v.y(), p.v.z()}, {p.w.x(), p.w.y(), p.w.z()}};
-        kernels::masked_contact_forces<Energy>(candidates(), n, normal_, tangential_, kin,
+        kernels::masked_contact_forces<Energy>(candidates(), np, normal_, tangential_, kin,
                                                p.x.x(), p.x.y(), p.x.z(), dt);
         StepSums sums;
-        double fx = 0, fy = 0, fz = 0, tx = 0, ty = 0, tz = 0;
-        int contacts = 0;
-        bool edge = false;
-        for (std::int32_t k = 0; k < n; ++k) {
-            contacts += L.contact[k];
-            edge |= L.contact[k] & L.on_edge[k];
-            fx += L.fx[k];
-            fy += L.fy[k];
-            fz += L.fz[k];
-            sums.stiffness += L.normal_stiffness[k];
+        int contacts = 0, edge = 0;  // integer reductions: vectorised in any order
+        for (std::int32_t k = 0; k < np; ++k) {
+            contacts += L.contact[k] != 0.0;
+            edge |= L.contact[k] * L.on_edge[k] != 0.0;
         }
+        if (edge) edge_error();
+        sums.contacts = contacts;
+        sums.candidates = L.n;
+        const auto [fx, fy, fz, stiffness] = kernels::lane_sums(
+            np, L.fx.data(), L.fy.data(), L.fz.data(), L.normal_stiffness.data());
+        sums.stiffness = stiffness;
+        p.f = Vec3(fx, fy, fz);
         if constexpr (Tangential::has_force) {
-            for (std::int32_t k = 0; k < n; ++k) {
-                tx += L.tx[k];
-                ty += L.ty[k];
-                tz += L.tz[k];
-            }
+            const auto [tx, ty, tz] = kernels::lane_sums(np, L.tx.data(), L.ty.data(), L.tz.data());
+            p.torque = Vec3(tx, ty, tz);
+        } else {
+            p.torque = Vec3::Zero();
         }
         if constexpr (Energy::value) {
-            for (std::int32_t k = 0; k < n; ++k) sums.strain_normal += L.strain_normal[k];
+            sums.strain_normal = kernels::lane_sums(np, L.strain_normal.data())[0];
             if constexpr (Tangential::has_force) {
-                for (std::int32_t k = 0; k < n; ++k) {
-                    sums.strain_tangential += L.strain_tangential[k];
-                    sums.slip_work += L.slip_work[k];
-                    sums.stiffness_work += L.stiffness_work[k];
-                    sums.lever_work += L.lever_work[k];
-                }
+                const auto [e_t, slip, stiff, lever] =
+                    kernels::lane_sums(np, L.strain_tangential.data(), L.slip_work.data(),
+                                       L.stiffness_work.data(), L.lever_work.data());
+                sums.strain_tangential = e_t;
+                sums.slip_work = slip;
+                sums.stiffness_work = stiff;
+                sums.lever_work = lever;
             }
         }
-        sums.contacts = contacts;
-        if (edge) edge_error();
-        p.f = Vec3(fx, fy, fz);
-        p.torque = Vec3(tx, ty, tz);
 
         // the stability guard of the reference loop (stepper.hpp)
         const double omega_dt = std::sqrt(sums.stiffness / p.mass) * dt;
@@ -118,27 +119,33 @@ public:
         // With no horizontal velocity F_x,i = 0 and Eq. 8 never fires: the lateral part of the
         // rule gives exactly zero and is left out.
         if (vh > 0.0)
-            kernels::masked_paper_wear<true>(candidate_wear(), n, ws);
+            kernels::masked_paper_wear<true>(candidate_wear(), np, ws);
         else
-            kernels::masked_paper_wear<false>(candidate_wear(), n, ws);
-        for (std::int32_t k = 0; k < n; ++k) {
+            kernels::masked_paper_wear<false>(candidate_wear(), np, ws);
+        for (std::int32_t k = 0; k < np; ++k) {
             L.wear_normal[k] += L.dz_normal[k];
             L.wear_scratch[k] += L.dz_scratch[k];
         }
-        for (std::int32_t k = 0; k < n; ++k) {
-            state_.wear_normal_sum += L.dz_normal[k];
-            state_.wear_scratch_sum += L.dz_scratch[k];
-            const int in = L.contact[k];
-            sums.flowing_vertical += in & L.flow_vertical[k];
-            sums.flowing_lateral += in & L.flow_lateral[k];
+        int flowing_vertical = 0, flowing_lateral = 0;
+        for (std::int32_t k = 0; k < np; ++k) {
+            flowing_vertical += L.contact[k] * L.flow_vertical[k] != 0.0;
+            flowing_lateral += L.contact[k] * L.flow_lateral[k] != 0.0;
+        }
+        sums.flowing_vertical = flowing_vertical;
+        sums.flowing_lateral = flowing_lateral;
+        {
+            const auto [n_sum, s_sum] =
+                kernels::lane_sums(np, L.dz_normal.data(), L.dz_scratch.data());
+            state_.wear_normal_sum += n_sum;
+            state_.wear_scratch_sum += s_sum;
         }
         if constexpr (Areas) {
-            for (std::int32_t k = 0; k < n; ++k) {
-                if (!L.contact[k]) continue;
+            for (std::int32_t k = 0; k < L.n; ++k) {
+                if (L.contact[k] == 0.0) continue;
                 const double area = kernels::effective_area(a_s, reach_, L.gap[k]);  // Eq. A.1
                 sums.area_contact += area;
-                sums.area_vertical += L.flow_vertical[k] ? area : 0.0;
-                sums.area_lateral += L.flow_lateral[k] ? area : 0.0;
+                sums.area_vertical += L.flow_vertical[k] != 0.0 ? area : 0.0;
+                sums.area_lateral += L.flow_lateral[k] != 0.0 ? area : 0.0;
             }
         }
 
@@ -172,6 +179,7 @@ public:
     // Writes the working set back: the surface arrays are then complete (call before reading
     // them, e.g. for the wear volume).
     void finish() { list_.write_back(surface_); }
+    std::int64_t list_builds() const { return list_.builds; }
 
 private:
     kernels::CandidateBatch candidates() {
@@ -191,7 +199,7 @@ private:
     [[noreturn]] void edge_error() const {
         const NeighbourList& L = list_;
         for (std::int32_t k = 0; k < L.n; ++k)
-            if (L.contact[k] && L.on_edge[k]) throw_edge_contact(L.x[k], L.y[k]);
+            if (L.contact[k] * L.on_edge[k] != 0.0) throw_edge_contact(L.x[k], L.y[k]);
         throw_edge_contact(0, 0);
     }
 

@@ -2,19 +2,23 @@
 #include "neighbour_list.hpp"
 
 #include <algorithm>
+#include <limits>
+
+#include "wearsim/kernels/masked.hpp"
 
 namespace wearsim::detail {
 
 NeighbourList::NeighbourList(std::size_t capacity, std::size_t spheres, double list_radius,
                              double list_skin)
     : radius(list_radius), skin(list_skin) {
+    capacity = static_cast<std::size_t>(
+        kernels::padded_size(static_cast<std::int32_t>(capacity)));
     index.resize(capacity);
     for (auto* v : {&x, &y, &z, &vz, &xi_x, &xi_y, &xi_z, &kt, &wear_normal, &wear_scratch, &gap,
                     &fx, &fy, &fz, &tx, &ty, &tz, &strain_normal, &strain_tangential, &slip_work,
                     &stiffness_work, &normal_stiffness, &lever_work, &dz_normal, &dz_scratch,
-                    &dz_work})
+                    &dz_work, &flow_vertical, &flow_lateral, &on_edge, &contact})
         v->assign(capacity, 0.0);
-    for (auto* v : {&flow_vertical, &flow_lateral, &on_edge, &contact}) v->assign(capacity, 0);
     touched.reserve(std::min(spheres, 8 * capacity));
     is_touched.assign(spheres, 0);
 }
@@ -31,8 +35,8 @@ void NeighbourList::write_back(Surface& surface) const {
         a.kt[i] = kt[k];
         a.wear_normal[i] = wear_normal[k];
         a.wear_scratch[i] = wear_scratch[k];
-        a.flow_vertical[i] = flow_vertical[k];
-        a.flow_lateral[i] = flow_lateral[k];
+        a.flow_vertical[i] = flow_vertical[k] != 0.0;
+        a.flow_lateral[i] = flow_lateral[k] != 0.0;
     }
 }
 
@@ -61,9 +65,9 @@ void NeighbourList::build(Surface& surface, const Eigen::Vector3d& p) {
         kt[k] = a.kt[i];
         wear_normal[k] = a.wear_normal[i];
         wear_scratch[k] = a.wear_scratch[i];
-        flow_vertical[k] = a.flow_vertical[i];
-        flow_lateral[k] = a.flow_lateral[i];
-        on_edge[k] = a.on_edge[i];
+        flow_vertical[k] = a.flow_vertical[i] ? 1.0 : 0.0;
+        flow_lateral[k] = a.flow_lateral[i] ? 1.0 : 0.0;
+        on_edge[k] = a.on_edge[i] ? 1.0 : 0.0;
         // The wear still to apply is applied at the start of a step, before a rebuild, so
         // nothing is pending here.
         dz_normal[k] = dz_scratch[k] = dz_work[k] = 0.0;
@@ -71,6 +75,13 @@ void NeighbourList::build(Surface& surface, const Eigen::Vector3d& p) {
             is_touched[i] = 1;
             touched.push_back(i);
         }
+    }
+    np = kernels::padded_size(n);
+    for (std::int32_t k = n; k < np; ++k) {  // padding: never in contact, contributes 0
+        x[k] = y[k] = std::numeric_limits<double>::infinity();
+        z[k] = vz[k] = xi_x[k] = xi_y[k] = xi_z[k] = kt[k] = 0.0;
+        dz_normal[k] = dz_scratch[k] = dz_work[k] = 0.0;
+        contact[k] = on_edge[k] = 0.0;
     }
     centre = p;
     built = true;
@@ -80,7 +91,7 @@ void NeighbourList::build(Surface& surface, const Eigen::Vector3d& p) {
 void NeighbourList::clear() {
     for (const std::int32_t i : touched) is_touched[i] = 0;
     touched.clear();
-    n = 0;
+    n = np = 0;
     built = false;
     builds = 0;
 }

@@ -20,15 +20,18 @@
 namespace wearsim::detail {
 
 struct NeighbourList {
-    // Working set, SoA, length n (capacity fixed at construction: nothing allocates per step).
-    std::int32_t n = 0;
+    // Working set, SoA, length n, padded to np = kernels::padded_size(n) with candidates that
+    // are never in contact (x = y = inf); the capacity is fixed at construction, so nothing
+    // allocates per step.
+    std::int32_t n = 0, np = 0;
     std::vector<std::int32_t> index;        // surface index of each candidate, ascending
     std::vector<double> x, y, z, vz;        // copies of the surface arrays
     std::vector<double> xi_x, xi_y, xi_z, kt;
     std::vector<double> wear_normal, wear_scratch;
-    std::vector<std::uint8_t> flow_vertical, flow_lateral, on_edge;
+    // flags as 1.0 / 0.0, so that the kernels' arrays all have one width (kernels/masked.hpp)
+    std::vector<double> flow_vertical, flow_lateral, on_edge;
     // Per-step values: the contact loop's outputs and the wear to apply next step.
-    std::vector<std::uint8_t> contact;
+    std::vector<double> contact;
     std::vector<double> gap, fx, fy, fz, tx, ty, tz;
     std::vector<double> strain_normal, strain_tangential, slip_work, stiffness_work;
     std::vector<double> normal_stiffness, lever_work;

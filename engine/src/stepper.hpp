@@ -82,6 +82,7 @@ struct ContactBuffers {
 // What one step found: counts, energies of the current contacts, load-bearing areas.
 struct StepSums {
     int contacts = 0, flowing_vertical = 0, flowing_lateral = 0;
+    int candidates = 0;  // spheres the contact test looked at
     double strain_normal = 0, strain_tangential = 0, slip_work = 0, stiffness_work = 0;
     double lever_work = 0;
     double area_vertical = 0;  // A_V,LB = sum a_i iV (Eq. 19; A_ind in indentation)
@@ -232,6 +233,7 @@ public:
         find_contacts(surface_, p.x.x(), p.x.y(), p.x.z(), reach_, cb_.sphere);
         StepSums sums;
         const auto nc = static_cast<std::int32_t>(cb_.sphere.size());
+        sums.candidates = nc;  // (the grid search's tests are not counted)
         sums.contacts = nc;
         for (std::int32_t c = 0; c < nc; ++c) {  // gather
             const std::int32_t i = cb_.sphere[c];
@@ -332,6 +334,7 @@ public:
     }
 
     void finish() {}  // the surface arrays are always complete
+    std::int64_t list_builds() const { return 0; }
 
     // |E - E_0 - W_ext - W_model| / max(E_0, W_ext) now (MODEL.md section 5), W_model the
     // contact law's own sources (stiffness and lever work).

@@ -84,7 +84,12 @@ struct ImpactResult {
     double energy_balance_error = 0;      // |imbalance| / max(E_0, W_ext) at the end
     double energy_balance_error_max = 0;  // the same, largest over the run
     double wall_time = 0;                 // [s]
-    SurfaceSnapshot surface;
+    // What the step loop did, for benchmarks and profiles (not written by the front ends):
+    // contacts and candidate spheres summed over the steps, neighbour-list builds.
+    struct Counters {
+        std::int64_t contacts = 0, candidates = 0, list_builds = 0;
+    } counters;
+    SurfaceSnapshot surface;  // empty if scene.run.surface_snapshot is false
 };
 
 }  // namespace wearsim

@@ -67,7 +67,10 @@ inline ContactTerms contact_terms(double dx, double dy, double dz, double sphere
                                   const Normal& normal, const Tangential& tangential,
                                   const ParticleKinematics& p, double dt) {
     const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
-    const double nx = dx / dist, ny = dy / dist, nz = dz / dist;
+    // one division, as LAMMPS's pair granular (rinv = 1/r): divisions and square roots, not
+    // multiplications, bound the throughput of this loop
+    const double inv_dist = 1.0 / dist;
+    const double nx = dx * inv_dist, ny = dy * inv_dist, nz = dz * inv_dist;
     const double delta = p.reach - dist;
     const double fn = normal.force(delta);
     ContactTerms t;
@@ -94,7 +97,7 @@ inline ContactTerms contact_terms(double dx, double dy, double dz, double sphere
         // The contact point moves with w x (-R_p n) but the torque acts at R_p - delta/2, so
         // the spin gains (delta/2) w . (n x F_t) dt more than the contact gives up.
         t.lever_work = 0.5 * delta * (p.w[0] * cx + p.w[1] * cy + p.w[2] * cz) * dt;
-        t.strain_tangential = Tangential::strain_energy(ft);
+        t.strain_tangential = ft.strain_energy;
         t.slip_work = ft.slip_work;
         t.stiffness_work = ft.stiffness_work;
     } else {  // normal force only: no torque, the spin stays zero and is not needed

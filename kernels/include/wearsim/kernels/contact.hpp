@@ -56,6 +56,7 @@ struct TangentialForce {
     double kt;          // k_t used this step [N/m] (0 where there is no spring)
     double slip_work;   // energy dissipated by Coulomb slip this step [J]
     double stiffness_work;  // energy the change of k_t put into the spring this step [J]
+    double strain_energy;   // |F_t|^2 / (2 k_t) = k_t |xi|^2 / 2, held by the spring [J]
 };
 
 // Mindlin tangential spring with history and Coulomb cap: LAMMPS pair granular
@@ -118,11 +119,11 @@ struct MindlinTangential {
         xi_z = pz * cap;
         const double stiffness_work = 0.5 * (kt - kt_prev) * len2;
         kt_prev = kt;
-        return {fx, fy, fz, kt, slip_work, stiffness_work};
-    }
-    // |F_t|^2 / (2 k_t): energy held by the spring (Sec. 4.4).
-    static double strain_energy(const TangentialForce& t) {
-        return t.kt > 0.0 ? (t.fx * t.fx + t.fy * t.fy + t.fz * t.fz) / (2.0 * t.kt) : 0.0;
+        // Energy held by the spring (Sec. 4.4), |F_t|^2 / (2 k_t), as k_t |xi|^2 / 2 since
+        // F_t = -k_t xi: no division (this loop's throughput is bound by its divisions and
+        // square roots).
+        const double strain = 0.5 * kt * (xi_x * xi_x + xi_y * xi_y + xi_z * xi_z);
+        return {fx, fy, fz, kt, slip_work, stiffness_work, strain};
     }
 };
 
@@ -132,9 +133,8 @@ struct NoTangential {
     static constexpr bool has_force = false;
     TangentialForce update(double&, double&, double&, double&, double, double, double, double,
                            double, double, double, double, double) const {
-        return {0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+        return {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     }
-    static double strain_energy(const TangentialForce&) { return 0.0; }
 };
 
 // Closed forms of a head-on elastic Hertz impact of a sphere of mass m at speed V on a fixed

@@ -6,11 +6,49 @@
 // (contact_terms, paper_wear), so a masked loop gives the batched loop's numbers bit for bit.
 #pragma once
 
+#include <array>
+#include <cstddef>
 #include <cstdint>
+#include <utility>
 
 #include "wearsim/kernels/batch.hpp"
 
 namespace wearsim::kernels {
+
+// Sums over the candidates are formed as kLanes partial sums (candidate k goes to lane
+// k mod kLanes), which are then added in a fixed tree: one vector add per kLanes candidates
+// instead of a chain of dependent scalar adds, which would cost about 4 cycles per candidate
+// and sum. The order is fixed by this code, not by the instruction set (an SSE build does the
+// same additions two lanes at a time), so the results are the same on every machine; they
+// differ from the in-order sums of the reference loop by rounding only (tests/test_step_loops).
+inline constexpr std::int32_t kLanes = 8;
+// Working sets are padded to a multiple of kLanes with candidates that are never in contact.
+constexpr std::int32_t padded_size(std::int32_t n) { return (n + kLanes - 1) / kLanes * kLanes; }
+
+namespace detail {
+inline double tree_sum(const double (&lane)[kLanes]) {
+    return ((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7]));
+}
+template <std::size_t... J, class... P>
+inline std::array<double, sizeof...(P)> lane_sums(std::index_sequence<J...>, std::int32_t np,
+                                                  const P* WEARSIM_RESTRICT... arrays) {
+    double acc[sizeof...(P)][kLanes] = {};
+    for (std::int32_t b = 0; b < np; b += kLanes) {
+        (
+            [&](double (&lane)[kLanes], const double* WEARSIM_RESTRICT a) {
+                for (std::int32_t l = 0; l < kLanes; ++l) lane[l] += a[b + l];
+            }(acc[J], arrays),
+            ...);
+    }
+    return {tree_sum(acc[J])...};
+}
+}  // namespace detail
+
+// {sum_k a[k] for each array a} over the np = padded_size(n) entries, in lanes as above.
+template <class... P>
+inline std::array<double, sizeof...(P)> lane_sums(std::int32_t np, const P*... arrays) {
+    return detail::lane_sums(std::index_sequence_for<P...>{}, np, arrays...);
+}
 
 // Candidate spheres of one step and what the step computes for them (views, length n). The
 // spring (xi, kt) is updated where there is a contact and cleared where there is none (a
@@ -19,7 +57,10 @@ struct CandidateBatch {
     const double *x, *y, *z;  // in: sphere centres [m]
     double* vz;  // in/out: sphere wear velocity of this step [m/s], cleared off contact
     double *xi_x, *xi_y, *xi_z, *kt;  // in/out: tangential spring
-    std::uint8_t* contact;            // out: 1 if |x_p - x_i| < R_p + r_s
+    // out: 1.0 if |x_p - x_i| < R_p + r_s, else 0.0. Flags are doubles so that every array of
+    // the loop has the same width: with a byte array GCC vectorises 64 candidates at a time and
+    // runs the few candidates of an impact in the scalar remainder.
+    double* contact;
     double* gap;                      // out: z_p - z_i [m]
     double *fx, *fy, *fz, *tx, *ty, *tz;  // out: force and torque on the particle
     double *strain_normal, *strain_tangential, *slip_work, *stiffness_work;  // out [J]
@@ -42,7 +83,7 @@ inline void masked_contact_loop(
     std::int32_t n, const double* WEARSIM_RESTRICT x, const double* WEARSIM_RESTRICT y,
     const double* WEARSIM_RESTRICT z, double* WEARSIM_RESTRICT svz,
     double* WEARSIM_RESTRICT xi_x, double* WEARSIM_RESTRICT xi_y, double* WEARSIM_RESTRICT xi_z,
-    double* WEARSIM_RESTRICT kt, std::uint8_t* WEARSIM_RESTRICT contact,
+    double* WEARSIM_RESTRICT kt, double* WEARSIM_RESTRICT contact,
     double* WEARSIM_RESTRICT gap, double* WEARSIM_RESTRICT fx, double* WEARSIM_RESTRICT fy,
     double* WEARSIM_RESTRICT fz, double* WEARSIM_RESTRICT tx, double* WEARSIM_RESTRICT ty,
     double* WEARSIM_RESTRICT tz, double* WEARSIM_RESTRICT e_n, double* WEARSIM_RESTRICT e_t,
@@ -59,7 +100,7 @@ inline void masked_contact_loop(
         double sx = xi_x[k], sy = xi_y[k], sz = xi_z[k], sk = kt[k];
         const ContactTerms t =
             contact_terms(dx, dy, dz, svz[k], sx, sy, sz, sk, normal, tangential, p, dt);
-        contact[k] = in;
+        contact[k] = in ? 1.0 : 0.0;
         svz[k] = in ? svz[k] : 0.0;  // a sphere out of contact does not flow
         gap[k] = dz;
         fx[k] = in ? t.fx : 0.0;
@@ -105,18 +146,18 @@ inline void masked_contact_forces(const CandidateBatch& b, std::int32_t n, const
 // (batch.hpp) where contact[k] = 1, and dz = 0, flags unchanged off contact.
 namespace detail {
 template <bool Lateral>
-inline void masked_paper_wear_loop(std::int32_t n, const std::uint8_t* WEARSIM_RESTRICT contact,
+inline void masked_paper_wear_loop(std::int32_t n, const double* WEARSIM_RESTRICT contact,
                                    const double* WEARSIM_RESTRICT fx,
                                    const double* WEARSIM_RESTRICT fy,
                                    const double* WEARSIM_RESTRICT fz,
                                    const double* WEARSIM_RESTRICT gap,
                                    double* WEARSIM_RESTRICT dzn, double* WEARSIM_RESTRICT dzs,
-                                   std::uint8_t* WEARSIM_RESTRICT iv,
-                                   std::uint8_t* WEARSIM_RESTRICT il,
+                                   double* WEARSIM_RESTRICT iv,
+                                   double* WEARSIM_RESTRICT il,
                                    double* WEARSIM_RESTRICT work, const WearStep s) {
     WEARSIM_INDEPENDENT_ITERATIONS
     for (std::int32_t k = 0; k < n; ++k) {
-        const bool in = contact[k] != 0;
+        const bool in = contact[k] != 0.0;
         const double fz_down = fz[k];
         const double fx_along = -(fx[k] * s.ex + fy[k] * s.ey);
         const WearIncrement w =
@@ -124,8 +165,8 @@ inline void masked_paper_wear_loop(std::int32_t n, const std::uint8_t* WEARSIM_R
                                 s.hardness, s.shear_hardness, s.dz_vertical, s.dx);
         dzn[k] = in ? w.dz_normal : 0.0;
         dzs[k] = in ? w.dz_scratch : 0.0;
-        iv[k] = in ? static_cast<std::uint8_t>(w.vertical) : iv[k];
-        il[k] = in ? static_cast<std::uint8_t>(w.lateral) : il[k];
+        iv[k] = in ? (w.vertical ? 1.0 : 0.0) : iv[k];
+        il[k] = in ? (w.lateral ? 1.0 : 0.0) : il[k];
         work[k] = in ? fz_down * (w.dz_normal + w.dz_scratch) : 0.0;  // F_z,i dz (Eqs. 21, 22)
     }
 }
@@ -134,10 +175,10 @@ inline void masked_paper_wear_loop(std::int32_t n, const std::uint8_t* WEARSIM_R
 // Per-candidate wear outputs (views, length n); fx, fy, fz, gap and contact as the contact
 // loop left them.
 struct CandidateWear {
-    const std::uint8_t* contact;
+    const double* contact;
     const double *fx, *fy, *fz, *gap;
-    double *dz_normal, *dz_scratch;    // out: dz iV, dz_x iL [m], 0 off contact
-    std::uint8_t *vertical, *lateral;  // out where in contact: iV, iL
+    double *dz_normal, *dz_scratch;  // out: dz iV, dz_x iL [m], 0 off contact
+    double *vertical, *lateral;      // out where in contact: iV, iL (1.0 or 0.0)
     double* dz_work;                   // out: F_z,i (dz iV + dz_x iL) [J]
 };
 

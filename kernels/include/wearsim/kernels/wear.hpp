@@ -53,6 +53,14 @@ inline double lateral_increment(double r, double h, double gap, double dx) {
     return s / (std::sqrt(gap * gap + s) + gap);
 }
 
+// Eqs. 7 and 8 as F > a_i cap with a_i = a_s r / gap (Eq. A.1), written without its division:
+// F gap > a_s r cap (gap = r - h_i > 0 for every contact). Divisions bound the throughput of
+// the wear loop; the decision is the same but for rounding at the threshold itself.
+inline bool exceeds_cap(double force, double gap, double area_per_sphere, double r,
+                        double cap_pressure) {
+    return force * gap > area_per_sphere * r * cap_pressure;
+}
+
 // Both flow decisions and the total downward displacement of one sphere (Eq. 9).
 struct WearIncrement {
     double dz_normal;   // dz iV [m]
@@ -67,11 +75,10 @@ template <bool Lateral>
 inline WearIncrement paper_wear(double fz_down, double fx_along, double gap, double r,
                                 double area_per_sphere, double hardness, double shear_hardness,
                                 double dz_vertical, double dx) {
-    const double area = effective_area(area_per_sphere, r, gap);
-    const bool iv = flows_vertically(fz_down, area, hardness);
+    const bool iv = exceeds_cap(fz_down, gap, area_per_sphere, r, hardness);  // Eq. 7
     WearIncrement w{iv ? dz_vertical : 0.0, 0.0, iv, false};
     if constexpr (Lateral) {
-        const bool il = flows_laterally(fx_along, area, shear_hardness);
+        const bool il = exceeds_cap(fx_along, gap, area_per_sphere, r, shear_hardness);  // Eq. 8
         const double h = indentation_depth(r, gap);
         w.lateral = il;
         w.dz_scratch = il ? lateral_increment(r, h, gap, dx) : 0.0;
