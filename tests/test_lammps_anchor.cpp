@@ -64,11 +64,16 @@ TEST_P(LammpsAnchor, ImpactAgrees) {
     std::printf("%-30s WV %.6e (LAMMPS %.6e, %+.2e) COR %.5f (%.5f) dtheta %+.3f (%+.3f)\n",
                 a.name.c_str(), r.wear_volume, wv, wv > 0 ? r.wear_volume / wv - 1 : 0.0, r.cor,
                 a.v.at("COR"), r.deviation_angle_deg, a.v.at("delta_theta_deg"));
-    EXPECT_NEAR(r.wear_volume, wv, 0.02 * wv);
-    EXPECT_NEAR(r.wear_volume_normal, a.v.at("WV_normal"), 0.03 * wv);
-    EXPECT_NEAR(r.wear_volume_scratch, a.v.at("WV_scratch"), 0.03 * wv);
-    EXPECT_NEAR(r.cor, a.v.at("COR"), 0.01 * a.v.at("COR"));
-    EXPECT_NEAR(r.deviation_angle_deg, a.v.at("delta_theta_deg"), 0.3);
+    // Both codes do the same arithmetic but for the order of sums over contacts, and agree to
+    // rounding: measured |WV / WV_LAMMPS - 1| <= 6e-12 over the 21 runs (the CSV holds WV to 12
+    // digits). A single flow decision that differed would move WV by a_s |V_z| dt, 4e-5 of WV
+    // in the Fig. 5 scene and 1e-7 in Fig. 4, so 1e-9 catches any difference in the model.
+    constexpr double kRounding = 1e-9;
+    EXPECT_NEAR(r.wear_volume, wv, kRounding * wv);
+    EXPECT_NEAR(r.wear_volume_normal, a.v.at("WV_normal"), kRounding * wv);
+    EXPECT_NEAR(r.wear_volume_scratch, a.v.at("WV_scratch"), kRounding * wv);
+    EXPECT_NEAR(r.cor, a.v.at("COR"), kRounding * a.v.at("COR"));
+    EXPECT_NEAR(r.deviation_angle_deg, a.v.at("delta_theta_deg"), kRounding * 90.0);
 }
 
 INSTANTIATE_TEST_SUITE_P(AllImpactRuns, LammpsAnchor, ::testing::ValuesIn(read_anchor()),
