@@ -91,6 +91,34 @@ void BM_impact_fig4(benchmark::State& state) { run(state, with_loop(fig4_scene()
 BENCHMARK(BM_impact_fig5)->ArgName("reference")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->UseRealTime();
 BENCHMARK(BM_impact_fig4)->ArgName("reference")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
+// What each compile-time specialisation of the fast loop saves (engine/src/list_stepper.hpp),
+// Fig. 5 scene: 0 = full physics, 1 = no energy bookkeeping (run.energy_balance = false),
+// 2 = frictionless (no spring, torque or spin), 3 = both, 4 = full physics with a history
+// observer taking every sample (what run.history_every = 1 costs).
+class CountingObserver : public wearsim::HistoryObserver {
+public:
+    void on_sample(const wearsim::HistorySample& s) override { last_contacts += s.contacts; }
+    std::int64_t last_contacts = 0;
+};
+void BM_impact_fig5_features(benchmark::State& state) {
+    wearsim::Scene scene = fig5_scene();
+    const auto variant = state.range(0);
+    if (variant == 1 || variant == 3) scene.run.energy_balance = false;
+    if (variant == 2 || variant == 3) scene.surface.friction = 0.0;
+    CountingObserver observer;
+    wearsim::HistoryObserver* history = variant == 4 ? &observer : nullptr;
+    wearsim::Workspace workspace;
+    wearsim::ImpactResult r = wearsim::run_impact(scene, workspace, history);
+    std::int64_t steps = 0;
+    for (auto _ : state) {
+        r = wearsim::run_impact(scene, workspace, history);
+        benchmark::DoNotOptimize(static_cast<const wearsim::ImpactResult&>(r));
+        steps += r.steps;
+    }
+    report(state, steps, r);
+}
+BENCHMARK(BM_impact_fig5_features)->ArgName("variant")->DenseRange(0, 4)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
 // With the surface built for every impact and its snapshot copied (run_impact(scene) alone).
 void BM_impact_fig5_cold(benchmark::State& state) {
     wearsim::Scene scene = fig5_scene();

@@ -180,3 +180,27 @@ TEST(StepLoops, ReusedWorkspaceGivesTheSameNumbers) {
 }
 
 }  // namespace
+
+namespace {
+
+// run.energy_balance = false leaves the energy terms out of the loop at compile time; they do
+// not feed back into the motion, so wear and rebound are the same bit for bit.
+TEST(StepLoops, NoEnergyBookkeepingChangesNothingElse) {
+    for (const double angle : {30.0, 90.0}) {
+        wearsim::Scene s = wearsim::test::fig5_oblique(angle);
+        const auto with = wearsim::run_impact(s);
+        s.run.energy_balance = false;
+        const auto without = wearsim::run_impact(s);
+        EXPECT_TRUE(std::isnan(without.energy_balance_error));
+        EXPECT_EQ(without.energy_final.friction, 0.0);
+        for (auto field : {&wearsim::ImpactResult::wear_volume, &wearsim::ImpactResult::cor,
+                           &wearsim::ImpactResult::rebound_angle_deg,
+                           &wearsim::ImpactResult::crater_depth})
+            EXPECT_EQ(bits(without.*field), bits(with.*field));
+        EXPECT_EQ(without.steps, with.steps);
+        EXPECT_EQ(bits(without.energy_final.kinetic_translational),
+                  bits(with.energy_final.kinetic_translational));
+    }
+}
+
+}  // namespace

@@ -7,6 +7,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <limits>
 #include <optional>
 #include <sstream>
 
@@ -63,6 +64,7 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         throw RunError(m.str());
     }
     auto stepper = make_stepper(st);
+    const bool keep_energy = scene.run.energy_balance;
     detail::FreeMotion motion;
     ImpactResult res;
     res.dt = dt;
@@ -98,7 +100,7 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
             throw RunError(m.str());
         }
         const detail::StepSums sums = stepper.step(motion, dt);
-        const double balance = stepper.balance_error();
+        const double balance = keep_energy ? stepper.balance_error() : 0.0;
         res.energy_balance_error_max = std::max(res.energy_balance_error_max, balance);
         if (balance > kImpactBalanceLimit) {
             std::ostringstream m;
@@ -135,6 +137,14 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
     res.steps = st.step;
     res.energy_final = st.energy;
     res.energy_balance_error = stepper.balance_error();
+    if (!keep_energy) {  // not computed (run.energy_balance = false)
+        res.energy_balance_error = res.energy_balance_error_max =
+            std::numeric_limits<double>::quiet_NaN();
+        res.energy_final = EnergyTerms{};
+        res.energy_final.kinetic_translational = st.energy.kinetic_translational;
+        res.energy_final.kinetic_rotational = st.energy.kinetic_rotational;
+        res.energy_final.external_work = st.energy.external_work;
+    }
     res.wear_volume = touched ? wear_volume(surface, *touched) : wear_volume(surface);
     res.wear_volume_normal = a_s * st.wear_normal_sum;
     res.wear_volume_scratch = a_s * st.wear_scratch_sum;
@@ -215,13 +225,17 @@ ImpactResult run_impact(const Scene& scene, Workspace& workspace, HistoryObserve
         }
         storage->list->radius = reach + skin;
         detail::NeighbourList& list = *storage->list;
-        return detail::with_tangential(scene, [&](const auto& tangential) {
+        auto run = [&](const auto& tangential, auto energy) {
             using T = std::decay_t<decltype(tangential)>;
             auto make = [&](detail::RunState& st) {
-                return detail::ListStepper<T, kernels::KeepEnergy, false>(scene, surface,
-                                                                        tangential, st, list);
+                return detail::ListStepper<T, decltype(energy), false>(scene, surface,
+                                                                     tangential, st, list);
             };
             return integrate(scene, surface, make, &list.touched, history);
+        };
+        return detail::with_tangential(scene, [&](const auto& tangential) {
+            if (scene.run.energy_balance) return run(tangential, kernels::KeepEnergy{});
+            return run(tangential, kernels::DropEnergy{});
         });
     }
 

@@ -125,6 +125,8 @@ void validate_scratch(const Scene& scene) {
             "\"" + std::string(model_name(kFlowRules, scene.model.flow_rule)) + "\"",
             "\"paper\" in a scratch scene (\"return_map\" does not converge in the "
             "constant-load scratch: see README, Flow rules)");
+    require(scene.run.energy_balance, "run.energy_balance", "false",
+            "true in a scratch scene (its stability guard is the energy balance)");
     require(scene.run.dt.has_value(), "run.dt", "\"auto\"",
             "a time step for a scratch scene (\"auto\" is defined for impacts; the LAMMPS "
             "anchor used \"1 us\" for the scratch and \"2 us\" for the indentation)");

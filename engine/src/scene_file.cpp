@@ -270,6 +270,15 @@ Conversion integer_of(Part Scene::*part, Int Part::*member) {
             }};
 }
 
+template <class Part>
+Conversion boolean_of(Part Scene::*part, bool Part::*member) {
+    return {"true or false", [=](Scene& s, const toml::node& n, std::string_view key) {
+                const auto* b = n.as_boolean();
+                if (!b) throw InputError(std::string(key), render(n), "true or false");
+                (s.*part).*member = b->get();
+            }};
+}
+
 // projectile.youngs_modulus: a pressure, or "rigid" (E_p = infinity).
 Conversion modulus_or_rigid() {
     return {describe(Dimension::pressure) + ", or \"rigid\"",
@@ -409,6 +418,7 @@ const std::vector<Field>& fields() {
         {"contact.tangential", optional, model_of(&ModelSpec::tangential, kTangentialLaws)},
         {"wear.flow_rule", optional, model_of(&ModelSpec::flow_rule, kFlowRules)},
         {"run.step_loop", optional, model_of(&ModelSpec::step_loop, kStepLoops)},
+        {"run.energy_balance", optional, boolean_of(&S::run, &RunSpec::energy_balance)},
     };
     return all;
 }
