@@ -221,10 +221,10 @@ TEST(Guards, StepCapStopsTheRun) {
 }
 
 TEST(AutoTimeStep, RuleOnThePaperScenes) {
-    // dt = min(t_c/1000, (tol/0.9) delta_f/V, 0.05 r_s/V) (engine/src/material.cpp)
+    // dt = min(t_c/1000, tol delta_f/V, 0.05 r_s/V) (engine/src/material.cpp)
     wearsim::Scene a = wearsim::test::fig4_normal(), b = wearsim::test::fig5_oblique();
-    EXPECT_NEAR(wearsim::auto_time_step(a), 0.931e-9, 0.01e-9);
-    EXPECT_NEAR(wearsim::auto_time_step(b), 3.01e-9, 0.01e-9);
+    EXPECT_NEAR(wearsim::auto_time_step(a), 0.838e-9, 0.01e-9);
+    EXPECT_NEAR(wearsim::auto_time_step(b), 2.71e-9, 0.01e-9);
     b.run.dt.reset();
     const wearsim::ImpactResult r = wearsim::run_impact(b);
     EXPECT_DOUBLE_EQ(r.dt, wearsim::auto_time_step(b));

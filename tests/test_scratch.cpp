@@ -321,8 +321,6 @@ TEST(ScratchScene, BadInputNamesTheKey) {
     EXPECT_EQ(key, "scratch.distance");
     EXPECT_NE(error_of({{"scratch.duration", "\"0.1 s\""}}, &key).find("exactly one of"),
               std::string::npos);
-    EXPECT_NE(error_of({{"run.dt", "\"auto\""}}, &key).find("scratch scene"), std::string::npos);
-    EXPECT_EQ(key, "run.dt");
     EXPECT_NE(error_of({{"impact.speed", "\"35 m/s\""}}, &key).find("no [impact] table"),
               std::string::npos);
     EXPECT_NE(error_of({{"scratch.loads", "[\"2 mm\"]"}}, &key).find("force"), std::string::npos);

@@ -7,19 +7,13 @@
 #include <functional>
 #include <string>
 
-#include "paper_scenes.hpp"
+#include "stability_cases.hpp"
 #include "wearsim/error.hpp"
 #include "wearsim/impact.hpp"
 
 namespace {
 
-using wearsim::test::kDeg;
-
-struct MatrixCase {
-    std::string name;
-    std::function<void(wearsim::Scene&)> change;  // applied to the Fig. 5 scene
-};
-void PrintTo(const MatrixCase& c, std::ostream* os) { *os << c.name; }
+using wearsim::test::MatrixCase;
 
 // Guards have these messages (engine/src/stepper.hpp, impact.cpp): each names the remedy.
 bool is_guard_message(const std::string& m) {
@@ -33,10 +27,7 @@ bool is_guard_message(const std::string& m) {
 class StabilityMatrix : public ::testing::TestWithParam<MatrixCase> {};
 
 TEST_P(StabilityMatrix, FinishesSoundlyOrStopsWithAGuard) {
-    wearsim::Scene s = wearsim::test::fig5_oblique();
-    s.run.dt.reset();            // auto
-    s.run.max_steps = 3'000'000;  // a bound on the time a case may take
-    GetParam().change(s);
+    const wearsim::Scene s = wearsim::test::matrix_scene(GetParam());
     try {
         const wearsim::ImpactResult r = wearsim::run_impact(s);
         std::printf("%-22s finished: WV %.3e m^3, COR %.4f, balance %.2e, %lld steps of %.2e s, "
@@ -57,62 +48,9 @@ TEST_P(StabilityMatrix, FinishesSoundlyOrStopsWithAGuard) {
     }
 }
 
-void speed(wearsim::Scene& s, double v) { s.impact.speed = v; }
-
-INSTANTIATE_TEST_SUITE_P(
-    ExtremeScenes, StabilityMatrix,
-    ::testing::Values(
-        MatrixCase{"V_0_1", [](auto& s) { speed(s, 0.1); }},
-        MatrixCase{"V_1", [](auto& s) { speed(s, 1); }},
-        MatrixCase{"V_100", [](auto& s) { speed(s, 100); }},
-        MatrixCase{"V_1000", [](auto& s) { speed(s, 1000); }},
-        MatrixCase{"angle_0_5", [](auto& s) { s.impact.angle = 0.5 * kDeg; }},
-        MatrixCase{"angle_5", [](auto& s) { s.impact.angle = 5 * kDeg; }},
-        MatrixCase{"angle_90", [](auto& s) { s.impact.angle = 90 * kDeg; }},
-        MatrixCase{"H_10MPa", [](auto& s) { s.surface.hardness = 1e7; }},
-        MatrixCase{"H_50GPa", [](auto& s) { s.surface.hardness = 5e10; }},
-        MatrixCase{"E_1GPa", [](auto& s) { s.surface.youngs_modulus = 1e9; }},
-        MatrixCase{"E_10TPa", [](auto& s) { s.surface.youngs_modulus = 1e13; }},
-        MatrixCase{"Rp_2rs", [](auto& s) { s.projectile.radius = 2 * s.surface.sphere_radius; }},
-        MatrixCase{"Rp_200rs", [](auto& s) { s.projectile.radius = 200 * s.surface.sphere_radius; }},
-        MatrixCase{"no_friction", [](auto& s) { s.surface.friction = 0; }},
-        MatrixCase{"no_friction_grazing", [](auto& s) {
-            s.surface.friction = 0;
-            s.impact.angle = 0.5 * kDeg;
-        }},
-        MatrixCase{"V_1000_H_10MPa", [](auto& s) {
-            speed(s, 1000);
-            s.surface.hardness = 1e7;
-        }},
-        MatrixCase{"V_0_1_H_50GPa", [](auto& s) {
-            speed(s, 0.1);
-            s.surface.hardness = 5e10;
-        }},
-        MatrixCase{"V_1000_grazing", [](auto& s) {
-            speed(s, 1000);
-            s.impact.angle = 0.5 * kDeg;
-        }},
-        MatrixCase{"V_1000_E_1GPa", [](auto& s) {
-            speed(s, 1000);
-            s.surface.youngs_modulus = 1e9;
-        }},
-        MatrixCase{"V_1000_E_10TPa", [](auto& s) {
-            speed(s, 1000);
-            s.surface.youngs_modulus = 1e13;
-        }},
-        MatrixCase{"V_1000_Rp_2rs", [](auto& s) {
-            speed(s, 1000);
-            s.projectile.radius = 2 * s.surface.sphere_radius;
-        }},
-        MatrixCase{"V_0_1_Rp_200rs", [](auto& s) {
-            speed(s, 0.1);
-            s.projectile.radius = 200 * s.surface.sphere_radius;
-        }},
-        MatrixCase{"rigid_V_1000", [](auto& s) {
-            speed(s, 1000);
-            s.projectile.rigid = true;
-        }}),
-    [](const auto& info) { return info.param.name; });
+INSTANTIATE_TEST_SUITE_P(ExtremeScenes, StabilityMatrix,
+                         ::testing::ValuesIn(wearsim::test::stability_matrix()),
+                         [](const auto& info) { return info.param.name; });
 
 // A fixed dt far too large for the scene: the guards stop it and name a good one.
 TEST(StabilityGuards, ATooLargeTimeStepStopsWithTheLargestGoodOne) {

@@ -20,49 +20,69 @@ std::string num(double v) {
     return buf;
 }
 
+// One row per rung. Columns that do not apply to the scene's kind are empty (NaN): cor,
+// rebound_angle_deg for a scratch; wear_rate, lateral_force, depth for an impact.
 void write_csv(const std::filesystem::path& file, const ConvergeStudy& study) {
     std::ofstream out(file);
-    out << "ladder,level,dt,sphere_radius,spacing,rows,columns,aims,steps,wall_time,"
-           "wear_volume,wear_volume_se,cor,rebound_angle_deg,energy_balance_error,"
-           "error_wear_volume,error_cor,error_rebound_angle,status\n";
-    for (const ConvergeLadder* l : {&study.dt, &study.resolution})
-        for (const ConvergeRung& r : l->rungs)
-            out << r.ladder << ',' << r.level << ',' << num(r.dt) << ',' << num(r.sphere_radius)
-                << ',' << num(r.spacing) << ',' << r.rows << ',' << r.columns << ',' << r.aims
-                << ',' << r.steps << ',' << num(r.wall_time) << ',' << num(r.wear_volume) << ','
-                << num(r.wear_volume_se) << ',' << num(r.cor) << ',' << num(r.rebound_angle_deg)
-                << ',' << num(r.energy_balance_error) << ',' << num(r.error_wear_volume) << ','
-                << num(r.error_cor) << ',' << num(r.error_rebound_angle) << ",\""
-                << r.status << "\"\n";
+    auto cell = [](double v) { return std::isfinite(v) ? num(v) : std::string(); };
+    out << "ladder,level,load,dt,sphere_radius,spacing,rows,columns,aims,steps,wall_time,"
+           "wear_volume,wear_volume_se,cor,rebound_angle_deg,wear_rate,lateral_force,depth,"
+           "energy_balance_error,error_wear_volume,error_cor,error_rebound_angle,"
+           "error_wear_rate,error_lateral_force,error_depth,status\n";
+    for (const ConvergeLadder& l : study.ladders)
+        for (const ConvergeRung& r : l.rungs)
+            out << r.ladder << ',' << r.level << ',' << num(r.load) << ',' << num(r.dt) << ','
+                << num(r.sphere_radius) << ',' << num(r.spacing) << ',' << r.rows << ','
+                << r.columns << ',' << r.aims << ',' << r.steps << ',' << num(r.wall_time) << ','
+                << num(r.wear_volume) << ',' << num(r.wear_volume_se) << ',' << cell(r.cor) << ','
+                << cell(r.rebound_angle_deg) << ',' << cell(r.wear_rate) << ','
+                << cell(r.lateral_force) << ',' << cell(r.depth) << ','
+                << num(r.energy_balance_error) << ',' << cell(r.error_wear_volume) << ','
+                << cell(r.error_cor) << ',' << cell(r.error_rebound_angle) << ','
+                << cell(r.error_wear_rate) << ',' << cell(r.error_lateral_force) << ','
+                << cell(r.error_depth) << ",\"" << r.status << "\"\n";
     if (!out) throw RunError("cannot write " + file.string());
 }
 
-// Relative wear-volume error against wall time, log-log, one line per ladder.
+double main_error(const ConvergeLadder& l, const ConvergeRung& r) {
+    return l.quantity == "wear_rate" ? r.error_wear_rate : r.error_wear_volume;
+}
+
+std::string ladder_label(const ConvergeLadder& l) {
+    std::string label = l.name == "dt" ? "time step halved" : "r_s and d / sqrt(2)";
+    if (l.load > 0) label += ", " + num(l.load / 1e3) + " kN";
+    return label;
+}
+
+// Relative error of the main quantity (WV, or WV/x for a scratch) against wall time, log-log,
+// one line per ladder.
 void write_plot(const std::filesystem::path& dir, const ConvergeStudy& study,
-                const std::string& title) {
+                const std::string& title, bool scratch) {
     const auto script = dir / "converge.gp";
     std::ofstream gp(script);
     gp << "set terminal pngcairo size 800,540 font 'DejaVu Sans,11'\n"
        << "set output '" << (dir / "converge.png").string() << "'\n"
        << "set title \"" << title << "\" noenhanced\nset logscale xy\nset grid\n"
-       << "set xlabel 'wall time per rung [s] (all aims)'\n"
-       << "set ylabel 'relative error of the wear volume'\nset key top right\n";
+       << (scratch ? "set xlabel 'wall time per rung [s] (indentation + scratch)'\n"
+                   : "set xlabel 'wall time per rung [s] (all aims)'\n")
+       << (scratch ? "set ylabel 'relative error of the wear volume per distance'\n"
+                   : "set ylabel 'relative error of the wear volume'\n")
+       << "set key top right\n";
     std::string plots;
     int n = 0;
-    for (const ConvergeLadder* l : {&study.dt, &study.resolution}) {
+    for (const ConvergeLadder& l : study.ladders) {
         std::string data;
-        for (const ConvergeRung& r : l->rungs)
-            if (r.status == "ok" && std::isfinite(r.error_wear_volume) && r.error_wear_volume > 0)
-                data += num(r.wall_time) + " " + num(r.error_wear_volume) + "\n";
+        for (const ConvergeRung& r : l.rungs)
+            if (r.status == "ok" && std::isfinite(main_error(l, r)) && main_error(l, r) > 0)
+                data += num(r.wall_time) + " " + num(main_error(l, r)) + "\n";
         if (data.empty()) continue;
-        const std::string name = l == &study.dt ? "dt" : "res";
+        const std::string name = "l" + std::to_string(n);
         gp << "$" << name << " << EOD\n" << data << "EOD\n";
-        const std::string label = l == &study.dt ? "time step halved" : "r_s and d / sqrt(2)";
-        const std::string order = std::isfinite(l->observed_order)
-                                      ? " (order " + num(std::round(l->observed_order * 100) / 100) + ")"
+        const std::string order = std::isfinite(l.observed_order)
+                                      ? " (order " + num(std::round(l.observed_order * 100) / 100) + ")"
                                       : "";
-        plots += (n++ ? ", " : "") + std::string("$") + name + " using 1:2 with linespoints lw 2 pt 7 title '" +
-                 label + order + "'";
+        plots += (n++ ? ", " : "") + std::string("$") + name +
+                 " using 1:2 with linespoints lw 2 pt 7 title '" + ladder_label(l) + order + "'";
     }
     if (n == 0) return;  // nothing to draw (a single rung per ladder, or exact agreement)
     gp << "plot " << plots << "\n";
@@ -70,11 +90,18 @@ void write_plot(const std::filesystem::path& dir, const ConvergeStudy& study,
     run_gnuplot(script);
 }
 
-void print_table(const ConvergeStudy& study) {
+void print_reference(const ConvergeLadder& l, double unit, const char* unit_name) {
+    std::printf("  %-10s reference %s %.8g %s (%s), observed order %s\n", l.name.c_str(),
+                l.quantity == "wear_rate" ? "WV/x" : "WV", l.reference * unit, unit_name,
+                l.richardson ? "Richardson" : "finest rung",
+                std::isfinite(l.observed_order) ? num(l.observed_order).c_str() : "-");
+}
+
+void print_impact_table(const ConvergeStudy& study) {
     std::printf("  %-10s %5s %10s %9s %8s %9s %14s %10s %9s %9s\n", "ladder", "level", "dt [ns]",
                 "r_s [mm]", "steps", "wall [s]", "WV [mm^3]", "WV error", "COR", "balance");
-    for (const ConvergeLadder* l : {&study.dt, &study.resolution}) {
-        for (const ConvergeRung& r : l->rungs) {
+    for (const ConvergeLadder& l : study.ladders) {
+        for (const ConvergeRung& r : l.rungs) {
             if (r.status != "ok") {
                 std::printf("  %-10s %5d  stopped: %s\n", r.ladder.c_str(), r.level, r.status.c_str());
                 continue;
@@ -84,11 +111,42 @@ void print_table(const ConvergeStudy& study) {
                         static_cast<long long>(r.steps), r.wall_time, r.wear_volume * 1e9,
                         r.error_wear_volume, r.cor, r.energy_balance_error);
         }
-        if (!l->rungs.empty())
-            std::printf("  %-10s reference WV %.8g mm^3 (%s), observed order %s\n",
-                        l->rungs.front().ladder.c_str(), l->reference_wear_volume * 1e9,
-                        l->richardson ? "Richardson" : "finest rung",
-                        std::isfinite(l->observed_order) ? num(l->observed_order).c_str() : "-");
+        if (!l.rungs.empty()) print_reference(l, 1e9, "mm^3");
+    }
+}
+
+void print_scratch_table(const ConvergeStudy& study) {
+    std::printf("  %-10s %8s %5s %8s %9s %8s %8s %12s %9s %10s %9s %9s %9s %9s\n", "ladder",
+                "load [N]", "level", "dt [us]", "r_s [mm]", "steps", "wall [s]", "WV/x [mm^2]",
+                "error", "F_x [N]", "error", "depth[um]", "error", "balance");
+    for (const ConvergeLadder& l : study.ladders) {
+        for (const ConvergeRung& r : l.rungs) {
+            if (r.status != "ok") {
+                std::printf("  %-10s %8.6g %5d  stopped: %s\n", r.ladder.c_str(), r.load, r.level,
+                            r.status.c_str());
+                continue;
+            }
+            std::printf("  %-10s %8.6g %5d %8.4g %9.4g %8lld %8.3g %12.6g %9.2e %10.6g %9.2e "
+                        "%9.5g %9.2e %9.2e\n",
+                        r.ladder.c_str(), r.load, r.level, r.dt * 1e6, r.sphere_radius * 1e3,
+                        static_cast<long long>(r.steps), r.wall_time, r.wear_rate * 1e6,
+                        r.error_wear_rate, r.lateral_force, r.error_lateral_force, r.depth * 1e6,
+                        r.error_depth, r.energy_balance_error);
+        }
+        if (!l.rungs.empty()) print_reference(l, 1e6, "mm^3/mm");
+    }
+}
+
+// With dt = "auto": does the auto step (rung 0 of the dt ladder) meet run.tolerance?
+void print_auto_check(const Scene& scene, const ConvergeStudy& study) {
+    if (scene.run.dt) return;
+    for (const ConvergeLadder& l : study.ladders) {
+        if (l.name != "dt" || l.rungs.size() < 3 || l.rungs.front().status != "ok") continue;
+        const double e = main_error(l, l.rungs.front());
+        std::printf("  dt = auto%s: %s error %.2e at dt %.4g s against tolerance %g: %s\n",
+                    l.load > 0 ? (" at " + num(l.load) + " N").c_str() : "",
+                    l.quantity == "wear_rate" ? "WV/x" : "WV", e, l.rungs.front().dt,
+                    scene.run.tolerance, e <= scene.run.tolerance ? "meets it" : "misses it");
     }
 }
 
@@ -97,7 +155,7 @@ void print_table(const ConvergeStudy& study) {
 CLI::App* add_converge_command(CLI::App& app, ConvergeCommandOptions& o) {
     CLI::App* cmd = app.add_subcommand(
         "converge", "error against run time: ladders of time steps and surface resolutions");
-    cmd->add_option("scene", o.scene, "scene file (TOML), an impact")->required();
+    cmd->add_option("scene", o.scene, "scene file (TOML), an impact or a scratch")->required();
     cmd->add_option("--set", o.sets, "override a scene key (repeatable)")->type_name("KEY=VALUE");
     cmd->add_option("--out,-o", o.out, "output directory (default: wearsim_out/<stem>_converge)");
     cmd->add_option("--dt-levels", o.dt_levels, "time-step rungs, halving (default 5)");
@@ -126,10 +184,20 @@ int run_converge_command(const ConvergeCommandOptions& o) {
     options.threads = o.threads;
     const ConvergeStudy study = run_convergence(scene, options);
     write_csv(out / "converge.csv", study);
-    std::printf("wearsim converge: %s (%d aims per rung)\n", o.scene.string().c_str(),
-                o.aims > 0 ? o.aims : 1);
-    print_table(study);
-    if (o.plot) write_plot(out, study, o.scene.stem().string() + ": error against run time");
+    if (scene.is_scratch())
+        std::printf("wearsim converge: %s (scratch, %zu loads)\n", o.scene.string().c_str(),
+                    scene.scratch->loads.size());
+    else
+        std::printf("wearsim converge: %s (%d aims per rung)\n", o.scene.string().c_str(),
+                    o.aims > 0 ? o.aims : 1);
+    if (scene.is_scratch())
+        print_scratch_table(study);
+    else
+        print_impact_table(study);
+    print_auto_check(scene, study);
+    if (o.plot)
+        write_plot(out, study, o.scene.stem().string() + ": error against run time",
+                   scene.is_scratch());
     std::printf("  results in %s (converge.csv%s)\n", out.string().c_str(),
                 o.plot ? ", converge.png" : "");
     return 0;

@@ -78,8 +78,6 @@ void print_summary(const fs::path& scene_file, const wearsim::Scene& scene, cons
 
 // A scratch scene: one indentation, a scratch per load (concurrently), the H_l fit.
 int run_scratch_scene(const RunOptions& opt, const wearsim::Scene& scene, const fs::path& out) {
-    for (const std::string& w : wearsim::scene_warnings(scene))
-        std::fprintf(stderr, "wearsim: warning: %s\n", w.c_str());
     const wearsim::ScratchStudy study = wearsim::run_scratch_study(scene);
     const wearsim::IndentationResult& in = study.indentation;
     wearsim::write_indentation_csv(out / "indentation.csv", in);
@@ -98,6 +96,8 @@ int run_scratch_scene(const RunOptions& opt, const wearsim::Scene& scene, const 
                 "first flow at %.6g N\n",
                 in.final_load, in.final_depth * 1e6, static_cast<long long>(in.steps),
                 in.dt * 1e6, in.flow_onset_load);
+    std::printf("  scratch dt            %.4g us%s\n", wearsim::time_step(scene) * 1e6,
+                scene.run.dt ? "" : " (auto)");
     std::printf("  %10s %14s %9s %11s %10s %10s %10s %9s\n", "load [N]", "WV/x [mm^3/mm]",
                 "r^2", "depth [um]", "F_x [N]", "A_V [mm2]", "A_L [mm2]", "E error");
     for (const wearsim::ScratchResult& r : study.scratches)
@@ -121,6 +121,8 @@ int run(const RunOptions& opt) {
 
     const fs::path out = opt.out.empty() ? fs::path("wearsim_out") / opt.scene.stem() : opt.out;
     prepare_output(out);
+    for (const std::string& w : wearsim::scene_warnings(scene))
+        std::fprintf(stderr, "wearsim: warning: %s\n", w.c_str());
     if (scene.is_scratch()) return run_scratch_scene(opt, scene, out);
     wearsim::ImpactResult result;
     {

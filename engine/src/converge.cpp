@@ -9,6 +9,7 @@
 
 #include "wearsim/error.hpp"
 #include "wearsim/impact.hpp"
+#include "wearsim/scratch.hpp"
 #include "wearsim/sweep.hpp"
 
 namespace wearsim {
@@ -49,6 +50,7 @@ ConvergeRung run_rung(const Scene& scene, const ConvergeOptions& o, const std::s
         }
     const double n = static_cast<double>(results.size());
     double sum2 = 0, steps = 0;
+    rung.cor = rung.rebound_angle_deg = 0;
     for (const ImpactResult& r : results) {
         rung.wear_volume += r.wear_volume / n;
         rung.cor += r.cor / n;
@@ -67,60 +69,158 @@ double relative(double x, double ref) {
     return ref != 0 ? std::abs(x / ref - 1.0) : std::abs(x);
 }
 
-// Observed order and Richardson limit from the three finest rungs, refined by `ratio` each:
-// p = log(|X1 - X2| / |X2 - X3|) / log(ratio), X = X3 + (X3 - X2)/(ratio^p - 1). Kept only for
-// a monotone sequence with 0.3 < p < 4, else the finest rung is the reference.
-void finish(ConvergeLadder& l, double ratio) {
+// One rung of a scratch scene: one indentation and every load's scratch (as run_scratch_study,
+// without the H_l fit), a rung per load.
+std::vector<ConvergeRung> run_scratch_rung(const Scene& scene, const ConvergeOptions& o,
+                                           const std::string& ladder, int level) {
+    std::vector<ConvergeRung> rungs;
+    for (double load : scene.scratch->loads) {
+        ConvergeRung rung;
+        rung.ladder = ladder;
+        rung.level = level;
+        rung.load = load;
+        rung.dt = time_step(scene);
+        rung.sphere_radius = scene.surface.sphere_radius;
+        rung.spacing = scene.surface.spacing;
+        rung.rows = scene.surface.rows;
+        rung.columns = scene.surface.columns;
+        rungs.push_back(rung);
+    }
+    // One indentation, then each load's scratch; a load that stops (a guard) does not stop
+    // the others.
+    IndentationResult indentation;
+    try {
+        indentation = run_indentation(scene, scene.scratch->loads);
+    } catch (const std::exception& e) {
+        for (ConvergeRung& rung : rungs) rung.status = e.what();
+        return rungs;
+    }
+    tbb::task_arena arena(o.threads > 0 ? o.threads : tbb::task_arena::automatic);
+    arena.execute([&] {
+        tbb::parallel_for(std::size_t{0}, rungs.size(), [&](std::size_t k) {
+            ConvergeRung& rung = rungs[k];
+            try {
+                const ScratchResult r = run_scratch(scene, indentation.states[k]);
+                rung.wall_time = indentation.wall_time + r.wall_time;
+                rung.steps = r.steps;
+                rung.wear_volume = r.wear_volume_added;
+                rung.wear_rate = r.wear_rate;
+                rung.lateral_force = r.mean_lateral_force;
+                rung.depth = r.steady_depth;
+                rung.energy_balance_error = r.energy_balance_error;
+            } catch (const std::exception& e) {
+                rung.status = e.what();
+            }
+        });
+    });
+    return rungs;
+}
+
+// The reference of one quantity along a ladder: the observed order and Richardson limit from
+// the three finest rungs, refined by `ratio` each: p = log(|X1 - X2| / |X2 - X3|) / log(ratio),
+// X = X3 + (X3 - X2)/(ratio^p - 1). Kept only for a monotone sequence with 0.3 < p < 4, else the
+// finest rung is the reference. Every rung's error is relative to it.
+struct Reference {
+    double value = 0, order = std::numeric_limits<double>::quiet_NaN();
+    bool richardson = false;
+};
+Reference reference_of(ConvergeLadder& l, double ratio, double ConvergeRung::*value,
+                       double ConvergeRung::*error) {
     std::vector<const ConvergeRung*> ok;
     for (const ConvergeRung& r : l.rungs)
-        if (r.status == "ok") ok.push_back(&r);
-    if (ok.empty()) return;
-    const ConvergeRung& finest = *ok.back();
-    l.reference_wear_volume = finest.wear_volume;
+        if (r.status == "ok" && std::isfinite(r.*value)) ok.push_back(&r);
+    Reference ref;
+    if (ok.empty()) return ref;
+    ref.value = ok.back()->*value;
     if (ok.size() >= 3) {
-        const double x1 = ok[ok.size() - 3]->wear_volume, x2 = ok[ok.size() - 2]->wear_volume,
-                     x3 = finest.wear_volume;
+        const double x1 = ok[ok.size() - 3]->*value, x2 = ok[ok.size() - 2]->*value,
+                     x3 = ref.value;
         const double d12 = x1 - x2, d23 = x2 - x3;
         if (d12 != 0 && d23 != 0 && (d12 > 0) == (d23 > 0)) {
             const double p = std::log(std::abs(d12 / d23)) / std::log(ratio);
             if (p > 0.3 && p < 4) {
-                l.observed_order = p;
-                l.reference_wear_volume = x3 + (x3 - x2) / (std::pow(ratio, p) - 1.0);
-                l.richardson = true;
+                ref.order = p;
+                ref.value = x3 + (x3 - x2) / (std::pow(ratio, p) - 1.0);
+                ref.richardson = true;
             }
         }
     }
-    for (ConvergeRung& r : l.rungs) {
-        if (r.status != "ok") continue;
-        r.error_wear_volume = relative(r.wear_volume, l.reference_wear_volume);
-        if (&r != &finest) {
-            r.error_cor = relative(r.cor, finest.cor);
-            r.error_rebound_angle = relative(r.rebound_angle_deg, finest.rebound_angle_deg);
-        }
+    for (ConvergeRung& r : l.rungs)
+        if (r.status == "ok" && std::isfinite(r.*value)) r.*error = relative(r.*value, ref.value);
+    return ref;
+}
+
+// Errors of every quantity of the ladder's kind, and the main quantity's reference and order.
+void finish(ConvergeLadder& l, double ratio, bool scratch) {
+    using R = ConvergeRung;
+    const Reference main = scratch ? reference_of(l, ratio, &R::wear_rate, &R::error_wear_rate)
+                                   : reference_of(l, ratio, &R::wear_volume, &R::error_wear_volume);
+    l.quantity = scratch ? "wear_rate" : "wear_volume";
+    l.reference = main.value;
+    l.observed_order = main.order;
+    l.richardson = main.richardson;
+    if (scratch) {
+        reference_of(l, ratio, &R::wear_volume, &R::error_wear_volume);
+        reference_of(l, ratio, &R::lateral_force, &R::error_lateral_force);
+        reference_of(l, ratio, &R::depth, &R::error_depth);
+    } else {
+        reference_of(l, ratio, &R::cor, &R::error_cor);
+        reference_of(l, ratio, &R::rebound_angle_deg, &R::error_rebound_angle);
+    }
+}
+
+// The rungs of one ladder (impact) or of one ladder per load (scratch), finished.
+void add_ladders(ConvergeStudy& study, const std::string& name,
+                 const std::vector<std::vector<ConvergeRung>>& levels, const Scene& scene,
+                 double ratio) {
+    if (levels.empty()) return;  // a ladder of no rungs is left out
+    const bool scratch = scene.is_scratch();
+    const std::size_t count = scratch ? scene.scratch->loads.size() : 1;
+    for (std::size_t k = 0; k < count; ++k) {
+        ConvergeLadder l;
+        l.name = name;
+        l.load = scratch ? scene.scratch->loads[k] : 0.0;
+        for (const std::vector<ConvergeRung>& level : levels) l.rungs.push_back(level[k]);
+        finish(l, ratio, scratch);
+        study.ladders.push_back(std::move(l));
     }
 }
 
 }  // namespace
 
+const ConvergeLadder& ConvergeStudy::ladder(const std::string& name, double load) const {
+    for (const ConvergeLadder& l : ladders)
+        if (l.name == name && l.load == load) return l;
+    throw RunError("no " + name + " ladder in this convergence study");
+}
+
 ConvergeStudy run_convergence(const Scene& scene, const ConvergeOptions& o) {
     validate(scene);
-    if (scene.is_scratch())
-        throw InputError("scratch", "", "an impact scene: converge runs impacts");
     if (o.dt_levels < 0 || o.dt_levels > 12)
         throw InputError("--dt-levels", std::to_string(o.dt_levels), "0 to 12 rungs");
     if (o.resolution_levels < 0 || o.resolution_levels > 6)
         throw InputError("--resolution-levels", std::to_string(o.resolution_levels), "0 to 6 rungs");
     if (o.aims < 0) throw InputError("--aims", std::to_string(o.aims), "a number >= 0");
+    if (scene.is_scratch() && o.aims > 0)
+        throw InputError("--aims", std::to_string(o.aims),
+                         "0 for a scratch scene (a scratch averages over the lattice along its "
+                         "path; its start is indentation.aim)");
+    auto rung = [&](const Scene& s, const std::string& ladder, int level) {
+        return s.is_scratch() ? run_scratch_rung(s, o, ladder, level)
+                              : std::vector<ConvergeRung>{run_rung(s, o, ladder, level)};
+    };
     ConvergeStudy study;
     const double dt0 = time_step(scene);
+    std::vector<std::vector<ConvergeRung>> levels;
     for (int k = 0; k < o.dt_levels; ++k) {
         Scene s = scene;
         s.run.dt = dt0 / std::ldexp(1.0, k);
-        study.dt.rungs.push_back(run_rung(s, o, "dt", k));
+        levels.push_back(rung(s, "dt", k));
     }
-    finish(study.dt, 2.0);
+    add_ladders(study, "dt", levels, scene, 2.0);
     // r_s and d scaled by 2^(-k/2); the patch keeps its size, so rows and columns grow. With a
     // given dt it is kept; with dt = "auto" each rung takes its own.
+    levels.clear();
     for (int k = 0; k < o.resolution_levels; ++k) {
         Scene s = scene;
         const double f = std::pow(2.0, -0.5 * k);
@@ -128,10 +228,39 @@ ConvergeStudy run_convergence(const Scene& scene, const ConvergeOptions& o) {
         s.surface.spacing *= f;
         s.surface.rows = static_cast<int>(std::lround(scene.surface.rows / f));
         s.surface.columns = static_cast<int>(std::lround(scene.surface.columns / f));
-        study.resolution.rungs.push_back(run_rung(s, o, "resolution", k));
+        levels.push_back(rung(s, "resolution", k));
     }
-    finish(study.resolution, std::sqrt(2.0));
+    add_ladders(study, "resolution", levels, scene, std::sqrt(2.0));
     return study;
+}
+
+std::vector<AutoStepCheck> check_auto_time_step(const Scene& scene, ConvergeOptions o) {
+    Scene s = scene;
+    s.run.dt.reset();
+    o.resolution_levels = 0;
+    if (o.dt_levels < 3)
+        throw InputError("--dt-levels", std::to_string(o.dt_levels),
+                         "at least 3 rungs to check dt = \"auto\" (a reference needs two finer)");
+    const ConvergeStudy study = run_convergence(s, o);
+    std::vector<AutoStepCheck> checks;
+    for (const ConvergeLadder& l : study.ladders) {
+        const ConvergeRung& r = l.rungs.front();
+        AutoStepCheck c;
+        c.load = l.load;
+        c.dt = r.dt;
+        c.tolerance = s.run.tolerance;
+        c.status = r.status;
+        for (const ConvergeRung& x : l.rungs)
+            if (x.status != "ok" && c.status == "ok") c.status = x.status;
+        c.value = s.is_scratch() ? r.wear_rate : r.wear_volume;
+        c.error = s.is_scratch() ? r.error_wear_rate : r.error_wear_volume;
+        c.error_lateral_force = r.error_lateral_force;
+        c.observed_order = l.observed_order;
+        c.richardson = l.richardson;
+        c.meets = c.status == "ok" && c.error <= c.tolerance;
+        checks.push_back(c);
+    }
+    return checks;
 }
 
 }  // namespace wearsim

@@ -30,34 +30,94 @@ ContactMaterial contact_material(const Scene& s) {
                                              nup)};
 }
 
-// dt = "auto": dt = min(t_c / 1000, (tol / 0.9) delta_f / V, 0.05 r_s / V), where
+namespace {
+
+// a_s H: the force at which the paper's rule starts to move a sphere of the flat surface.
+double flow_force(const Scene& s) {
+    return kernels::lattice_area_per_sphere(s.surface.spacing) * s.surface.hardness;
+}
+// delta(f) = (f / (4/3 E* sqrt(R*)))^(2/3): the Hertz overlap of one contact carrying f;
+// delta_f = delta(a_s H), the flow overlap.
+double hertz_overlap(double force, const kernels::HertzNormal& normal) {
+    return std::pow(force / normal.coeff, 2.0 / 3.0);
+}
+
+// An impact: dt = min(t_c / 1000, tol delta_f / (c V), 0.05 r_s / V) with c = 1, where
 //  - t_c is the Hertz contact time of the particle on a single fixed sphere at the impact
 //    speed V (MODEL.md section 6). 1000 steps per elastic contact keep the velocity-Verlet
 //    error of the rebound far below 1e-3 (it is of order (dt/t_c)^2);
-//  - delta_f = (a_s H / (4/3 E* sqrt(R*)))^(2/3) is the overlap at which one sphere carries its
-//    flow force a_s H. The paper's flow rule moves a flowing sphere by |V_z| dt per step, so
-//    the force overshoots its cap by about 1.5 V dt / delta_f, and the wear volume converges to
-//    first order in dt with a relative error of c V dt / delta_f. Measured c (against the
-//    Richardson limit of dt and dt/8): 0.66 for the Fig. 4 scene and up to 0.8 at its other
-//    speeds and hardnesses; taking 0.9 keeps the error below tol = run.tolerance (default
-//    1e-3) on all of them. Single-aim oblique impacts near the flow threshold are not
-//    controlled this way (flow decisions jump with dt): README, "dt = auto";
+//  - delta_f is the flow overlap above. The paper's flow rule moves a flowing sphere by
+//    |V_z| dt per step, so its force overshoots the cap a_i H by up to k_n |V_z| dt, with the
+//    Hertz stiffness k_n = 3/2 a_s H / delta_f at the cap: a relative overshoot of
+//    1.5 V dt / delta_f at the end of a step, 0.75 V dt / delta_f on average over it. The
+//    particle is stopped by that larger force, so the wear volume (the work of the flow
+//    forces over H) is low by a relative c V dt / delta_f with c of that order: measured c
+//    (rung 1 of the dt ladders, against their Richardson limits) 0.55-0.75 on the Fig. 4
+//    scene at 5-45 m/s and 0.85-3.4 GPa. On top of it the wear volume jitters with dt by a few
+//    1e-4 (which sphere flows at which step), so at the coarse end the error is not smooth in
+//    dt: at tol = 1e-3 the largest errors are 0.97e-3 (15 m/s) with c = 0.9, and 8.5e-4 (5
+//    m/s) with c = 1 (all seven scenes meet it; with c = 1.1 the 5 m/s one misses again:
+//    1.02e-3). Hence c = 1: an envelope of the measurements, not a bound. Single-aim oblique
+//    impacts near the flow threshold are not controlled this way (flow decisions jump with
+//    dt): README, "dt = auto";
 //  - and a step moves the particle by at most 0.05 r_s, half of what the tunnelling guard of
 //    the impact protocol allows (engine/src/impact.cpp).
-// At the default tolerance this gives 0.93 ns for the Fig. 4 scene (set by delta_f) and
-// 3.3 ns for Fig. 5 (set by delta_f).
-double auto_time_step(const Scene& s) {
-    const ContactMaterial cm = contact_material(s);
+// At the default tolerance this gives 0.84 ns for the Fig. 4 scene (set by delta_f) and
+// 2.7 ns for Fig. 5 (set by delta_f).
+double impact_time_step(const Scene& s, const ContactMaterial& cm,
+                        const kernels::HertzNormal& normal) {
     const double mass = particle_mass(s);
     const double speed = s.impact.speed;
     const double t_contact = kernels::hertz_contact_time(mass, speed, cm.effective_modulus,
                                                          cm.effective_radius);
-    const auto normal = kernels::HertzNormal::from(cm.effective_modulus, cm.effective_radius);
-    const double flow_force =
-        kernels::lattice_area_per_sphere(s.surface.spacing) * s.surface.hardness;
-    const double flow_overlap = std::pow(flow_force / normal.coeff, 2.0 / 3.0);
-    return std::min({t_contact / 1000.0, s.run.tolerance / 0.9 * flow_overlap / speed,
+    constexpr double c = 1.0;
+    return std::min({t_contact / 1000.0, s.run.tolerance / c * hertz_overlap(flow_force(s), normal) / speed,
                      0.05 * s.surface.sphere_radius / speed});
+}
+
+// A scratch (the constant-load phase; the indentation uses it too unless indentation.dt is
+// given): dt = min(tol delta_f / (c_s V_x), 0.25 / omega_F), where
+//  - the first term is the flow rule's step error, as for an impact: a laterally flowing
+//    sphere moves by dz_x = sqrt(2 r h - h^2) V_x dt / (r - h) per step (Eq. 5 for small dx),
+//    a fraction sqrt(2 h / r) < 1 of V_x dt, so c_s is smaller than the impact's c. Measured on
+//    the Fig. 10 scene (30 mm scratches, fit 10-30 mm, against the 0.25 us rung): the errors of
+//    WV/x and of the mean F_x are at most 0.061 V_x dt / delta_f (5 kN at 2-5 us, 21 kN at 1-2
+//    us); c_s = 0.1 keeps a margin of 1.6 over that envelope;
+//  - omega_F = sqrt(K / m) is the angular frequency of the indenter (mass m) on its contacts at
+//    the largest scratch load F, velocity Verlet's stability scale (stable below omega dt = 2;
+//    the step's guard stops a run at omega dt = 0.6, engine/src/stepper.hpp). The contacts
+//    of a flowing indenter carry at most their flow force a_s H each, at the overlap delta_f,
+//    where the Hertz stiffness is 3/2 F_i / delta_f; so K ~ 3/2 F / delta(min(F, a_s H)), with
+//    delta(f) = (f / (4/3 E* sqrt(R*)))^(2/3) (below the flow force: one contact carrying F).
+//    Measured omega on the Fig. 10 scene: 1.08 times this estimate at 5 kN, 1.27 times at 21 kN
+//    (the lightly loaded rim contacts of the scratch are stiffer per newton), so 0.25 / omega_F
+//    keeps omega dt at about 0.32, half the guard's limit, where WV/x is within 5e-4 (21 kN,
+//    2 us). This term is a stability bound and does not depend on the tolerance.
+// At the default tolerance this gives 1.58 us for the Fig. 10 scene (21 kN: the omega term),
+// 1.9 us with 5 kN as its largest load (the flow term).
+double scratch_time_step(const Scene& s, const kernels::HertzNormal& normal) {
+    const double delta_f = hertz_overlap(flow_force(s), normal);
+    double load = 0;
+    for (double l : s.scratch->loads) load = std::max(load, l);
+    const double overlap = hertz_overlap(std::min(load, flow_force(s)), normal);
+    const double omega = std::sqrt(1.5 * load / overlap / particle_mass(s));
+    constexpr double c_s = 0.1;
+    return std::min(s.run.tolerance / c_s * delta_f / s.scratch->speed, 0.25 / omega);
+}
+
+}  // namespace
+
+double flow_overlap(const Scene& s) {
+    const ContactMaterial cm = contact_material(s);
+    return hertz_overlap(flow_force(s),
+                         kernels::HertzNormal::from(cm.effective_modulus, cm.effective_radius));
+}
+
+// dt = "auto" (README, "dt = auto"): impact_time_step or scratch_time_step above.
+double auto_time_step(const Scene& s) {
+    const ContactMaterial cm = contact_material(s);
+    const auto normal = kernels::HertzNormal::from(cm.effective_modulus, cm.effective_radius);
+    return s.is_scratch() ? scratch_time_step(s, normal) : impact_time_step(s, cm, normal);
 }
 
 double particle_mass(const Scene& s) {

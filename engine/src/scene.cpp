@@ -125,9 +125,6 @@ void validate_scratch(const Scene& scene) {
             "\"" + std::string(model_name(kFlowRules, scene.model.flow_rule)) + "\"",
             "\"paper\" in a scratch scene (\"return_map\" does not converge in the "
             "constant-load scratch: see README, Flow rules)");
-    require(scene.run.dt.has_value(), "run.dt", "\"auto\"",
-            "a time step for a scratch scene (\"auto\" is defined for impacts; the LAMMPS "
-            "anchor used \"1 us\" for the scratch and \"2 us\" for the indentation)");
 }
 
 }  // namespace
@@ -139,6 +136,18 @@ std::vector<std::string> scene_warnings(const Scene& scene) {
                     " is not below surface.friction = " + number(scene.surface.friction) +
                     ": scratching without indentation is then impossible (paper Sec. 3.1), "
                     "wear needs F_z above the indentation threshold");
+    }
+    // Measured on the stability matrix (V = 1000 m/s, E = 1 GPa, H = 6.6 GPa: delta_f = 13 r_s):
+    // the aim-averaged wear volume converges in dt with order 0.6 only, and the auto step is
+    // 5 % off at run.tolerance = 1e-3 (README, "dt = auto").
+    const double delta_f = flow_overlap(scene);
+    if (delta_f > scene.surface.sphere_radius) {
+        w.push_back("the overlap at which a contact carries its flow force a_s H, delta_f = " +
+                    with_unit(delta_f, "m") + ", exceeds surface.sphere_radius = " +
+                    with_unit(scene.surface.sphere_radius, "m") +
+                    " (surface.hardness is high for the contact's stiffness): the particle "
+                    "overruns the spheres before they flow, the wear volume converges slowly in "
+                    "dt, and dt = \"auto\" may miss run.tolerance there (measured: 5 % at 1e-3)");
     }
     return w;
 }

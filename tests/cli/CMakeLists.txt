@@ -160,8 +160,11 @@ add_test(NAME cli.run_scratch_scene
 set_tests_properties(cli.run_scratch_scene PROPERTIES LABELS cli TIMEOUT 300)
 wearsim_cli_test(scratch_zero_speed 2 [=[^wearsim: error: scratch\.speed = 0 m/s: expected a value > 0]=]
   run ${SCRATCH} --set "scratch.speed=0 m/s" --out ${WORK}/out_scratch_bad)
-wearsim_cli_test(scratch_auto_dt 2 [=[^wearsim: error: run\.dt = "auto": expected a time step for a scratch scene]=]
-  run ${SCRATCH} --set run.dt=auto --out ${WORK}/out_scratch_bad)
+add_test(NAME cli.scratch_auto_dt
+  COMMAND ${CHECK} --status 0 --stdout [=[scratch dt +[0-9.]+ us \(auto\)]=]
+    -- $<TARGET_FILE:wearsim_cli> run ${SCRATCH} --set run.dt=auto --out ${WORK}/out_scratch_auto
+  WORKING_DIRECTORY ${WORK})
+set_tests_properties(cli.scratch_auto_dt PROPERTIES LABELS cli TIMEOUT 120)
 wearsim_cli_test(scratch_too_long 2 [=[^wearsim: error: scratch\.distance = 0\.02 m: expected a scratch that stays on the patch]=]
   run ${SCRATCH} --set "scratch.distance=20 mm" --out ${WORK}/out_scratch_bad)
 wearsim_cli_test(scratch_shear_ratio_warning 0 [=[^wearsim: warning: surface\.shear_hardness_ratio = 0\.6 is not below surface\.friction]=]

@@ -109,6 +109,10 @@ ContactMaterial contact_material(const Scene& scene);
 // Mass of the particle, rho 4/3 pi R_p^3 [kg].
 double particle_mass(const Scene& scene);
 
+// delta_f = (a_s H / (4/3 E* sqrt(R*)))^(2/3): the Hertz overlap at which one contact carries
+// the flow force a_s H of a sphere of the flat surface (the scale of dt = "auto").
+double flow_overlap(const Scene& scene);
+
 // The time step used when scene.run.dt is empty ("auto"). See the definition for the rule.
 double auto_time_step(const Scene& scene);
 
