@@ -84,8 +84,8 @@ bool listed(const std::string& name, std::initializer_list<const char*> names) {
 // the aim average of 16 gives the same verdicts on the wearing cases (README, "dt = auto").
 //  - stopped by a guard in tests/test_stability.cpp, not run here: Rp_200rs (patch edge),
 //    V_1000_H_10MPa (step cap);
-//  - H_10MPa takes 2.5 million steps per run (45 s for the ladder): only with
-//    WEARSIM_LONG_TESTS=1 (measured: README);
+//  - H_10MPa takes 2.7 million steps per run (16 s for the ladder): only with
+//    WEARSIM_LONG_TESTS=1 (measured: error 1.2e-4 with auto, /2, /4);
 //  - V_1000_E_10TPa (620,000 steps per run): the ladder auto, /2, /4 only;
 //  - V_1000_E_1GPa misses (5-9 %: the flow overlap is 13 r_s, the wear volume converges with
 //    order 0.6): the scene warns about it, and the test checks the warning.
@@ -97,7 +97,7 @@ TEST_P(AutoStepOnTheStabilityMatrix, MeetsTheToleranceOrTheSceneWarns) {
         GTEST_SKIP() << "stops with a guard (StabilityMatrix)";
     const char* long_tests = std::getenv("WEARSIM_LONG_TESTS");
     if (listed(name, {"H_10MPa"}) && !(long_tests && std::string(long_tests) == "1"))
-        GTEST_SKIP() << "45 s: run with WEARSIM_LONG_TESTS=1";
+        GTEST_SKIP() << "16 s: run with WEARSIM_LONG_TESTS=1";
     wearsim::Scene s = wearsim::test::matrix_scene(GetParam());
     s.run.max_steps = 20'000'000;
     wearsim::ConvergeOptions o;

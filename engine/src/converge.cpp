@@ -15,10 +15,8 @@
 namespace wearsim {
 namespace {
 
-// One rung: the scene at every aim point (in parallel, one Workspace per thread), averaged in
-// aim order so that the result does not depend on the thread count.
-ConvergeRung run_rung(const Scene& scene, const ConvergeOptions& o, const std::string& ladder,
-                      int level) {
+// A rung's identity: its ladder and level, and the scene's step and lattice.
+ConvergeRung rung_of(const Scene& scene, const std::string& ladder, int level) {
     ConvergeRung rung;
     rung.ladder = ladder;
     rung.level = level;
@@ -27,6 +25,14 @@ ConvergeRung run_rung(const Scene& scene, const ConvergeOptions& o, const std::s
     rung.spacing = scene.surface.spacing;
     rung.rows = scene.surface.rows;
     rung.columns = scene.surface.columns;
+    return rung;
+}
+
+// One rung: the scene at every aim point (in parallel, one Workspace per thread), averaged in
+// aim order so that the result does not depend on the thread count.
+ConvergeRung run_rung(const Scene& scene, const ConvergeOptions& o, const std::string& ladder,
+                      int level) {
+    ConvergeRung rung = rung_of(scene, ladder, level);
     rung.aims = o.aims > 0 ? o.aims : 1;
     std::vector<ImpactResult> results(static_cast<std::size_t>(rung.aims));
     std::vector<std::string> errors(results.size());
@@ -75,16 +81,8 @@ std::vector<ConvergeRung> run_scratch_rung(const Scene& scene, const ConvergeOpt
                                            const std::string& ladder, int level) {
     std::vector<ConvergeRung> rungs;
     for (double load : scene.scratch->loads) {
-        ConvergeRung rung;
-        rung.ladder = ladder;
-        rung.level = level;
-        rung.load = load;
-        rung.dt = time_step(scene);
-        rung.sphere_radius = scene.surface.sphere_radius;
-        rung.spacing = scene.surface.spacing;
-        rung.rows = scene.surface.rows;
-        rung.columns = scene.surface.columns;
-        rungs.push_back(rung);
+        rungs.push_back(rung_of(scene, ladder, level));
+        rungs.back().load = load;
     }
     // One indentation, then each load's scratch; a load that stops (a guard) does not stop
     // the others.

@@ -121,6 +121,9 @@ void validate_scratch(const Scene& scene) {
     at_least("scratch.record_every", sc.record_every, 1);
     // Measured on scene C: under a constant load the return map's large first moves kick the
     // indenter, the balance misses by 1.5 % and WV/x changes by 12 % from dt = 1 us to 0.5 us.
+    // With `wearsim converge` on the Fig. 10 scene (30 mm, README, Flow rules): at 5 kN WV/x is
+    // 32 % off at 1.58 us and 0.4 % at 0.4 us (the paper's rule: 1e-4 at 1.58 us); at 21 kN the
+    // balance misses by 3.4-4.2 % at every dt from 0.8 to 0.1 us and WV/x moves by 0.5 % at 0.1 us.
     require(scene.model.flow_rule == FlowRule::paper, "wear.flow_rule",
             "\"" + std::string(model_name(kFlowRules, scene.model.flow_rule)) + "\"",
             "\"paper\" in a scratch scene (\"return_map\" does not converge in the "
