@@ -95,6 +95,9 @@ double impact_time_step(const Scene& s, const ContactMaterial& cm,
 //    2 us). This term is a stability bound and does not depend on the tolerance.
 // At the default tolerance this gives 1.58 us for the Fig. 10 scene (21 kN: the omega term),
 // 1.9 us with 5 kN as its largest load (the flow term).
+// WV/x is the fit over a window; the errors above are for a given scratch.fit_window. A
+// detected window (steady_window) can start elsewhere at another dt, and WV/x moves with it
+// (the 2 mm indenter of tests/cli/tiny_scratch.toml: 2.7e-3 at 300 N, 4.8e-4 with a window).
 double scratch_time_step(const Scene& s, const kernels::HertzNormal& normal) {
     const double delta_f = hertz_overlap(flow_force(s), normal);
     double load = 0;

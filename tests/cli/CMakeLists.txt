@@ -179,5 +179,16 @@ add_test(NAME cli.converge_tiny_scene
     --out ${WORK}/out_converge
   WORKING_DIRECTORY ${WORK})
 set_tests_properties(cli.converge_tiny_scene PROPERTIES LABELS cli TIMEOUT 300)
+add_test(NAME cli.converge_scratch_scene
+  COMMAND ${CHECK} --status 0
+    --stdout [=[dt = auto at 600 N: WV/x error [0-9.e+-]+ at dt [0-9.e+-]+ s against tolerance 0.001]=]
+    --out ${WORK}/out_converge_scratch --files converge.csv
+    -- $<TARGET_FILE:wearsim_cli> converge ${SCRATCH} --set run.dt=auto --dt-levels 3
+    --set [=[scratch.fit_window=["2 mm","6 mm"]]=]
+    --resolution-levels 0 --no-plot --out ${WORK}/out_converge_scratch
+  WORKING_DIRECTORY ${WORK})
+set_tests_properties(cli.converge_scratch_scene PROPERTIES LABELS cli TIMEOUT 300)
+wearsim_cli_test(converge_scratch_aims 2 [=[^wearsim: error: --aims = 4: expected 0 for a scratch scene]=]
+  converge ${SCRATCH} --aims 4 --out ${WORK}/out_converge_bad)
 wearsim_cli_test(converge_bad_levels 2 [=[^wearsim: error: --dt-levels = 40: expected 0 to 12 rungs]=]
   converge ${TINY} --dt-levels 40 --out ${WORK}/out_converge_bad)
