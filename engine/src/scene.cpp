@@ -121,15 +121,15 @@ void validate_scratch(const Scene& scene) {
     at_least("scratch.record_every", sc.record_every, 1);
     // Measured on scene C: under a constant load the return map's large first moves kick the
     // indenter, the balance misses by 1.5 % and WV/x changes by 12 % from dt = 1 us to 0.5 us.
+    // With `wearsim converge` on the Fig. 10 scene (30 mm, README, Flow rules): at 5 kN WV/x is
+    // 32 % off at 1.58 us and 0.4 % at 0.4 us (the paper's rule: 1e-4 at 1.58 us); at 21 kN the
+    // balance misses by 3.4-4.2 % at every dt from 0.8 to 0.1 us and WV/x moves by 0.5 % at 0.1 us.
     require(scene.model.flow_rule == FlowRule::paper, "wear.flow_rule",
             "\"" + std::string(model_name(kFlowRules, scene.model.flow_rule)) + "\"",
             "\"paper\" in a scratch scene (\"return_map\" does not converge in the "
             "constant-load scratch: see README, Flow rules)");
     require(scene.run.energy_balance, "run.energy_balance", "false",
             "true in a scratch scene (its stability guard is the energy balance)");
-    require(scene.run.dt.has_value(), "run.dt", "\"auto\"",
-            "a time step for a scratch scene (\"auto\" is defined for impacts; the LAMMPS "
-            "anchor used \"1 us\" for the scratch and \"2 us\" for the indentation)");
 }
 
 }  // namespace
@@ -141,6 +141,18 @@ std::vector<std::string> scene_warnings(const Scene& scene) {
                     " is not below surface.friction = " + number(scene.surface.friction) +
                     ": scratching without indentation is then impossible (paper Sec. 3.1), "
                     "wear needs F_z above the indentation threshold");
+    }
+    // Measured on the stability matrix (V = 1000 m/s, E = 1 GPa, H = 6.6 GPa: delta_f = 13 r_s):
+    // the aim-averaged wear volume converges in dt with order 0.6 only, and the auto step is
+    // 5 % off at run.tolerance = 1e-3 (README, "dt = auto").
+    const double delta_f = flow_overlap(scene);
+    if (delta_f > scene.surface.sphere_radius) {
+        w.push_back("the overlap at which a contact carries its flow force a_s H, delta_f = " +
+                    with_unit(delta_f, "m") + ", exceeds surface.sphere_radius = " +
+                    with_unit(scene.surface.sphere_radius, "m") +
+                    " (surface.hardness is high for the contact's stiffness): the particle "
+                    "overruns the spheres before they flow, the wear volume converges slowly in "
+                    "dt, and dt = \"auto\" may miss run.tolerance there (measured: 5 % at 1e-3)");
     }
     return w;
 }

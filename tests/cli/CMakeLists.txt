@@ -160,8 +160,11 @@ add_test(NAME cli.run_scratch_scene
 set_tests_properties(cli.run_scratch_scene PROPERTIES LABELS cli TIMEOUT 300)
 wearsim_cli_test(scratch_zero_speed 2 [=[^wearsim: error: scratch\.speed = 0 m/s: expected a value > 0]=]
   run ${SCRATCH} --set "scratch.speed=0 m/s" --out ${WORK}/out_scratch_bad)
-wearsim_cli_test(scratch_auto_dt 2 [=[^wearsim: error: run\.dt = "auto": expected a time step for a scratch scene]=]
-  run ${SCRATCH} --set run.dt=auto --out ${WORK}/out_scratch_bad)
+add_test(NAME cli.scratch_auto_dt
+  COMMAND ${CHECK} --status 0 --stdout [=[scratch dt +[0-9.]+ us \(auto\)]=]
+    -- $<TARGET_FILE:wearsim_cli> run ${SCRATCH} --set run.dt=auto --out ${WORK}/out_scratch_auto
+  WORKING_DIRECTORY ${WORK})
+set_tests_properties(cli.scratch_auto_dt PROPERTIES LABELS cli TIMEOUT 120)
 wearsim_cli_test(scratch_too_long 2 [=[^wearsim: error: scratch\.distance = 0\.02 m: expected a scratch that stays on the patch]=]
   run ${SCRATCH} --set "scratch.distance=20 mm" --out ${WORK}/out_scratch_bad)
 wearsim_cli_test(scratch_shear_ratio_warning 0 [=[^wearsim: warning: surface\.shear_hardness_ratio = 0\.6 is not below surface\.friction]=]
@@ -176,5 +179,16 @@ add_test(NAME cli.converge_tiny_scene
     --out ${WORK}/out_converge
   WORKING_DIRECTORY ${WORK})
 set_tests_properties(cli.converge_tiny_scene PROPERTIES LABELS cli TIMEOUT 300)
+add_test(NAME cli.converge_scratch_scene
+  COMMAND ${CHECK} --status 0
+    --stdout [=[dt = auto at 600 N: WV/x error [0-9.e+-]+ at dt [0-9.e+-]+ s against tolerance 0.001]=]
+    --out ${WORK}/out_converge_scratch --files converge.csv
+    -- $<TARGET_FILE:wearsim_cli> converge ${SCRATCH} --set run.dt=auto --dt-levels 3
+    --set [=[scratch.fit_window=["2 mm","6 mm"]]=]
+    --resolution-levels 0 --no-plot --out ${WORK}/out_converge_scratch
+  WORKING_DIRECTORY ${WORK})
+set_tests_properties(cli.converge_scratch_scene PROPERTIES LABELS cli TIMEOUT 300)
+wearsim_cli_test(converge_scratch_aims 2 [=[^wearsim: error: --aims = 4: expected 0 for a scratch scene]=]
+  converge ${SCRATCH} --aims 4 --out ${WORK}/out_converge_bad)
 wearsim_cli_test(converge_bad_levels 2 [=[^wearsim: error: --dt-levels = 40: expected 0 to 12 rungs]=]
   converge ${TINY} --dt-levels 40 --out ${WORK}/out_converge_bad)
