@@ -108,14 +108,20 @@ TEST_P(AutoStepOnTheStabilityMatrix, MeetsTheToleranceOrTheSceneWarns) {
     std::printf("%-22s dt %.3e s: WV %.4e m^3, error %.2e (%s, order %.2f): %s\n", name.c_str(),
                 c.dt, c.value, c.error, c.richardson ? "Richardson" : "finest rung",
                 c.observed_order, c.meets ? "meets 1e-3" : "misses 1e-3");
-    ASSERT_EQ(c.status, "ok");
     if (listed(name, {"V_1000_E_1GPa"})) {
-        EXPECT_FALSE(c.meets);
+        // Out of the resolved range: where it finishes it misses; it may also stop with the
+        // guard of the sphere layer (whether it does depends on rounding at this dt).
+        if (c.status == "ok")
+            EXPECT_FALSE(c.meets);
+        else
+            EXPECT_NE(c.status.find("passed through the sphere layer"), std::string::npos)
+                << c.status;
         bool warned = false;
         for (const std::string& w : wearsim::scene_warnings(s))
             warned = warned || w.find("may miss run.tolerance") != std::string::npos;
         EXPECT_TRUE(warned);
     } else {
+        ASSERT_EQ(c.status, "ok");
         EXPECT_TRUE(c.meets) << "error " << c.error;
     }
 }

@@ -124,7 +124,7 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         if (p.x.z() < z_floor) {
             throw RunError("the particle passed through the sphere layer at step " +
                            std::to_string(st.step) + "; reduce run.dt (now " +
-                           std::to_string(dt) + " s)");
+                           detail::shortest_number(dt) + " s)");
         }
         const bool done = sums.contacts == 0 && p.v.z() > 0.0;
         if (history && (done || st.step % scene.run.history_every == 0)) sample(sums);

@@ -161,11 +161,8 @@ public:
             e.lever_work += sums.lever_work;
         }
 
-        if (!(p.x.allFinite() && p.v.allFinite() && p.w.allFinite())) {
-            throw RunError("the particle state became non-finite at step " +
-                           std::to_string(state_.step) + "; reduce the time step (now " +
-                           std::to_string(dt) + " s)");
-        }
+        if (!(p.x.allFinite() && p.v.allFinite() && p.w.allFinite()))
+            throw_non_finite(state_.step, dt);
         return sums;
     }
 

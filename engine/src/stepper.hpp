@@ -23,6 +23,7 @@
 #include <type_traits>
 #include <vector>
 
+#include "text.hpp"
 #include "wearsim/error.hpp"
 #include "wearsim/kernels/batch.hpp"
 #include "wearsim/kernels/energy.hpp"
@@ -133,6 +134,11 @@ inline std::string format_position(double x, double y) {
       << "; velocity Verlet needs it well below 2): use a time step of at most "
       << 0.2 * dt / omega_dt << " s (omega dt = 0.2)";
     throw RunError(m.str());
+}
+
+[[noreturn]] inline void throw_non_finite(std::int64_t step, double dt) {
+    throw RunError("the particle state became non-finite at step " + std::to_string(step) +
+                   "; reduce the time step (now " + shortest_number(dt) + " s)");
 }
 
 // ---- particle motion, one policy per protocol ------------------------------------------------
@@ -325,11 +331,8 @@ public:
         e.stiffness_work += sums.stiffness_work;
         e.lever_work += sums.lever_work;
 
-        if (!(p.x.allFinite() && p.v.allFinite() && p.w.allFinite())) {
-            throw RunError("the particle state became non-finite at step " +
-                           std::to_string(state_.step) + "; reduce the time step (now " +
-                           std::to_string(dt) + " s)");
-        }
+        if (!(p.x.allFinite() && p.v.allFinite() && p.w.allFinite()))
+            throw_non_finite(state_.step, dt);
         return sums;
     }
 
