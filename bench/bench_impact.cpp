@@ -7,6 +7,10 @@
 //   build/bench/wearsim_bench --benchmark_filter=impact --benchmark_repetitions=5
 #include <benchmark/benchmark.h>
 
+#include <malloc.h>
+
+#include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <numbers>
 
@@ -118,6 +122,38 @@ void BM_impact_fig5_features(benchmark::State& state) {
     report(state, steps, r);
 }
 BENCHMARK(BM_impact_fig5_features)->ArgName("variant")->DenseRange(0, 4)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
+// Cost against the size of the surface patch (issue 5, goal 2): the Fig. 5 impact on the
+// paper's 179 x 28 patch, on 50,000 and on 500,000 spheres (same spacing, the impact in the
+// middle). Counters: time per step (runs on a reused workspace), the set-up of the first run
+// (building the lattice and its grid), and the heap the workspace holds per sphere (glibc
+// mallinfo2, measured around the first run).
+void BM_impact_fig5_patch(benchmark::State& state) {
+    wearsim::Scene scene = fig5_scene();
+    const auto spheres = state.range(0);
+    if (spheres > 5012) {
+        scene.surface.columns = static_cast<int>(std::sqrt(static_cast<double>(spheres) / 2.0));
+        scene.surface.rows = static_cast<int>(spheres / scene.surface.columns);
+    }
+    const double n = static_cast<double>(scene.surface.rows) * scene.surface.columns;
+    const std::size_t heap_before = mallinfo2().uordblks;
+    const auto t0 = std::chrono::steady_clock::now();
+    wearsim::Workspace workspace;
+    wearsim::ImpactResult r = wearsim::run_impact(scene, workspace);
+    const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const std::size_t heap_after = mallinfo2().uordblks;
+    std::int64_t steps = 0;
+    for (auto _ : state) {
+        r = wearsim::run_impact(scene, workspace);
+        benchmark::DoNotOptimize(static_cast<const wearsim::ImpactResult&>(r));
+        steps += r.steps;
+    }
+    report(state, steps, r);
+    state.counters["spheres"] = n;
+    state.counters["first_run_ms"] = setup * 1e3;
+    state.counters["heap_bytes_per_sphere"] = static_cast<double>(heap_after - heap_before) / n;
+}
+BENCHMARK(BM_impact_fig5_patch)->ArgName("spheres")->Arg(5012)->Arg(50'000)->Arg(500'000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 // With the surface built for every impact and its snapshot copied (run_impact(scene) alone).
 void BM_impact_fig5_cold(benchmark::State& state) {

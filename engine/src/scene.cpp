@@ -2,6 +2,7 @@
 // scene key, the value (SI, with its unit) and what would have been accepted; the first bad
 // value in file order (surface, projectile, impact, run) is reported.
 #include <cmath>
+#include <concepts>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -41,48 +42,59 @@ std::string degrees(double radians) {
 void require(bool ok, std::string_view key, const std::string& value, std::string_view expected) {
     if (!ok) throw InputError(std::string(key), value, std::string(expected));
 }
+// The same with the texts made only when the check fails: validate() runs before every impact
+// of a sweep, where formatting numbers would cost more than a small impact's set-up.
+template <class Value, class Expected>
+    requires std::invocable<Value> && std::invocable<Expected>
+void require(bool ok, std::string_view key, Value&& value, Expected&& expected) {
+    if (!ok) throw InputError(std::string(key), std::string(value()), std::string(expected()));
+}
 
 void finite(std::string_view key, double v, std::string_view unit) {
-    require(std::isfinite(v), key, with_unit(v, unit), "a finite value");
+    require(std::isfinite(v), key, [&] { return with_unit(v, unit); }, [] { return "a finite value"; });
 }
 
 void positive(std::string_view key, double v, std::string_view unit) {
     finite(key, v, unit);
-    require(v > 0.0, key, with_unit(v, unit), "a value > 0");
+    require(v > 0.0, key, [&] { return with_unit(v, unit); }, [] { return "a value > 0"; });
 }
 
 void non_negative(std::string_view key, double v, std::string_view unit) {
     finite(key, v, unit);
-    require(v >= 0.0, key, with_unit(v, unit), "a value >= 0");
+    require(v >= 0.0, key, [&] { return with_unit(v, unit); }, [] { return "a value >= 0"; });
 }
 
 // Open interval (-1, 0.5): the range of an isotropic elastic material's Poisson ratio.
 void poisson(std::string_view key, double v) {
     finite(key, v, "");
-    require(v > -1.0 && v < 0.5, key, number(v), "a Poisson ratio in (-1, 0.5)");
+    require(v > -1.0 && v < 0.5, key, [&] { return number(v); },
+            [] { return "a Poisson ratio in (-1, 0.5)"; });
 }
 
 template <class Int>
 void at_least(std::string_view key, Int v, Int lo) {
-    require(v >= lo, key, std::to_string(v), "an integer >= " + std::to_string(lo));
+    require(v >= lo, key, [&] { return std::to_string(v); },
+            [&] { return "an integer >= " + std::to_string(lo); });
 }
 
 // An aim point must be finite and on the patch (MODEL.md section 1 lattice), or the particle
 // misses the surface.
 void check_aim(std::string_view key, const std::array<double, 2>& aim, const SurfaceSpec& sf) {
-    std::string text = "[";
-    ((text += with_unit(aim[0], "m")) += ", ") += with_unit(aim[1], "m");
-    text += "]";
-    require(std::isfinite(aim[0]) && std::isfinite(aim[1]), key, text, "finite coordinates");
+    const auto text = [&] {
+        return "[" + with_unit(aim[0], "m") + ", " + with_unit(aim[1], "m") + "]";
+    };
+    require(std::isfinite(aim[0]) && std::isfinite(aim[1]), key, text,
+            [] { return "finite coordinates"; });
     const double pitch = sf.spacing * std::sqrt(3.0) / 2.0;
     const double x0 = -(sf.rows / 2) * pitch, x1 = (sf.rows - 1 - sf.rows / 2) * pitch;
     const double y0 = -(sf.columns / 2) * sf.spacing;
     const double y1 = (sf.columns - 1 - sf.columns / 2) * sf.spacing + 0.5 * sf.spacing;
     const bool inside = aim[0] >= x0 && aim[0] <= x1 && aim[1] >= y0 && aim[1] <= y1;
-    require(inside, key, text,
-            "a point on the surface patch, x in [" + with_unit(x0, "m") + ", " +
-                with_unit(x1, "m") + "], y in [" + with_unit(y0, "m") + ", " + with_unit(y1, "m") +
-                "]");
+    require(inside, key, text, [&] {
+        return "a point on the surface patch, x in [" + with_unit(x0, "m") + ", " +
+               with_unit(x1, "m") + "], y in [" + with_unit(y0, "m") + ", " +
+               with_unit(y1, "m") + "]";
+    });
 }
 
 // The [indentation] and [scratch] tables of a scratch scene.
@@ -161,24 +173,27 @@ void validate(const Scene& scene) {
     const SurfaceSpec& s = scene.surface;
     positive("surface.sphere_radius", s.sphere_radius, "m");
     positive("surface.spacing", s.spacing, "m");
-    require(s.spacing >= 2.0 * s.sphere_radius, "surface.spacing", with_unit(s.spacing, "m"),
-            "a spacing >= 2 * surface.sphere_radius = " + with_unit(2.0 * s.sphere_radius, "m") +
-                " (closer spheres would overlap)");
+    require(s.spacing >= 2.0 * s.sphere_radius, "surface.spacing",
+            [&] { return with_unit(s.spacing, "m"); }, [&] {
+                return "a spacing >= 2 * surface.sphere_radius = " +
+                       with_unit(2.0 * s.sphere_radius, "m") + " (closer spheres would overlap)";
+            });
     at_least("surface.rows", s.rows, 3);
     at_least("surface.columns", s.columns, 3);
     // Sphere indices are 32-bit (surface.hpp); a larger lattice would overflow them.
     require(static_cast<std::int64_t>(s.rows) * s.columns <= std::numeric_limits<std::int32_t>::max(),
-            "surface.columns", std::to_string(s.columns),
-            "rows * columns <= 2147483647 (surface.rows = " + std::to_string(s.rows) + ")");
+            "surface.columns", [&] { return std::to_string(s.columns); },
+            [&] { return "rows * columns <= 2147483647 (surface.rows = " + std::to_string(s.rows) + ")"; });
     positive("surface.hardness", s.hardness, "Pa");
     positive("surface.youngs_modulus", s.youngs_modulus, "Pa");
     poisson("surface.poisson_ratio", s.poisson_ratio);
     non_negative("surface.friction", s.friction, "");
     finite("surface.shear_hardness_ratio", s.shear_hardness_ratio, "");
     require(s.shear_hardness_ratio > 0.0 && s.shear_hardness_ratio < 1.0,
-            "surface.shear_hardness_ratio", number(s.shear_hardness_ratio),
-            "a value in (0, 1) (mu_a = H_l / H: the lateral flow stress is positive and below "
-            "the hardness)");
+            "surface.shear_hardness_ratio", [&] { return number(s.shear_hardness_ratio); }, [] {
+                return "a value in (0, 1) (mu_a = H_l / H: the lateral flow stress is positive "
+                       "and below the hardness)";
+            });
 
     const ProjectileSpec& p = scene.projectile;
     positive("projectile.radius", p.radius, "m");
@@ -192,11 +207,12 @@ void validate(const Scene& scene) {
 
     const ImpactSpec& im = scene.impact;
     positive("impact.speed", im.speed, "m/s");
-    const std::string angle = degrees(im.angle);
-    require(std::isfinite(im.angle), "impact.angle", angle, "a finite value");
+    const auto angle = [&] { return degrees(im.angle); };
+    require(std::isfinite(im.angle), "impact.angle", angle, [] { return "a finite value"; });
     // pi/2 computed another way (90 * pi / 180, ...) may be an ulp above kHalfPi: accept it.
-    require(im.angle > 0.0 && im.angle <= kHalfPi * (1.0 + 1e-12), "impact.angle", angle,
-            "an angle in (0, 90] deg from the surface plane (90 deg is normal impact)");
+    require(im.angle > 0.0 && im.angle <= kHalfPi * (1.0 + 1e-12), "impact.angle", angle, [] {
+        return "an angle in (0, 90] deg from the surface plane (90 deg is normal impact)";
+    });
     check_aim("impact.aim", im.aim, scene.surface);
 
     const RunSpec& r = scene.run;
@@ -205,8 +221,9 @@ void validate(const Scene& scene) {
     at_least<std::int64_t>("run.max_steps", r.max_steps, 1);
     at_least("run.history_every", r.history_every, 1);
     finite("run.tolerance", r.tolerance, "");
-    require(r.tolerance >= 1e-6 && r.tolerance <= 0.1, "run.tolerance", number(r.tolerance),
-            "a relative error from 1e-6 to 0.1 (the target of dt = \"auto\")");
+    require(r.tolerance >= 1e-6 && r.tolerance <= 0.1, "run.tolerance",
+            [&] { return number(r.tolerance); },
+            [] { return "a relative error from 1e-6 to 0.1 (the target of dt = \"auto\")"; });
     if (scene.is_scratch()) validate_scratch(scene);
 }
 

@@ -9,9 +9,7 @@
 namespace wearsim {
 
 std::int32_t CellGrid::max_in_box(double half) const {
-    std::int32_t most = 0;
-    for (std::size_t c = 0; c + 1 < cell_start.size(); ++c)
-        most = std::max(most, cell_start[c + 1] - cell_start[c]);
+    const std::int32_t most = most_per_cell;  // O(1): runs on large patches ask every time
     // A box of width 2 half overlaps at most floor(2 half / cell) + 2 cells per axis.
     const auto per_axis = static_cast<std::int64_t>(std::floor(2.0 * half / cell_size)) + 2;
     const std::int64_t cells = std::min<std::int64_t>(per_axis, nx) * std::min<std::int64_t>(per_axis, ny);
@@ -59,7 +57,10 @@ Surface make_lattice_surface(const SurfaceSpec& spec) {
         cell_of[k] = cy * g.nx + cx;
         ++g.cell_start[cell_of[k] + 1];
     }
-    for (std::size_t c = 1; c < g.cell_start.size(); ++c) g.cell_start[c] += g.cell_start[c - 1];
+    for (std::size_t c = 1; c < g.cell_start.size(); ++c) {
+        g.most_per_cell = std::max(g.most_per_cell, g.cell_start[c]);  // still counts here
+        g.cell_start[c] += g.cell_start[c - 1];
+    }
 
     // Counting sort into cell order (stable: lattice order within a cell).
     SurfaceArrays& a = s.spheres;

@@ -19,6 +19,7 @@ struct CellGrid {
     double cell_size = 0;         // [m]
     int nx = 0, ny = 0;           // cells along x and y
     std::vector<std::int32_t> cell_start;
+    std::int32_t most_per_cell = 0;  // the fullest cell's count (set with cell_start)
 
     // Calls f(begin, end) for the index range of each cell that overlaps the box
     // [x0, x1] x [y0, y1]. Ranges of consecutive cells in a row are merged into one.

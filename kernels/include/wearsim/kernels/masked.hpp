@@ -30,7 +30,8 @@ inline double tree_sum(const double (&lane)[kLanes]) {
     return ((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7]));
 }
 template <std::size_t... J, class... P>
-inline std::array<double, sizeof...(P)> lane_sums(std::index_sequence<J...>, std::int32_t np,
+[[gnu::always_inline]] inline std::array<double, sizeof...(P)> lane_sums(
+    std::index_sequence<J...>, std::int32_t np,
                                                   const P* WEARSIM_RESTRICT... arrays) {
     double acc[sizeof...(P)][kLanes] = {};
     for (std::int32_t b = 0; b < np; b += kLanes) {
@@ -46,7 +47,8 @@ inline std::array<double, sizeof...(P)> lane_sums(std::index_sequence<J...>, std
 
 // {sum_k a[k] for each array a} over the np = padded_size(n) entries, in lanes as above.
 template <class... P>
-inline std::array<double, sizeof...(P)> lane_sums(std::int32_t np, const P*... arrays) {
+[[gnu::always_inline]] inline std::array<double, sizeof...(P)> lane_sums(std::int32_t np,
+                                                                         const P*... arrays) {
     return detail::lane_sums(std::index_sequence_for<P...>{}, np, arrays...);
 }
 
