@@ -54,12 +54,8 @@ public:
             L.z[k] -= dz;
             L.vz[k] = -dz / dt;
         }
-        {
-            const auto [n_sum, s_sum, work] =
-                kernels::lane_sums(L.np, L.dz_normal.data(), L.dz_scratch.data(), L.dz_work.data());
-            state_.applied_sum += n_sum + s_sum;
-            state_.energy.wear += work;  // the flow rule's work of the move (Eqs. 21, 22)
-        }
+        state_.applied_sum += pending_.normal + pending_.scratch;  // summed in step 5
+        state_.energy.wear += pending_.work;  // the flow rule's work of the move (Eqs. 21, 22)
         // 2. first half step of the particle; a new list if it may have left the old one
         motion.first_half(p, dt);
         if (L.stale(p.x)) L.build(surface_, p.x);
@@ -134,10 +130,11 @@ public:
         sums.flowing_vertical = flowing_vertical;
         sums.flowing_lateral = flowing_lateral;
         {
-            const auto [n_sum, s_sum] =
-                kernels::lane_sums(np, L.dz_normal.data(), L.dz_scratch.data());
+            const auto [n_sum, s_sum, work] =
+                kernels::lane_sums(np, L.dz_normal.data(), L.dz_scratch.data(), L.dz_work.data());
             state_.wear_normal_sum += n_sum;
             state_.wear_scratch_sum += s_sum;
+            pending_ = {n_sum, s_sum, work};  // applied (and counted) in step 1 of the next step
         }
         if constexpr (Areas) {
             for (std::int32_t k = 0; k < L.n; ++k) {
@@ -204,6 +201,9 @@ private:
     Tangential tangential_;
     RunState& state_;
     NeighbourList& list_;
+    struct {
+        double normal = 0, scratch = 0, work = 0;
+    } pending_;  // sums of the wear still to apply: dz iV, dz_x iL, F_z dz
     kernels::HertzNormal normal_{};
     double reach_ = 0, hardness_ = 0, shear_hardness_ = 0;
 };
