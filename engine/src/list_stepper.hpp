@@ -3,7 +3,7 @@
 // a neighbour list (engine/src/neighbour_list.hpp) with the masked kernels of
 // kernels/masked.hpp instead of a grid search, a gather and a scatter per step. Per contact it
 // computes the same numbers as the reference loop (the same functions); its sums over the
-// contacts are formed in kLanes lanes (kernels/masked.hpp), so whole runs agree with the
+// contacts are formed in kernels::kLanes lanes (kernels/masked.hpp), so whole runs agree with the
 // reference to rounding (tests/test_step_loops.cpp bounds it), and are the same on every
 // machine and instruction set.
 //

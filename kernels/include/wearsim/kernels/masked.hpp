@@ -16,18 +16,24 @@
 namespace wearsim::kernels {
 
 // Sums over the candidates are formed as kLanes partial sums (candidate k goes to lane
-// k mod kLanes), which are then added in a fixed tree: one vector add per kLanes candidates
-// instead of a chain of dependent scalar adds, which would cost about 4 cycles per candidate
-// and sum. The order is fixed by this code, not by the instruction set (an SSE build does the
-// same additions two lanes at a time), so the results are the same on every machine; they
-// differ from the in-order sums of the reference loop by rounding only (tests/test_step_loops).
-inline constexpr std::int32_t kLanes = 8;
-// Working sets are padded to a multiple of kLanes with candidates that are never in contact.
-constexpr std::int32_t padded_size(std::int32_t n) { return (n + kLanes - 1) / kLanes * kLanes; }
+// k mod kLanes), which are then added in a fixed tree: a few vector adds instead of a chain of
+// dependent scalar adds, which would cost about 4 cycles per candidate and sum. The order is
+// fixed by this code, not by the instruction set (an SSE build does the same additions two
+// lanes at a time), so the results are the same on every machine; they differ from the
+// in-order sums of the reference loop by rounding only (tests/test_step_loops). 4 lanes
+// measured faster than 8 (the 8-lane tree costs more than it saves at an impact's 8-120
+// candidates) and than 2: Fig. 5 153 / 170 / 160 ns per step, Fig. 4 1.19 / 1.30 / 1.23 us.
+inline constexpr std::int32_t kLanes = 4;
+// Working sets are padded to a multiple of kPad (an AVX-512 vector of doubles) with
+// candidates that are never in contact.
+inline constexpr std::int32_t kPad = 8;
+static_assert(kPad % kLanes == 0);
+constexpr std::int32_t padded_size(std::int32_t n) { return (n + kPad - 1) / kPad * kPad; }
 
 namespace detail {
 inline double tree_sum(const double (&lane)[kLanes]) {
-    return ((lane[0] + lane[1]) + (lane[2] + lane[3])) + ((lane[4] + lane[5]) + (lane[6] + lane[7]));
+    static_assert(kLanes == 4);
+    return (lane[0] + lane[1]) + (lane[2] + lane[3]);
 }
 template <std::size_t... J, class... P>
 [[gnu::always_inline]] inline std::array<double, sizeof...(P)> lane_sums(
