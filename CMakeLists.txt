@@ -12,7 +12,27 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(WEARSIM_BUILD_TESTS "Build the tests" ON)
 option(WEARSIM_BUILD_BENCH "Build the benchmarks" ON)
 option(WEARSIM_BUILD_TOOLS "Build the command line" ON)
-option(WEARSIM_NATIVE "Tune for this machine's instruction set (-march=native)" ON)
+# Instruction set of the library's code: any -march value the compiler takes (native, the
+# default, this machine's; x86-64-v2 (SSE4.2, no AVX), x86-64-v3 (AVX2, FMA), x86-64-v4
+# (AVX-512), znver4, ...), or "" / OFF for the compiler's default (x86-64 for Debian's g++).
+# Results do not depend on it (-ffp-contract=off below; checked by tools/run_tests.sh).
+set(WEARSIM_ARCH "native" CACHE STRING
+  "Instruction set: a -march value (native, x86-64-v2, x86-64-v3, x86-64-v4, ...) or empty/OFF for the compiler default")
+set_property(CACHE WEARSIM_ARCH PROPERTY STRINGS native x86-64-v2 x86-64-v3 x86-64-v4 OFF)
+# WEARSIM_NATIVE (ON: -march=native, OFF: the compiler default) was the earlier switch. A
+# -DWEARSIM_NATIVE=... still works: it sets WEARSIM_ARCH once and is then removed from the cache,
+# so a later -DWEARSIM_ARCH=... is not overridden by it.
+if(DEFINED WEARSIM_NATIVE)
+  if(WEARSIM_NATIVE)
+    set(WEARSIM_ARCH "native" CACHE STRING "" FORCE)
+  else()
+    set(WEARSIM_ARCH "" CACHE STRING "" FORCE)
+  endif()
+  message(DEPRECATION "WEARSIM_NATIVE=${WEARSIM_NATIVE} is deprecated; use WEARSIM_ARCH "
+    "(now \"${WEARSIM_ARCH}\")")
+  unset(WEARSIM_NATIVE CACHE)
+  unset(WEARSIM_NATIVE)
+endif()
 
 # All from Debian 12 packages (tools/install_deps.sh installs them).
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
@@ -54,10 +74,20 @@ target_compile_definitions(wearsim PRIVATE WEARSIM_VERSION="${PROJECT_VERSION}")
 target_compile_options(wearsim PRIVATE -Wall -Wextra -Wpedantic)
 # Value-safe flags that let the contact and wear loops vectorise (kernels/batch.hpp): sqrt
 # need not set errno, a speculated division need not trap. -ffp-contract=off forbids fused
-# multiply-adds, so results are bit-identical with and without WEARSIM_NATIVE.
+# multiply-adds, so results are bit-identical for every WEARSIM_ARCH.
 target_compile_options(wearsim PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)
-if(WEARSIM_NATIVE)
-  target_compile_options(wearsim PRIVATE -march=native)
+if(WEARSIM_ARCH)  # "", OFF, NO, FALSE, 0: the compiler's default instruction set
+  include(CheckCXXCompilerFlag)
+  string(MAKE_C_IDENTIFIER "WEARSIM_MARCH_${WEARSIM_ARCH}_OK" arch_check)
+  check_cxx_compiler_flag("-march=${WEARSIM_ARCH}" ${arch_check})
+  if(NOT ${arch_check})
+    message(FATAL_ERROR "WEARSIM_ARCH=${WEARSIM_ARCH}: ${CMAKE_CXX_COMPILER} does not accept "
+      "-march=${WEARSIM_ARCH}; use native, x86-64-v2, x86-64-v3, x86-64-v4, or OFF")
+  endif()
+  target_compile_options(wearsim PRIVATE "-march=${WEARSIM_ARCH}")
+  message(STATUS "wearsim: instruction set -march=${WEARSIM_ARCH}")
+else()
+  message(STATUS "wearsim: instruction set: the compiler's default (WEARSIM_ARCH=\"${WEARSIM_ARCH}\")")
 endif()
 set_target_properties(wearsim PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME wearsim)
 
