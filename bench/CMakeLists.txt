@@ -8,9 +8,20 @@ target_link_libraries(wearsim_bench PRIVATE wearsim::wearsim benchmark::benchmar
 target_compile_options(wearsim_bench PRIVATE -Wall -Wextra)
 target_compile_definitions(wearsim_bench PRIVATE WEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # scenes/
 
+# Sweep throughput on 1 and 2 threads and the speedup, a 1000-case Fig. 5 sweep (README, Speed):
+# build/bench/wearsim_sweep_scaling [--angles N] [--aims N] [--reps N] [--keep-memory]
+add_executable(wearsim_sweep_scaling sweep_scaling.cpp)
+target_link_libraries(wearsim_sweep_scaling PRIVATE wearsim::wearsim)
+target_compile_options(wearsim_sweep_scaling PRIVATE -Wall -Wextra)
+target_compile_definitions(wearsim_sweep_scaling PRIVATE WEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+
 if(WEARSIM_BUILD_TESTS)
   add_test(NAME bench_smoke
     COMMAND wearsim_bench --benchmark_min_time=0.01 --benchmark_repetitions=1
             --benchmark_filter=-scratch)
   set_tests_properties(bench_smoke PROPERTIES LABELS bench TIMEOUT 300)
+  # A 4-case version (2 angles x 2 aims, one repetition), so that the tool keeps working.
+  add_test(NAME bench_sweep_scaling_smoke
+    COMMAND wearsim_sweep_scaling --angles 2 --aims 2 --reps 1)
+  set_tests_properties(bench_sweep_scaling_smoke PROPERTIES LABELS bench TIMEOUT 120)
 endif()
