@@ -160,5 +160,16 @@ int main(int argc, char** argv) {
     // Below 2, other processes had part of the cores, and the speedup says more about them.
     std::printf("  2-thread runs kept median %.2f cores busy (min %.2f, max %.2f)\n", su.median,
                 su.min, su.max);
+    // The repetitions whose 2-thread run had the machine (nearly) to itself.
+    std::vector<double> quiet;
+    for (std::size_t r = 0; r < ratio.size(); ++r)
+        if (used[r] >= 1.8) quiet.push_back(ratio[r]);
+    if (quiet.empty()) {
+        std::printf("  no repetition had 1.8 cores or more for its 2 threads (a busy machine, or too few cases)\n");
+    } else {
+        const Stats sq = stats(quiet);
+        std::printf("  speedup of the %zu repetitions with >= 1.8 cores busy: median x %.3f (min %.3f, "
+                    "max %.3f)\n", quiet.size(), sq.median, sq.min, sq.max);
+    }
     return 0;
 }
