@@ -74,8 +74,10 @@ target_compile_definitions(wearsim PRIVATE WEARSIM_VERSION="${PROJECT_VERSION}")
 target_compile_options(wearsim PRIVATE -Wall -Wextra -Wpedantic)
 # Value-safe flags that let the contact and wear loops vectorise (kernels/batch.hpp): sqrt
 # need not set errno, a speculated division need not trap. -ffp-contract=off forbids fused
-# multiply-adds, so results are bit-identical for every WEARSIM_ARCH.
-target_compile_options(wearsim PRIVATE -fno-math-errno -fno-trapping-math -ffp-contract=off)
+# multiply-adds, so results are bit-identical for every WEARSIM_ARCH. WEARSIM_CODEGEN_FLAGS
+# also goes to the tests and benchmarks that compile the kernels themselves (test_kernels,
+# bench_kernels), so that they test and time the library's code.
+set(WEARSIM_CODEGEN_FLAGS -fno-math-errno -fno-trapping-math -ffp-contract=off)
 if(WEARSIM_ARCH)  # "", OFF, NO, FALSE, 0: the compiler's default instruction set
   include(CheckCXXCompilerFlag)
   string(MAKE_C_IDENTIFIER "WEARSIM_MARCH_${WEARSIM_ARCH}_OK" arch_check)
@@ -84,11 +86,12 @@ if(WEARSIM_ARCH)  # "", OFF, NO, FALSE, 0: the compiler's default instruction se
     message(FATAL_ERROR "WEARSIM_ARCH=${WEARSIM_ARCH}: ${CMAKE_CXX_COMPILER} does not accept "
       "-march=${WEARSIM_ARCH}; use native, x86-64-v2, x86-64-v3, x86-64-v4, or OFF")
   endif()
-  target_compile_options(wearsim PRIVATE "-march=${WEARSIM_ARCH}")
+  list(APPEND WEARSIM_CODEGEN_FLAGS "-march=${WEARSIM_ARCH}")
   message(STATUS "wearsim: instruction set -march=${WEARSIM_ARCH}")
 else()
   message(STATUS "wearsim: instruction set: the compiler's default (WEARSIM_ARCH=\"${WEARSIM_ARCH}\")")
 endif()
+target_compile_options(wearsim PRIVATE ${WEARSIM_CODEGEN_FLAGS})
 set_target_properties(wearsim PROPERTIES POSITION_INDEPENDENT_CODE ON EXPORT_NAME wearsim)
 
 # ---- install: library, headers, CMake package config (find_package(wearsim CONFIG)) -------

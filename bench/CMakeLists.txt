@@ -5,7 +5,7 @@ find_package(benchmark REQUIRED)
 
 add_executable(wearsim_bench bench_kernels.cpp bench_impact.cpp bench_scratch.cpp bench_sweep.cpp)
 target_link_libraries(wearsim_bench PRIVATE wearsim::wearsim benchmark::benchmark_main)
-target_compile_options(wearsim_bench PRIVATE -Wall -Wextra)
+target_compile_options(wearsim_bench PRIVATE -Wall -Wextra ${WEARSIM_CODEGEN_FLAGS})  # the library's (WEARSIM_ARCH)
 target_compile_definitions(wearsim_bench PRIVATE WEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # scenes/
 
 # Sweep throughput on 1 and 2 threads and the speedup, a 1000-case Fig. 5 sweep (README, Speed):

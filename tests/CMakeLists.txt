@@ -13,6 +13,7 @@ add_executable(wearsim_tests
   test_converge.cpp
   test_sweep.cpp)
 target_link_libraries(wearsim_tests PRIVATE wearsim::wearsim GTest::gtest_main)
+target_compile_options(wearsim_tests PRIVATE ${WEARSIM_CODEGEN_FLAGS})  # the library's (WEARSIM_ARCH)
 target_compile_definitions(wearsim_tests PRIVATE
   WEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   WEARSIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
