@@ -12,9 +12,10 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(WEARSIM_BUILD_TESTS "Build the tests" ON)
 option(WEARSIM_BUILD_BENCH "Build the benchmarks" ON)
 option(WEARSIM_BUILD_TOOLS "Build the command line" ON)
-# Instruction set of the library's code: any -march value the compiler takes (native, the
-# default, this machine's; x86-64-v2 (SSE4.2, no AVX), x86-64-v3 (AVX2, FMA), x86-64-v4
-# (AVX-512), znver4, ...), or "" / OFF for the compiler's default (x86-64 for Debian's g++).
+# Instruction set of the library's code (and of the tests and benchmarks that compile the
+# kernels themselves): any -march value the compiler takes: native (the default, this
+# machine's), x86-64-v2 (SSE4.2, no AVX), x86-64-v3 (AVX2, FMA), x86-64-v4 (AVX-512), znver3,
+# ...; or "" / OFF for the compiler's default (x86-64 for Debian's g++).
 # Results do not depend on it (-ffp-contract=off below; checked by tools/run_tests.sh).
 set(WEARSIM_ARCH "native" CACHE STRING
   "Instruction set: a -march value (native, x86-64-v2, x86-64-v3, x86-64-v4, ...) or empty/OFF for the compiler default")

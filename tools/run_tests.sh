@@ -33,7 +33,7 @@ cmake -S . -B "$v2_dir" -DCMAKE_BUILD_TYPE=Release -DWEARSIM_ARCH=x86-64-v2 \
   -DWEARSIM_BUILD_TOOLS=OFF -DWEARSIM_BUILD_BENCH=OFF -DWEARSIM_ISA_REFERENCE="$reference"
 cmake --build "$v2_dir" -j"${JOBS:-$(nproc)}" --target wearsim_tests wearsim_isa_results
 # The instruction set changes only how the library's own loops are compiled (contact, wear,
-# integration, search), so this build runs every test of those, about 95 of the 150 library
+# integration, search), so this build runs every test of those, about 95 of the 148 library
 # tests (kernels, grid, Hertz closed forms, energy balance, the paper scenes, the LAMMPS impact
 # and scratch anchors, the stability matrix and guards, determinism, saved states, the return
 # map) and the comparison with the main build. It leaves out what repeats that code on more
