@@ -14,6 +14,7 @@ add_executable(wearsim_tests
   test_sweep.cpp
   test_step_loops.cpp)
 target_link_libraries(wearsim_tests PRIVATE wearsim::wearsim GTest::gtest_main)
+target_compile_options(wearsim_tests PRIVATE ${WEARSIM_CODEGEN_FLAGS})  # the library's (WEARSIM_ARCH)
 target_compile_definitions(wearsim_tests PRIVATE
   WEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   WEARSIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
@@ -23,5 +24,7 @@ gtest_discover_tests(wearsim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200)
 add_subdirectory(cli)
 # `wearsim sweep` and `wearsim plot` through the real binary: threads, signals, resuming, SPECs.
 add_subdirectory(sweep)
+# Results against the instruction set: one build's against another's (WEARSIM_ARCH).
+add_subdirectory(isa)
 # Embedding: build a tiny program against an installed copy with find_package(wearsim CONFIG).
 add_subdirectory(install)
