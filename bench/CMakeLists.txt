@@ -15,6 +15,11 @@ target_link_libraries(wearsim_sweep_scaling PRIVATE wearsim::wearsim)
 target_compile_options(wearsim_sweep_scaling PRIVATE -Wall -Wextra)
 target_compile_definitions(wearsim_sweep_scaling PRIVATE WEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 
+# A driver for profilers: N impacts of a scene file on one workspace (bench/profile_step.py).
+add_executable(wearsim_profile_impact profile_impact.cpp)
+target_link_libraries(wearsim_profile_impact PRIVATE wearsim::wearsim)
+target_compile_options(wearsim_profile_impact PRIVATE -Wall -Wextra)
+
 if(WEARSIM_BUILD_TESTS)
   add_test(NAME bench_smoke
     COMMAND wearsim_bench --benchmark_min_time=0.01 --benchmark_repetitions=1
