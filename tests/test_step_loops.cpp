@@ -5,7 +5,7 @@
 //
 // Per contact both loops call the same functions (kernels/batch.hpp contact_terms, wear.hpp
 // paper_wear), so they differ only in the order of the sums over the contacts (the fast loop
-// adds in 4 lanes, kernels/masked.hpp): a relative rounding of ~1e-16 per step. Over a run of
+// adds in 8 lanes, kernels/masked.hpp): a relative rounding of ~1e-16 per step. Over a run of
 // a few thousand steps that grows to ~1e-13 at most through the particle's trajectory; a flow
 // decision that flips at its threshold moves one sphere by |V_z| dt (~1e-7 of WV in the Fig. 5
 // scene). The bound 1e-9 (relative; scaled by the impact energy, speed or 1 degree for terms

@@ -20,33 +20,35 @@ namespace wearsim::kernels {
 // dependent scalar adds, which would cost about 4 cycles per candidate and sum. The order is
 // fixed by this code, not by the instruction set (an SSE build does the same additions two
 // lanes at a time), so the results are the same on every machine; they differ from the
-// in-order sums of the reference loop by rounding only (tests/test_step_loops). 4 lanes
-// measured faster than 8 (the 8-lane tree costs more than it saves at an impact's 8-120
-// candidates) and than 2: Fig. 5 153 / 170 / 160 ns per step, Fig. 4 1.19 / 1.30 / 1.23 us.
-inline constexpr std::int32_t kLanes = 4;
-// Working sets are padded to a multiple of kPad (an AVX-512 vector of doubles) with
-// candidates that are never in contact.
+// in-order sums of the reference loop by rounding only (tests/test_step_loops). Measured per
+// step (Fig. 5 / Fig. 4, bench_impact): 8 lanes as a vector type 140-155 ns / 1.0-1.1 us; as
+// arrays the compiler vectorises, 8 lanes 170 ns / 1.3 us, 4 lanes 153-165 ns / 1.2-1.4 us,
+// 2 lanes 160 ns / 1.23 us; 4 lanes as a vector type 180 ns / 1.17 us.
+inline constexpr std::int32_t kLanes = 8;
+// Working sets are padded to a multiple of kPad (an AVX-512 vector of doubles, and of kLanes)
+// with candidates that are never in contact.
 inline constexpr std::int32_t kPad = 8;
 static_assert(kPad % kLanes == 0);
 constexpr std::int32_t padded_size(std::int32_t n) { return (n + kPad - 1) / kPad * kPad; }
 
 namespace detail {
-inline double tree_sum(const double (&lane)[kLanes]) {
-    static_assert(kLanes == 4);
-    return (lane[0] + lane[1]) + (lane[2] + lane[3]);
+// kLanes doubles as one value: GCC's vector extension, lowered to whatever the instruction set
+// has (one AVX add, or two SSE adds), with the same lane-wise arithmetic either way.
+typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
+inline Lanes load_lanes(const double* p) {
+    Lanes v;
+    __builtin_memcpy(&v, p, sizeof v);  // unaligned load
+    return v;
+}
+inline double tree_sum(Lanes v) {
+    static_assert(kLanes == 8);
+    return ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));
 }
 template <std::size_t... J, class... P>
 [[gnu::always_inline]] inline std::array<double, sizeof...(P)> lane_sums(
-    std::index_sequence<J...>, std::int32_t np,
-                                                  const P* WEARSIM_RESTRICT... arrays) {
-    double acc[sizeof...(P)][kLanes] = {};
-    for (std::int32_t b = 0; b < np; b += kLanes) {
-        (
-            [&](double (&lane)[kLanes], const double* WEARSIM_RESTRICT a) {
-                for (std::int32_t l = 0; l < kLanes; ++l) lane[l] += a[b + l];
-            }(acc[J], arrays),
-            ...);
-    }
+    std::index_sequence<J...>, std::int32_t np, const P* WEARSIM_RESTRICT... arrays) {
+    Lanes acc[sizeof...(P)] = {};
+    for (std::int32_t b = 0; b < np; b += kLanes) ((acc[J] += load_lanes(arrays + b)), ...);
     return {tree_sum(acc[J])...};
 }
 }  // namespace detail
