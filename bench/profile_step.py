@@ -84,7 +84,10 @@ def main():
         run(["apt-get", "install", "-y", "linux-perf"])
     run(["cmake", "-S", ROOT, "-B", a.build_dir, "-DCMAKE_BUILD_TYPE=Release", "-DCMAKE_CXX_FLAGS=-g",
          "-DWEARSIM_BUILD_TESTS=OFF", "-DWEARSIM_BUILD_TOOLS=OFF"], stdout=subprocess.DEVNULL)
-    run(["cmake", "--build", a.build_dir, "-j2", "--target", "wearsim_profile_impact"], stdout=subprocess.DEVNULL)
+    build = subprocess.run(["cmake", "--build", a.build_dir, "-j2", "--target", "wearsim_profile_impact"],
+                           text=True, capture_output=True)
+    if build.returncode != 0:
+        sys.exit(build.stdout + build.stderr)
     exe = os.path.join(a.build_dir, "bench", "wearsim_profile_impact")
     data = os.path.join(a.build_dir, "profile.perf")
     out = run(["perf", "record", "-e", "cpu-clock", "-o", data, exe, a.scene, str(a.impacts)] + a.set,

@@ -39,6 +39,13 @@ std::string degrees(double radians) {
     return buf;
 }
 
+std::string quoted(std::string_view text) {
+    std::string q(1, '"');
+    q.append(text);
+    q.push_back('"');
+    return q;
+}
+
 void require(bool ok, std::string_view key, const std::string& value, std::string_view expected) {
     if (!ok) throw InputError(std::string(key), value, std::string(expected));
 }
@@ -127,8 +134,8 @@ void validate_scratch(const Scene& scene) {
     if (sc.fit_window) {
         const auto [a, b] = *sc.fit_window;
         require(std::isfinite(a) && std::isfinite(b) && a >= 0 && b > a, "scratch.fit_window",
-                "[" + with_unit(a, "m") + ", " + with_unit(b, "m") + "]",
-                "[from, to] with 0 <= from < to (travelled distance)");
+                [&] { return "[" + with_unit(a, "m") + ", " + with_unit(b, "m") + "]"; },
+                [] { return "[from, to] with 0 <= from < to (travelled distance)"; });
     }
     at_least("scratch.record_every", sc.record_every, 1);
     // Measured on scene C: under a constant load the return map's large first moves kick the
@@ -137,7 +144,7 @@ void validate_scratch(const Scene& scene) {
     // 32 % off at 1.58 us and 0.4 % at 0.4 us (the paper's rule: 1e-4 at 1.58 us); at 21 kN the
     // balance misses by 3.4-4.2 % at every dt from 0.8 to 0.1 us and WV/x moves by 0.5 % at 0.1 us.
     require(scene.model.flow_rule == FlowRule::paper, "wear.flow_rule",
-            "\"" + std::string(model_name(kFlowRules, scene.model.flow_rule)) + "\"",
+            quoted(model_name(kFlowRules, scene.model.flow_rule)),
             "\"paper\" in a scratch scene (\"return_map\" does not converge in the "
             "constant-load scratch: see README, Flow rules)");
     require(scene.run.energy_balance, "run.energy_balance", "false",
