@@ -108,13 +108,11 @@ public:
         state_.energy.external_work += motion.second_half(p, dt);
 
         // 5. wear evaluation at t_{n+1} (Eqs. 4-9)
-        const double vh = std::hypot(p.v.x(), p.v.y());
-        const double ex = vh > 0.0 ? p.v.x() / vh : 0.0, ey = vh > 0.0 ? p.v.y() / vh : 0.0;
-        const kernels::WearStep ws{reach_, a_s, hardness_, shear_hardness_,
-                                   kernels::vertical_increment(p.v.z(), dt), vh * dt, ex, ey};
+        const kernels::WearStep ws =
+            wear_step(p.v, dt, reach_, a_s, hardness_, shear_hardness_);
         // With no horizontal velocity F_x,i = 0 and Eq. 8 never fires: the lateral part of the
         // rule gives exactly zero and is left out.
-        if (vh > 0.0)
+        if (ws.ex != 0.0 || ws.ey != 0.0)  // V_h > 0
             kernels::masked_paper_wear<true>(candidate_wear(), np, ws);
         else
             kernels::masked_paper_wear<false>(candidate_wear(), np, ws);

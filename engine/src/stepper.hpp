@@ -141,6 +141,18 @@ inline std::string format_position(double x, double y) {
                    "; reduce the time step (now " + shortest_number(dt) + " s)");
 }
 
+// The step's inputs of the flow rule shared by all contacts (Eqs. 4, 5): |V_z| dt when moving
+// down, the horizontal advance |V_h| dt and the unit vector e of V_h, from the full-step
+// velocity v. |V_h| is sqrt(v_x^2 + v_y^2), not std::hypot, a libm call that guards against an
+// overflow no velocity here comes near and cost 10 % of a Fig. 5 step.
+inline kernels::WearStep wear_step(const Vec3& v, double dt, double reach, double area_per_sphere,
+                                   double hardness, double shear_hardness) {
+    const double vh = std::sqrt(v.x() * v.x() + v.y() * v.y());
+    const double ex = vh > 0.0 ? v.x() / vh : 0.0, ey = vh > 0.0 ? v.y() / vh : 0.0;
+    return {reach, area_per_sphere, hardness, shear_hardness,
+            kernels::vertical_increment(v.z(), dt), vh * dt, ex, ey};
+}
+
 // ---- particle motion, one policy per protocol ------------------------------------------------
 
 // Impact: free translation and rotation, velocity Verlet (LAMMPS fix nve/sphere).
@@ -295,10 +307,8 @@ public:
         state_.energy.external_work += motion.second_half(p, dt);
 
         // 5. wear evaluation at t_{n+1} (Eqs. 4-9)
-        const double vh = std::hypot(p.v.x(), p.v.y());
-        const double ex = vh > 0.0 ? p.v.x() / vh : 0.0, ey = vh > 0.0 ? p.v.y() / vh : 0.0;
-        const kernels::WearStep ws{reach_, a_s, hardness_, shear_hardness_,
-                                   kernels::vertical_increment(p.v.z(), dt), vh * dt, ex, ey};
+        const kernels::WearStep ws =
+            wear_step(p.v, dt, reach_, a_s, hardness_, shear_hardness_);
         // the wear kernel reads z_p - z_i from dz: the positions of the force pass
         if constexpr (std::is_same_v<Flow, ReturnMapFlow>)
             kernels::return_map_wear_increments(cb_.wear_batch(), nc, ws, normal_.coeff);
