@@ -41,6 +41,7 @@ ConvergeRung run_rung(const Scene& scene, const ConvergeOptions& o, const std::s
     arena.execute([&] {
         tbb::parallel_for(std::size_t{0}, results.size(), [&](std::size_t k) {
             Scene s = scene;
+            s.run.surface_snapshot = false;  // only the scalars are compared
             if (o.aims > 0) s.impact.aim = aim_point(o.seed, k, s.surface.spacing);
             try {
                 results[k] = run_impact(s, workspaces.local());

@@ -684,10 +684,10 @@ CaseOutcome run_case(const SweepPlan& plan, std::size_t id, Workspace& workspace
     const auto start = std::chrono::steady_clock::now();
     CaseOutcome out;
     try {
-        const Scene scene = plan.case_scene(id);
+        Scene scene = plan.case_scene(id);
+        scene.run.surface_snapshot = false;  // not part of any table
         if (plan.aims() > 0) out.aim = scene.impact.aim;
         out.result = run_impact(scene, workspace);
-        out.result->surface = {};  // not part of any table
         out.status = "ok";
     } catch (const InputError& e) {
         out.status = std::string("error: ") + e.what();
