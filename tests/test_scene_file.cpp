@@ -252,6 +252,23 @@ TEST(scene_file, WordsRigidAndAuto) {
     EXPECT_NE(what(e).find("or \"rigid\""), std::string::npos) << what(e);
 }
 
+// The step loop and the energy bookkeeping are [run] keys; overrides reach them too.
+TEST(scene_file, StepLoopAndEnergyBalance) {
+    const Scene d = wearsim::parse_scene(kBase);
+    EXPECT_EQ(d.model.step_loop, wearsim::StepLoop::neighbour_list);
+    EXPECT_TRUE(d.run.energy_balance);
+    const Scene s = with_overrides_of(kBase, {{"run.step_loop", "\"reference\""},
+                                              {"run.energy_balance", "false"}});
+    EXPECT_EQ(s.model.step_loop, wearsim::StepLoop::reference);
+    EXPECT_FALSE(s.run.energy_balance);
+    auto e = error_of([] { with_overrides_of(kBase, {{"run.step_loop", "\"fast\""}}); });
+    EXPECT_EQ(e.key(), "run.step_loop");
+    EXPECT_NE(what(e).find("\"neighbour_list\" - "), std::string::npos) << what(e);
+    e = error_of([] { with_overrides_of(kBase, {{"run.energy_balance", "\"no\""}}); });
+    EXPECT_EQ(e.key(), "run.energy_balance");
+    EXPECT_NE(what(e).find("true or false"), std::string::npos) << what(e);
+}
+
 TEST(scene_file, ModelsByName) {
     const Scene d = wearsim::parse_scene(kBase);
     EXPECT_EQ(d.model.tangential, wearsim::TangentialLaw::mindlin);  // the paper's
