@@ -76,18 +76,26 @@ void report(benchmark::State& state, std::int64_t steps, const wearsim::ImpactRe
     state.counters["wear_volume_mm3"] = r.wear_volume * 1e9;
 }
 
-void run(benchmark::State& state, const wearsim::Scene& scene) {
-    wearsim::Workspace workspace;
-    wearsim::ImpactResult r = wearsim::run_impact(scene, workspace);  // set-up, not timed
+// The timed loop: impacts on a workspace that has run the scene once already.
+void time_impacts(benchmark::State& state, const wearsim::Scene& scene,
+                  wearsim::Workspace& workspace, wearsim::HistoryObserver* history = nullptr) {
+    wearsim::ImpactResult r;
     std::int64_t steps = 0;
     for (auto _ : state) {
-        r = wearsim::run_impact(scene, workspace);
+        r = wearsim::run_impact(scene, workspace, history);
         // The const overload: benchmark 1.7's non-const DoNotOptimize("+m,r") can hand a double
         // through a general-purpose register under GCC and corrupt it.
         benchmark::DoNotOptimize(static_cast<const wearsim::ImpactResult&>(r));
         steps += r.steps;
     }
     report(state, steps, r);
+}
+
+void run(benchmark::State& state, const wearsim::Scene& scene,
+         wearsim::HistoryObserver* history = nullptr) {
+    wearsim::Workspace workspace;
+    wearsim::run_impact(scene, workspace, history);  // set-up, not timed
+    time_impacts(state, scene, workspace, history);
 }
 
 void BM_impact_fig5(benchmark::State& state) { run(state, with_loop(fig5_scene(), state.range(0))); }
@@ -110,16 +118,7 @@ void BM_impact_fig5_features(benchmark::State& state) {
     if (variant == 1 || variant == 3) scene.run.energy_balance = false;
     if (variant == 2 || variant == 3) scene.surface.friction = 0.0;
     CountingObserver observer;
-    wearsim::HistoryObserver* history = variant == 4 ? &observer : nullptr;
-    wearsim::Workspace workspace;
-    wearsim::ImpactResult r = wearsim::run_impact(scene, workspace, history);
-    std::int64_t steps = 0;
-    for (auto _ : state) {
-        r = wearsim::run_impact(scene, workspace, history);
-        benchmark::DoNotOptimize(static_cast<const wearsim::ImpactResult&>(r));
-        steps += r.steps;
-    }
-    report(state, steps, r);
+    run(state, scene, variant == 4 ? &observer : nullptr);
 }
 BENCHMARK(BM_impact_fig5_features)->ArgName("variant")->DenseRange(0, 4)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
@@ -139,16 +138,10 @@ void BM_impact_fig5_patch(benchmark::State& state) {
     const std::size_t heap_before = mallinfo2().uordblks;
     const auto t0 = std::chrono::steady_clock::now();
     wearsim::Workspace workspace;
-    wearsim::ImpactResult r = wearsim::run_impact(scene, workspace);
+    wearsim::run_impact(scene, workspace);
     const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::size_t heap_after = mallinfo2().uordblks;
-    std::int64_t steps = 0;
-    for (auto _ : state) {
-        r = wearsim::run_impact(scene, workspace);
-        benchmark::DoNotOptimize(static_cast<const wearsim::ImpactResult&>(r));
-        steps += r.steps;
-    }
-    report(state, steps, r);
+    time_impacts(state, scene, workspace);
     state.counters["spheres"] = n;
     state.counters["first_run_ms"] = setup * 1e3;
     state.counters["heap_bytes_per_sphere"] = static_cast<double>(heap_after - heap_before) / n;

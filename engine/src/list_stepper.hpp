@@ -31,12 +31,7 @@ class ListStepper {
 public:
     ListStepper(const Scene& scene, Surface& surface, const Tangential& tangential,
                 RunState& state, NeighbourList& list)
-        : surface_(surface), tangential_(tangential), state_(state), list_(list) {
-        const ContactMaterial cm = contact_material(scene);
-        normal_ = kernels::HertzNormal::from(cm.effective_modulus, cm.effective_radius);
-        reach_ = scene.projectile.radius + scene.surface.sphere_radius;
-        hardness_ = scene.surface.hardness;
-        shear_hardness_ = scene.surface.shear_hardness_ratio * scene.surface.hardness;
+        : laws_(scene), surface_(surface), tangential_(tangential), state_(state), list_(list) {
     }
 
     template <class Motion>
@@ -63,8 +58,8 @@ public:
         // 3. contact test and forces at t_{n+1} over the candidates
         const std::int32_t np = L.np;
         const kernels::ParticleKinematics kin{
-            p.radius, reach_, {p.v.x(), p.v.y(), p.v.z()}, {p.w.x(), p.w.y(), p.w.z()}};
-        kernels::masked_contact_forces<Energy>(candidates(), np, normal_, tangential_, kin,
+            p.radius, laws_.reach, {p.v.x(), p.v.y(), p.v.z()}, {p.w.x(), p.w.y(), p.w.z()}};
+        kernels::masked_contact_forces<Energy>(candidates(), np, laws_.normal, tangential_, kin,
                                                p.x.x(), p.x.y(), p.x.z(), dt);
         StepSums sums;
         int contacts = 0, edge = 0;  // integer reductions: vectorised in any order
@@ -109,7 +104,7 @@ public:
 
         // 5. wear evaluation at t_{n+1} (Eqs. 4-9)
         const kernels::WearStep ws =
-            wear_step(p.v, dt, reach_, a_s, hardness_, shear_hardness_);
+            wear_step(p.v, dt, laws_.reach, a_s, laws_.hardness, laws_.shear_hardness);
         // With no horizontal velocity F_x,i = 0 and Eq. 8 never fires: the lateral part of the
         // rule gives exactly zero and is left out.
         if (ws.ex != 0.0 || ws.ey != 0.0)  // V_h > 0
@@ -137,36 +132,19 @@ public:
         if constexpr (Areas) {
             for (std::int32_t k = 0; k < L.n; ++k) {
                 if (L.contact[k] == 0.0) continue;
-                const double area = kernels::effective_area(a_s, reach_, L.gap[k]);  // Eq. A.1
+                const double area = kernels::effective_area(a_s, laws_.reach, L.gap[k]);  // Eq. A.1
                 sums.area_contact += area;
                 sums.area_vertical += L.flow_vertical[k] != 0.0 ? area : 0.0;
                 sums.area_lateral += L.flow_lateral[k] != 0.0 ? area : 0.0;
             }
         }
 
-        // energy terms at t_{n+1}
-        EnergyTerms& e = state_.energy;
-        e.kinetic_translational = kernels::kinetic_energy(p.mass, p.v.x(), p.v.y(), p.v.z());
-        e.kinetic_rotational = kernels::rotational_energy(p.inertia, p.w.x(), p.w.y(), p.w.z());
-        if constexpr (Energy::value) {
-            e.strain_normal = sums.strain_normal;
-            e.strain_tangential = sums.strain_tangential;
-            e.friction += sums.slip_work;
-            e.stiffness_work += sums.stiffness_work;
-            e.lever_work += sums.lever_work;
-        }
-
-        if (!(p.x.allFinite() && p.v.allFinite() && p.w.allFinite()))
-            throw_non_finite(state_.step, dt);
+        end_of_step<Energy::value>(state_, sums, dt);
         return sums;
     }
 
     // As Stepper::balance_error (only meaningful with KeepEnergy).
-    double balance_error() const {
-        const EnergyTerms& e = state_.energy;
-        return kernels::balance_error(e.total(), state_.initial_energy, e.external_work,
-                                      e.stiffness_work + e.lever_work);
-    }
+    double balance_error() const { return detail::balance_error(state_); }
 
     // Writes the working set back: the surface arrays are then complete (call before reading
     // them, e.g. for the wear volume).
@@ -195,6 +173,7 @@ private:
         throw_edge_contact(0, 0);
     }
 
+    const StepLaws laws_;
     Surface& surface_;
     Tangential tangential_;
     RunState& state_;
@@ -202,8 +181,6 @@ private:
     struct {
         double normal = 0, scratch = 0, work = 0;
     } pending_;  // sums of the wear still to apply: dz iV, dz_x iL, F_z dz
-    kernels::HertzNormal normal_{};
-    double reach_ = 0, hardness_ = 0, shear_hardness_ = 0;
 };
 
 }  // namespace wearsim::detail

@@ -112,6 +112,38 @@ struct RunState {
     std::int64_t pending = 0;         // contacts of the last step whose dz is still to apply
 };
 
+[[noreturn]] inline void throw_non_finite(std::int64_t step, double dt) {
+    throw RunError("the particle state became non-finite at step " + std::to_string(step) +
+                   "; reduce the time step (now " + shortest_number(dt) + " s)");
+}
+
+// The end of a step in both loops: the energy terms at t_{n+1} (the contact sums only where
+// the loop kept them) and the non-finite guard.
+template <bool KeepEnergy>
+inline void end_of_step(RunState& state, const StepSums& sums, double dt) {
+    const Particle& p = state.particle;
+    EnergyTerms& e = state.energy;
+    e.kinetic_translational = kernels::kinetic_energy(p.mass, p.v.x(), p.v.y(), p.v.z());
+    e.kinetic_rotational = kernels::rotational_energy(p.inertia, p.w.x(), p.w.y(), p.w.z());
+    if constexpr (KeepEnergy) {
+        e.strain_normal = sums.strain_normal;
+        e.strain_tangential = sums.strain_tangential;
+        e.friction += sums.slip_work;
+        e.stiffness_work += sums.stiffness_work;
+        e.lever_work += sums.lever_work;
+    }
+    if (!(p.x.allFinite() && p.v.allFinite() && p.w.allFinite()))
+        throw_non_finite(state.step, dt);
+}
+
+// |E - E_0 - W_ext - W_model| / max(E_0, W_ext) now (MODEL.md section 5), W_model the
+// contact law's own sources (stiffness and lever work).
+inline double balance_error(const RunState& state) {
+    const EnergyTerms& e = state.energy;
+    return kernels::balance_error(e.total(), state.initial_energy, e.external_work,
+                                  e.stiffness_work + e.lever_work);
+}
+
 inline std::string format_position(double x, double y) {
     std::ostringstream s;
     s.precision(4);
@@ -134,11 +166,6 @@ inline std::string format_position(double x, double y) {
       << "; velocity Verlet needs it well below 2): use a time step of at most "
       << 0.2 * dt / omega_dt << " s (omega dt = 0.2)";
     throw RunError(m.str());
-}
-
-[[noreturn]] inline void throw_non_finite(std::int64_t step, double dt) {
-    throw RunError("the particle state became non-finite at step " + std::to_string(step) +
-                   "; reduce the time step (now " + shortest_number(dt) + " s)");
 }
 
 // The step's inputs of the flow rule shared by all contacts (Eqs. 4, 5): |V_z| dt when moving
@@ -206,6 +233,20 @@ struct ScratchMotion {
 
 // ---- the step ----------------------------------------------------------------------------------
 
+// The scene's constants of the contact and wear laws, as both step loops use them.
+struct StepLaws {
+    kernels::HertzNormal normal;  // MODEL.md section 2
+    double reach;                 // r = R_p + r_s: contact distance
+    double hardness;              // H
+    double shear_hardness;        // mu_a H
+    explicit StepLaws(const Scene& scene)
+        : normal(kernels::HertzNormal::from(contact_material(scene).effective_modulus,
+                                            contact_material(scene).effective_radius)),
+          reach(scene.projectile.radius + scene.surface.sphere_radius),
+          hardness(scene.surface.hardness),
+          shear_hardness(scene.surface.shear_hardness_ratio * scene.surface.hardness) {}
+};
+
 // Flow rules (wearsim/models.hpp FlowRule), as types for the step loop.
 struct PaperFlow {};      // Eqs. 4-9, kernels::paper_wear_increments
 struct ReturnMapFlow {};  // kernels::return_map_wear_increments
@@ -215,15 +256,10 @@ class Stepper {
 public:
     Stepper(const Scene& scene, Surface& surface, const Tangential& tangential, RunState& state,
             ContactBuffers& buffers)
-        : surface_(surface), tangential_(tangential), state_(state), cb_(buffers) {
-        const ContactMaterial cm = contact_material(scene);
-        normal_ = kernels::HertzNormal::from(cm.effective_modulus, cm.effective_radius);
-        reach_ = scene.projectile.radius + scene.surface.sphere_radius;
-        hardness_ = scene.surface.hardness;
-        shear_hardness_ = scene.surface.shear_hardness_ratio * scene.surface.hardness;
+        : laws_(scene), surface_(surface), tangential_(tangential), state_(state), cb_(buffers) {
     }
 
-    double reach() const { return reach_; }
+    double reach() const { return laws_.reach; }
 
     template <class Motion>
     StepSums step(Motion& motion, double dt) {
@@ -248,7 +284,7 @@ public:
         // 3. contacts and forces at t_{n+1}
         std::swap(cb_.sphere, cb_.previous);
         cb_.sphere.clear();
-        find_contacts(surface_, p.x.x(), p.x.y(), p.x.z(), reach_, cb_.sphere);
+        find_contacts(surface_, p.x.x(), p.x.y(), p.x.z(), laws_.reach, cb_.sphere);
         StepSums sums;
         const auto nc = static_cast<std::int32_t>(cb_.sphere.size());
         sums.candidates = nc;  // (the grid search's tests are not counted)
@@ -267,8 +303,8 @@ public:
             if (sp.on_edge[i]) throw_edge_contact(sp.x[i], sp.y[i]);
         }
         const kernels::ParticleKinematics kin{
-            p.radius, reach_, {p.v.x(), p.v.y(), p.v.z()}, {p.w.x(), p.w.y(), p.w.z()}};
-        kernels::contact_forces(cb_.contact_batch(), nc, normal_, tangential_, kin, dt);
+            p.radius, laws_.reach, {p.v.x(), p.v.y(), p.v.z()}, {p.w.x(), p.w.y(), p.w.z()}};
+        kernels::contact_forces(cb_.contact_batch(), nc, laws_.normal, tangential_, kin, dt);
         Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
         for (std::int32_t c = 0; c < nc; ++c) {  // scatter the springs, sum in contact order
             const std::int32_t i = cb_.sphere[c];
@@ -308,10 +344,10 @@ public:
 
         // 5. wear evaluation at t_{n+1} (Eqs. 4-9)
         const kernels::WearStep ws =
-            wear_step(p.v, dt, reach_, a_s, hardness_, shear_hardness_);
+            wear_step(p.v, dt, laws_.reach, a_s, laws_.hardness, laws_.shear_hardness);
         // the wear kernel reads z_p - z_i from dz: the positions of the force pass
         if constexpr (std::is_same_v<Flow, ReturnMapFlow>)
-            kernels::return_map_wear_increments(cb_.wear_batch(), nc, ws, normal_.coeff);
+            kernels::return_map_wear_increments(cb_.wear_batch(), nc, ws, laws_.normal.coeff);
         else
             kernels::paper_wear_increments<true>(cb_.wear_batch(), nc, ws);
         for (std::int32_t c = 0; c < nc; ++c) {
@@ -324,25 +360,14 @@ public:
             state_.wear_scratch_sum += cb_.dz_scratch[c];
             sums.flowing_vertical += cb_.vertical[c];
             sums.flowing_lateral += cb_.lateral[c];
-            const double area = kernels::effective_area(a_s, reach_, cb_.dz[c]);  // Eq. A.1
+            const double area = kernels::effective_area(a_s, laws_.reach, cb_.dz[c]);  // Eq. A.1
             sums.area_contact += area;
             sums.area_vertical += cb_.vertical[c] ? area : 0.0;
             sums.area_lateral += cb_.lateral[c] ? area : 0.0;
         }
         state_.pending = nc;
 
-        // energy terms at t_{n+1}
-        EnergyTerms& e = state_.energy;
-        e.kinetic_translational = kernels::kinetic_energy(p.mass, p.v.x(), p.v.y(), p.v.z());
-        e.kinetic_rotational = kernels::rotational_energy(p.inertia, p.w.x(), p.w.y(), p.w.z());
-        e.strain_normal = sums.strain_normal;
-        e.strain_tangential = sums.strain_tangential;
-        e.friction += sums.slip_work;
-        e.stiffness_work += sums.stiffness_work;
-        e.lever_work += sums.lever_work;
-
-        if (!(p.x.allFinite() && p.v.allFinite() && p.w.allFinite()))
-            throw_non_finite(state_.step, dt);
+        end_of_step<true>(state_, sums, dt);
         return sums;
     }
 
@@ -351,19 +376,14 @@ public:
 
     // |E - E_0 - W_ext - W_model| / max(E_0, W_ext) now (MODEL.md section 5), W_model the
     // contact law's own sources (stiffness and lever work).
-    double balance_error() const {
-        const EnergyTerms& e = state_.energy;
-        return kernels::balance_error(e.total(), state_.initial_energy, e.external_work,
-                                      e.stiffness_work + e.lever_work);
-    }
+    double balance_error() const { return detail::balance_error(state_); }
 
 private:
+    const StepLaws laws_;
     Surface& surface_;
     Tangential tangential_;
     RunState& state_;
     ContactBuffers& cb_;
-    kernels::HertzNormal normal_{};
-    double reach_ = 0, hardness_ = 0, shear_hardness_ = 0;
 };
 
 // Calls f(tangential_law, flow_rule) with the scene's registered models (wearsim/models.hpp),
