@@ -59,15 +59,11 @@ public:
         const std::int32_t np = L.np;
         const kernels::ParticleKinematics kin{
             p.radius, laws_.reach, {p.v.x(), p.v.y(), p.v.z()}, {p.w.x(), p.w.y(), p.w.z()}};
-        kernels::masked_contact_forces<Energy>(candidates(), np, laws_.normal, tangential_, kin,
-                                               p.x.x(), p.x.y(), p.x.z(), dt);
+        const kernels::ContactCounts counted = kernels::masked_contact_forces<Energy>(
+            candidates(), np, laws_.normal, tangential_, kin, p.x.x(), p.x.y(), p.x.z(), dt);
         StepSums sums;
-        int contacts = 0, edge = 0;  // integer reductions: vectorised in any order
-        for (std::int32_t k = 0; k < np; ++k) {
-            contacts += L.contact[k] != 0.0;
-            edge |= L.contact[k] * L.on_edge[k] != 0.0;
-        }
-        if (edge) edge_error();
+        if (counted.on_edge) edge_error();
+        const int contacts = static_cast<int>(counted.contacts);
         sums.contacts = contacts;
         sums.candidates = L.n;
         const auto [fx, fy, fz, stiffness] = kernels::lane_sums(
@@ -107,21 +103,12 @@ public:
             wear_step(p.v, dt, laws_.reach, a_s, laws_.hardness, laws_.shear_hardness);
         // With no horizontal velocity F_x,i = 0 and Eq. 8 never fires: the lateral part of the
         // rule gives exactly zero and is left out.
-        if (ws.ex != 0.0 || ws.ey != 0.0)  // V_h > 0
-            kernels::masked_paper_wear<true>(candidate_wear(), np, ws);
-        else
-            kernels::masked_paper_wear<false>(candidate_wear(), np, ws);
-        for (std::int32_t k = 0; k < np; ++k) {
-            L.wear_normal[k] += L.dz_normal[k];
-            L.wear_scratch[k] += L.dz_scratch[k];
-        }
-        int flowing_vertical = 0, flowing_lateral = 0;
-        for (std::int32_t k = 0; k < np; ++k) {
-            flowing_vertical += L.contact[k] * L.flow_vertical[k] != 0.0;
-            flowing_lateral += L.contact[k] * L.flow_lateral[k] != 0.0;
-        }
-        sums.flowing_vertical = flowing_vertical;
-        sums.flowing_lateral = flowing_lateral;
+        const kernels::FlowCounts flowing =
+            ws.ex != 0.0 || ws.ey != 0.0  // V_h > 0
+                ? kernels::masked_paper_wear<true>(candidate_wear(), np, ws)
+                : kernels::masked_paper_wear<false>(candidate_wear(), np, ws);
+        sums.flowing_vertical = static_cast<int>(flowing.vertical);
+        sums.flowing_lateral = static_cast<int>(flowing.lateral);
         {
             const auto [n_sum, s_sum, work] =
                 kernels::lane_sums(np, L.dz_normal.data(), L.dz_scratch.data(), L.dz_work.data());
@@ -155,7 +142,7 @@ private:
     kernels::CandidateBatch candidates() {
         NeighbourList& L = list_;
         return {L.x.data(), L.y.data(), L.z.data(), L.vz.data(), L.xi_x.data(), L.xi_y.data(),
-                L.xi_z.data(), L.kt.data(), L.contact.data(), L.gap.data(), L.fx.data(),
+                L.xi_z.data(), L.kt.data(), L.on_edge.data(), L.contact.data(), L.gap.data(), L.fx.data(),
                 L.fy.data(), L.fz.data(), L.tx.data(), L.ty.data(), L.tz.data(),
                 L.strain_normal.data(), L.strain_tangential.data(), L.slip_work.data(),
                 L.stiffness_work.data(), L.normal_stiffness.data(), L.lever_work.data()};
@@ -164,7 +151,8 @@ private:
         NeighbourList& L = list_;
         return {L.contact.data(), L.fx.data(), L.fy.data(), L.fz.data(), L.gap.data(),
                 L.dz_normal.data(), L.dz_scratch.data(), L.flow_vertical.data(),
-                L.flow_lateral.data(), L.dz_work.data()};
+                L.flow_lateral.data(), L.dz_work.data(), L.wear_normal.data(),
+                L.wear_scratch.data()};
     }
     [[noreturn]] void edge_error() const {
         const NeighbourList& L = list_;

@@ -67,6 +67,7 @@ struct CandidateBatch {
     const double *x, *y, *z;  // in: sphere centres [m]
     double* vz;  // in/out: sphere wear velocity of this step [m/s], cleared off contact
     double *xi_x, *xi_y, *xi_z, *kt;  // in/out: tangential spring
+    const double* on_edge;            // in: 1.0 for a sphere on the patch boundary
     // out: 1.0 if |x_p - x_i| < R_p + r_s, else 0.0. Flags are doubles so that every array of
     // the loop has the same width: with a byte array GCC vectorises 64 candidates at a time and
     // runs the few candidates of an impact in the scalar remainder.
@@ -87,14 +88,20 @@ struct DropEnergy {
     static constexpr bool value = false;
 };
 
+// What a contact loop counts: contacts, and contacts with a sphere on the patch edge (integer
+// reductions, vectorised in any order; 64-bit so that every lane of the loop has one width).
+struct ContactCounts {
+    std::int64_t contacts = 0, on_edge = 0;
+};
+
 namespace detail {
 template <class Energy, class Normal, class Tangential>
-inline void masked_contact_loop(
+inline ContactCounts masked_contact_loop(
     std::int32_t n, const double* WEARSIM_RESTRICT x, const double* WEARSIM_RESTRICT y,
     const double* WEARSIM_RESTRICT z, double* WEARSIM_RESTRICT svz,
     double* WEARSIM_RESTRICT xi_x, double* WEARSIM_RESTRICT xi_y, double* WEARSIM_RESTRICT xi_z,
-    double* WEARSIM_RESTRICT kt, double* WEARSIM_RESTRICT contact,
-    double* WEARSIM_RESTRICT gap, double* WEARSIM_RESTRICT fx, double* WEARSIM_RESTRICT fy,
+    double* WEARSIM_RESTRICT kt, const double* WEARSIM_RESTRICT on_edge,
+    double* WEARSIM_RESTRICT contact, double* WEARSIM_RESTRICT gap, double* WEARSIM_RESTRICT fx, double* WEARSIM_RESTRICT fy,
     double* WEARSIM_RESTRICT fz, double* WEARSIM_RESTRICT tx, double* WEARSIM_RESTRICT ty,
     double* WEARSIM_RESTRICT tz, double* WEARSIM_RESTRICT e_n, double* WEARSIM_RESTRICT e_t,
     double* WEARSIM_RESTRICT slip, double* WEARSIM_RESTRICT stiff,
@@ -102,6 +109,7 @@ inline void masked_contact_loop(
     const Tangential tangential, const ParticleKinematics p, const double px, const double py,
     const double pz, const double dt) {
     const double reach2 = p.reach * p.reach;
+    std::int64_t contacts = 0, edge = 0;
     WEARSIM_INDEPENDENT_ITERATIONS
     for (std::int32_t k = 0; k < n; ++k) {
         // the contact test of find_contacts (surface.hpp), in the same arithmetic
@@ -111,6 +119,8 @@ inline void masked_contact_loop(
         const ContactTerms t =
             contact_terms(dx, dy, dz, svz[k], sx, sy, sz, sk, normal, tangential, p, dt);
         contact[k] = in ? 1.0 : 0.0;
+        contacts += in;
+        edge += in && on_edge[k] != 0.0;
         svz[k] = in ? svz[k] : 0.0;  // a sphere out of contact does not flow
         gap[k] = dz;
         fx[k] = in ? t.fx : 0.0;
@@ -136,6 +146,7 @@ inline void masked_contact_loop(
             }
         }
     }
+    return {contacts, edge};
 }
 }  // namespace detail
 
@@ -143,20 +154,26 @@ inline void masked_contact_loop(
 // particle centre at (px, py, pz). Outputs that the template leaves out (torques and spring
 // without a tangential force, energies with DropEnergy) are not written.
 template <class Energy, class Normal, class Tangential>
-inline void masked_contact_forces(const CandidateBatch& b, std::int32_t n, const Normal& normal,
-                                  const Tangential& tangential, const ParticleKinematics& p,
-                                  double px, double py, double pz, double dt) {
-    detail::masked_contact_loop<Energy>(
-        n, b.x, b.y, b.z, b.vz, b.xi_x, b.xi_y, b.xi_z, b.kt, b.contact, b.gap, b.fx, b.fy, b.fz,
+inline ContactCounts masked_contact_forces(const CandidateBatch& b, std::int32_t n,
+                                           const Normal& normal, const Tangential& tangential,
+                                           const ParticleKinematics& p, double px, double py,
+                                           double pz, double dt) {
+    return detail::masked_contact_loop<Energy>(
+        n, b.x, b.y, b.z, b.vz, b.xi_x, b.xi_y, b.xi_z, b.kt, b.on_edge, b.contact, b.gap, b.fx,
+        b.fy, b.fz,
         b.tx, b.ty, b.tz, b.strain_normal, b.strain_tangential, b.slip_work, b.stiffness_work,
         b.normal_stiffness, b.lever_work, normal, tangential, p, px, py, pz, dt);
 }
 
 // The paper's flow rule (Eqs. 4-9) for the candidates of a step: as paper_wear_increments
-// (batch.hpp) where contact[k] = 1, and dz = 0, flags unchanged off contact.
+// (batch.hpp) where contact[k] = 1, and dz = 0, flags unchanged off contact; the spheres'
+// accumulated wear is updated and the flowing contacts counted in the same loop.
+struct FlowCounts {
+    std::int64_t vertical = 0, lateral = 0;  // contacts with iV, iL
+};
 namespace detail {
 template <bool Lateral>
-inline void masked_paper_wear_loop(std::int32_t n, const double* WEARSIM_RESTRICT contact,
+inline FlowCounts masked_paper_wear_loop(std::int32_t n, const double* WEARSIM_RESTRICT contact,
                                    const double* WEARSIM_RESTRICT fx,
                                    const double* WEARSIM_RESTRICT fy,
                                    const double* WEARSIM_RESTRICT fz,
@@ -164,7 +181,10 @@ inline void masked_paper_wear_loop(std::int32_t n, const double* WEARSIM_RESTRIC
                                    double* WEARSIM_RESTRICT dzn, double* WEARSIM_RESTRICT dzs,
                                    double* WEARSIM_RESTRICT iv,
                                    double* WEARSIM_RESTRICT il,
-                                   double* WEARSIM_RESTRICT work, const WearStep s) {
+                                   double* WEARSIM_RESTRICT work,
+                                   double* WEARSIM_RESTRICT wear_n,
+                                   double* WEARSIM_RESTRICT wear_s, const WearStep s) {
+    std::int64_t vertical = 0, lateral = 0;
     WEARSIM_INDEPENDENT_ITERATIONS
     for (std::int32_t k = 0; k < n; ++k) {
         const bool in = contact[k] != 0.0;
@@ -178,7 +198,12 @@ inline void masked_paper_wear_loop(std::int32_t n, const double* WEARSIM_RESTRIC
         iv[k] = in ? (w.vertical ? 1.0 : 0.0) : iv[k];
         il[k] = in ? (w.lateral ? 1.0 : 0.0) : il[k];
         work[k] = in ? fz_down * (w.dz_normal + w.dz_scratch) : 0.0;  // F_z,i dz (Eqs. 21, 22)
+        wear_n[k] += dzn[k];
+        wear_s[k] += dzs[k];
+        vertical += in && w.vertical;
+        lateral += in && w.lateral;
     }
+    return {vertical, lateral};
 }
 }  // namespace detail
 
@@ -189,13 +214,16 @@ struct CandidateWear {
     const double *fx, *fy, *fz, *gap;
     double *dz_normal, *dz_scratch;  // out: dz iV, dz_x iL [m], 0 off contact
     double *vertical, *lateral;      // out where in contact: iV, iL (1.0 or 0.0)
-    double* dz_work;                   // out: F_z,i (dz iV + dz_x iL) [J]
+    double* dz_work;                 // out: F_z,i (dz iV + dz_x iL) [J]
+    double *wear_normal, *wear_scratch;  // in/out: the spheres' accumulated dz iV, dz_x iL
 };
 
 template <bool Lateral>
-inline void masked_paper_wear(const CandidateWear& b, std::int32_t n, const WearStep& s) {
-    detail::masked_paper_wear_loop<Lateral>(n, b.contact, b.fx, b.fy, b.fz, b.gap, b.dz_normal,
-                                            b.dz_scratch, b.vertical, b.lateral, b.dz_work, s);
+inline FlowCounts masked_paper_wear(const CandidateWear& b, std::int32_t n, const WearStep& s) {
+    return detail::masked_paper_wear_loop<Lateral>(n, b.contact, b.fx, b.fy, b.fz, b.gap,
+                                                   b.dz_normal, b.dz_scratch, b.vertical,
+                                                   b.lateral, b.dz_work, b.wear_normal,
+                                                   b.wear_scratch, s);
 }
 
 }  // namespace wearsim::kernels
