@@ -2,6 +2,7 @@
 #include "neighbour_list.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <limits>
 
 #include "wearsim/kernels/masked.hpp"
@@ -14,11 +15,15 @@ NeighbourList::NeighbourList(std::size_t capacity, std::size_t spheres, double l
     capacity = static_cast<std::size_t>(
         kernels::padded_size(static_cast<std::int32_t>(capacity)));
     index.resize(capacity);
-    for (auto* v : {&x, &y, &z, &vz, &xi_x, &xi_y, &xi_z, &kt, &wear_normal, &wear_scratch, &gap,
-                    &fx, &fy, &fz, &tx, &ty, &tz, &strain_normal, &strain_tangential, &slip_work,
-                    &stiffness_work, &normal_stiffness, &lever_work, &dz_normal, &dz_scratch,
-                    &dz_work, &flow_vertical, &flow_lateral, &on_edge, &contact})
-        v->assign(capacity, 0.0);
+    Column* columns[] = {&x, &y, &z, &vz, &xi_x, &xi_y, &xi_z, &kt, &wear_normal, &wear_scratch,
+                         &flow_vertical, &flow_lateral, &on_edge, &contact, &gap, &fx, &fy, &fz,
+                         &tx, &ty, &tz, &strain_normal, &strain_tangential, &slip_work,
+                         &stiffness_work, &normal_stiffness, &lever_work, &dz_normal,
+                         &dz_scratch, &dz_work};
+    constexpr std::size_t kLine = 8;  // doubles per cache line
+    const std::size_t stride = (capacity + kLine - 1) / kLine * kLine + 3 * kLine;
+    arena.assign(stride * std::size(columns), 0.0);
+    for (std::size_t c = 0; c < std::size(columns); ++c) columns[c]->p = arena.data() + c * stride;
     touched.reserve(std::min(spheres, 8 * capacity));
     is_touched.assign(spheres, 0);
 }

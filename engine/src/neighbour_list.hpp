@@ -12,12 +12,39 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
+#include <new>
 #include <vector>
 
 #include "wearsim/surface.hpp"
 
 namespace wearsim::detail {
+
+// Allocator of cache-line-aligned arrays: an AVX-512 load of 8 doubles never splits a line.
+template <class T>
+struct CacheAligned {
+    using value_type = T;
+    static constexpr std::align_val_t kAlignment{64};
+    CacheAligned() = default;
+    template <class U>
+    CacheAligned(const CacheAligned<U>&) {}
+    T* allocate(std::size_t n) {
+        return static_cast<T*>(::operator new(n * sizeof(T), kAlignment));
+    }
+    void deallocate(T* p, std::size_t) { ::operator delete(p, kAlignment); }
+    template <class U>
+    bool operator==(const CacheAligned<U>&) const { return true; }
+};
+
+// One array of the working set: a view into the list's arena.
+struct Column {
+    double* p = nullptr;
+    double& operator[](std::size_t k) { return p[k]; }
+    const double& operator[](std::size_t k) const { return p[k]; }
+    double* data() { return p; }
+    const double* data() const { return p; }
+};
 
 struct NeighbourList {
     // Working set, SoA, length n, padded to np = kernels::padded_size(n) with candidates that
@@ -25,17 +52,22 @@ struct NeighbourList {
     // allocates per step.
     std::int32_t n = 0, np = 0;
     std::vector<std::int32_t> index;        // surface index of each candidate, ascending
-    std::vector<double> x, y, z, vz;        // copies of the surface arrays
-    std::vector<double> xi_x, xi_y, xi_z, kt;
-    std::vector<double> wear_normal, wear_scratch;
+    Column x, y, z, vz;               // copies of the surface arrays
+    Column xi_x, xi_y, xi_z, kt;
+    Column wear_normal, wear_scratch;
     // flags as 1.0 / 0.0, so that the kernels' arrays all have one width (kernels/masked.hpp)
-    std::vector<double> flow_vertical, flow_lateral, on_edge;
+    Column flow_vertical, flow_lateral, on_edge;
     // Per-step values: the contact loop's outputs and the wear to apply next step.
-    std::vector<double> contact;
-    std::vector<double> gap, fx, fy, fz, tx, ty, tz;
-    std::vector<double> strain_normal, strain_tangential, slip_work, stiffness_work;
-    std::vector<double> normal_stiffness, lever_work;
-    std::vector<double> dz_normal, dz_scratch, dz_work;
+    Column contact;
+    Column gap, fx, fy, fz, tx, ty, tz;
+    Column strain_normal, strain_tangential, slip_work, stiffness_work;
+    Column normal_stiffness, lever_work;
+    Column dz_normal, dz_scratch, dz_work;
+    // The columns' storage, one cache-aligned block. Columns are a whole number of cache lines
+    // apart plus 3 more, so that they do not all sit at the same offset in a 4 KiB page: with
+    // one malloc'd vector per column the same impact ran 25 % faster or slower depending on
+    // where the heap placed them (4K aliasing of loads and stores between the columns).
+    std::vector<double, CacheAligned<double>> arena;
 
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // particle position at the build
     double radius = 0;                                  // R_p + r_s + skin
@@ -49,6 +81,8 @@ struct NeighbourList {
     std::vector<std::uint8_t> is_touched;
 
     NeighbourList() = default;
+    NeighbourList(const NeighbourList&) = delete;  // the columns point into the arena
+    NeighbourList& operator=(const NeighbourList&) = delete;
     // capacity: the most spheres a box of half-width `radius` can hold (CellGrid::max_in_box).
     NeighbourList(std::size_t capacity, std::size_t spheres, double list_radius, double list_skin);
     std::size_t capacity() const { return index.size(); }
