@@ -186,8 +186,9 @@ namespace {
 // run.energy_balance = false leaves the energy terms out of the loop at compile time; they do
 // not feed back into the motion, so wear and rebound are the same bit for bit.
 TEST(StepLoops, NoEnergyBookkeepingChangesNothingElse) {
-    for (const double angle : {30.0, 90.0}) {
-        wearsim::Scene s = wearsim::test::fig5_oblique(angle);
+    for (const double friction : {0.5, 0.0}) for (const double angle : {30.0, 90.0}) {
+        wearsim::Scene s = wearsim::test::fig5_oblique(angle, friction > 0 ? 35.0 : 60.0);
+        s.surface.friction = friction;  // 0: the loop without a tangential law
         const auto with = wearsim::run_impact(s);
         s.run.energy_balance = false;
         const auto without = wearsim::run_impact(s);
