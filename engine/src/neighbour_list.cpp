@@ -2,6 +2,8 @@
 #include "neighbour_list.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstdint>
 #include <iterator>
 #include <limits>
 
@@ -15,17 +17,40 @@ NeighbourList::NeighbourList(std::size_t capacity, std::size_t spheres, double l
     capacity = static_cast<std::size_t>(
         kernels::padded_size(static_cast<std::int32_t>(capacity)));
     index.resize(capacity);
-    Column* columns[] = {&x, &y, &z, &vz, &xi_x, &xi_y, &xi_z, &kt, &wear_normal, &wear_scratch,
-                         &flow_vertical, &flow_lateral, &on_edge, &contact, &gap, &fx, &fy, &fz,
-                         &tx, &ty, &tz, &strain_normal, &strain_tangential, &slip_work,
-                         &stiffness_work, &normal_stiffness, &lever_work, &dz_normal,
-                         &dz_scratch, &dz_work};
-    constexpr std::size_t kLine = 8;  // doubles per cache line
-    const std::size_t stride = (capacity + kLine - 1) / kLine * kLine + 3 * kLine;
-    arena.assign(stride * std::size(columns), 0.0);
-    for (std::size_t c = 0; c < std::size(columns); ++c) columns[c]->p = arena.data() + c * stride;
+    // Columns are a whole number of 4 KiB pages plus one cache line apart, so that their first
+    // lines (all an impact with few candidates touches) sit in consecutive lines of a page;
+    // place_columns() then puts that run of lines away from the run's stack frame.
+    stride = (capacity * sizeof(double) + kPage - 1) / kPage * kPage / sizeof(double) + kLine;
+    arena.assign(stride * columns().size() + kPage / sizeof(double), 0.0);
+    place_columns();
     touched.reserve(std::min(spheres, 8 * capacity));
     is_touched.assign(spheres, 0);
+}
+
+std::array<Column*, 30> NeighbourList::columns() {
+    return {&x, &y, &z, &vz, &xi_x, &xi_y, &xi_z, &kt, &wear_normal, &wear_scratch,
+            &flow_vertical, &flow_lateral, &on_edge, &contact, &gap, &fx, &fy, &fz,
+            &tx, &ty, &tz, &strain_normal, &strain_tangential, &slip_work,
+            &stiffness_work, &normal_stiffness, &lever_work, &dz_normal,
+            &dz_scratch, &dz_work};
+}
+
+void NeighbourList::place_columns() {
+    constexpr std::uintptr_t kLines = kPage / (kLine * sizeof(double));  // lines per page
+    const auto line_in_page = [](const void* p) {
+        return reinterpret_cast<std::uintptr_t>(p) / (kLine * sizeof(double)) % kLines;
+    };
+    // The step reads this object's scalars (n, np, centre, skin) right after the kernels have
+    // stored to the columns; where a column's line had the same offset in its 4 KiB page as
+    // this object, the loads waited for the stores (4K aliasing): the Fig. 5 step took
+    // 156-178 ns instead of 128-130 ns at 5 of 12 arena offsets tried (README "Speed"). The
+    // columns' first lines go 16 lines (1 KiB) above this object, so the 30 of them leave the
+    // 18 lines below it and the 16 above it (its own 5 among them) free.
+    const std::uintptr_t want = (line_in_page(this) + 16) % kLines;
+    const std::uintptr_t shift = (want + kLines - line_in_page(arena.data())) % kLines;
+    double* base = arena.data() + shift * kLine;
+    const auto cols = columns();
+    for (std::size_t c = 0; c < cols.size(); ++c) cols[c]->p = base + c * stride;
 }
 
 void NeighbourList::write_back(Surface& surface) const {

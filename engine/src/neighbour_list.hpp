@@ -12,6 +12,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <cstdint>
 #include <new>
@@ -63,11 +64,11 @@ struct NeighbourList {
     Column strain_normal, strain_tangential, slip_work, stiffness_work;
     Column normal_stiffness, lever_work;
     Column dz_normal, dz_scratch, dz_work;
-    // The columns' storage, one cache-aligned block. Columns are a whole number of cache lines
-    // apart plus 3 more, so that they do not all sit at the same offset in a 4 KiB page: with
-    // one malloc'd vector per column the same impact ran 25 % faster or slower depending on
-    // where the heap placed them (4K aliasing of loads and stores between the columns).
+    // The columns' storage, one cache-aligned block (neighbour_list.cpp: the layout).
     std::vector<double, CacheAligned<double>> arena;
+    std::size_t stride = 0;  // doubles from one column to the next
+    static constexpr std::size_t kLine = 8;     // doubles per cache line
+    static constexpr std::size_t kPage = 4096;  // bytes per page
 
     Eigen::Vector3d centre = Eigen::Vector3d::Zero();  // particle position at the build
     double radius = 0;                                  // R_p + r_s + skin
@@ -81,11 +82,18 @@ struct NeighbourList {
     std::vector<std::uint8_t> is_touched;
 
     NeighbourList() = default;
-    NeighbourList(const NeighbourList&) = delete;  // the columns point into the arena
+    // Not copied or moved: the columns point into the arena, placed against `this`.
+    NeighbourList(const NeighbourList&) = delete;
     NeighbourList& operator=(const NeighbourList&) = delete;
     // capacity: the most spheres a box of half-width `radius` can hold (CellGrid::max_in_box).
     NeighbourList(std::size_t capacity, std::size_t spheres, double list_radius, double list_skin);
     std::size_t capacity() const { return index.size(); }
+    std::array<Column*, 30> columns();
+
+private:
+    void place_columns();  // neighbour_list.cpp
+
+public:
 
     // True if the particle at p may have a contact the list does not hold.
     bool stale(const Eigen::Vector3d& p) const {
