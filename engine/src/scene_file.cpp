@@ -589,8 +589,25 @@ Override parse_override(std::string_view key_equals_value) {
 
 Scene parse_scene(std::string_view toml_text, const std::vector<Override>& overrides,
                   std::string_view source_name) {
-    toml::table root = parse_toml(toml_text, source_name);
-    check_known_keys(root);
+    return SceneTemplate(toml_text, source_name).instantiate(overrides);
+}
+
+struct SceneTemplate::Parsed {
+    toml::table root;  // checked for unknown keys
+};
+
+SceneTemplate::SceneTemplate(std::string_view toml_text, std::string_view source_name) {
+    auto parsed = std::make_unique<Parsed>();
+    parsed->root = parse_toml(toml_text, source_name);
+    check_known_keys(parsed->root);
+    parsed_ = std::move(parsed);
+}
+SceneTemplate::~SceneTemplate() = default;
+SceneTemplate::SceneTemplate(SceneTemplate&&) noexcept = default;
+SceneTemplate& SceneTemplate::operator=(SceneTemplate&&) noexcept = default;
+
+Scene SceneTemplate::instantiate(const std::vector<Override>& overrides) const {
+    toml::table root = parsed_->root;  // a copy: the overrides change it
     for (const Override& o : overrides) apply_override(root, o);
     Scene scene = to_scene(root);
     validate(scene);

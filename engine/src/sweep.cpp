@@ -583,6 +583,7 @@ SweepPlan::SweepPlan(fs::path scene, std::vector<Override> base, std::vector<Swe
     const Scene base_scene = load_scene(scene_path_, base_);  // the file's own errors first
     base_spacing_ = base_scene.surface.spacing;
     scene_text_ = read_text_file(scene_path_);
+    scene_template_ = std::make_shared<const SceneTemplate>(scene_text_, scene_path_.string());
     if (base_scene.is_scratch())
         throw InputError(scene_path_.string(), "",
                          "an impact scene: a sweep runs impacts, and this scene has a [scratch] table");
@@ -623,7 +624,7 @@ SweepPlan::SweepPlan(fs::path scene, std::vector<Override> base, std::vector<Swe
 }
 
 Scene SweepPlan::parse(const std::vector<Override>& overrides) const {
-    return parse_scene(scene_text_, overrides, scene_path_.string());
+    return scene_template_->instantiate(overrides);
 }
 
 std::vector<const SweepValue*> SweepPlan::point_values(std::size_t point) const {

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -30,5 +31,21 @@ Override parse_override(std::string_view key_equals_value);
 Scene parse_scene(std::string_view toml_text, const std::vector<Override>& overrides = {},
                   std::string_view source_name = "scene");
 Scene load_scene(const std::filesystem::path& path, const std::vector<Override>& overrides = {});
+
+// A scene text parsed once and instantiated many times with different overrides, the same
+// Scene as parse_scene(text, overrides) gives, without parsing the text again (sweeps: the
+// parse was 40 % of a small impact's case). Safe to use from several threads at once.
+class SceneTemplate {
+public:
+    explicit SceneTemplate(std::string_view toml_text, std::string_view source_name = "scene");
+    ~SceneTemplate();
+    SceneTemplate(SceneTemplate&&) noexcept;
+    SceneTemplate& operator=(SceneTemplate&&) noexcept;
+    Scene instantiate(const std::vector<Override>& overrides = {}) const;
+
+private:
+    struct Parsed;
+    std::unique_ptr<const Parsed> parsed_;
+};
 
 }  // namespace wearsim

@@ -10,6 +10,7 @@
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
+#include <memory>
 #include <functional>
 #include <optional>
 #include <string>
@@ -101,6 +102,7 @@ private:
 
     std::filesystem::path scene_path_;
     std::string scene_text_;
+    std::shared_ptr<const SceneTemplate> scene_template_;  // scene_text_ parsed once
     std::vector<Override> base_;
     std::vector<SweepAxis> axes_;
     std::vector<std::string> varied_keys_;
