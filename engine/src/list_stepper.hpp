@@ -9,7 +9,8 @@
 //
 // What a scene does not need is left out at compile time, chosen once per run:
 //  - Tangential = NoTangential: no spring, torque or spin terms (kernels/batch.hpp);
-//  - Energy = DropEnergy: no strain, slip, stiffness or lever energy (run.energy = false);
+//  - Energy = DropEnergy: no strain, slip, stiffness or lever energy (run.energy_balance =
+//    false);
 //  - Areas = false: no load-bearing area sums (only history samples and scratches use them);
 //  - the lateral part of the flow rule (Eqs. 5, 8) is skipped in a step where the particle has
 //    no horizontal velocity at all (it gives exactly zero there).

@@ -72,8 +72,17 @@ void NeighbourList::write_back(Surface& surface) const {
 
 void NeighbourList::build(Surface& surface, const Eigen::Vector3d& p) {
     write_back(surface);
-    const SurfaceArrays& a = surface.spheres;
+    SurfaceArrays& a = surface.spheres;
     const double r2 = radius * radius;
+    // A contact of the last step that the new list will not hold (only if the particle moved
+    // more than a skin in one step, which the impact's tunnelling guard rules out) has opened:
+    // clear its spring as the contact loop would have.
+    for (std::int32_t k = 0; k < n; ++k) {
+        const std::int32_t i = index[k];
+        const double dx = p.x() - a.x[i], dy = p.y() - a.y[i], dz = p.z() - a.z[i];
+        if (!(dx * dx + dy * dy + dz * dz < r2))
+            a.xi_x[i] = a.xi_y[i] = a.xi_z[i] = a.kt[i] = a.vz[i] = 0.0;
+    }
     std::int32_t m = 0;
     surface.grid.for_each_range(p.x() - radius, p.x() + radius, p.y() - radius, p.y() + radius,
                                 [&](std::int32_t begin, std::int32_t end) {
