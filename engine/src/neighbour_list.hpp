@@ -3,8 +3,8 @@
 // writes contiguous memory at the loop index with no gathers. Internal to the engine.
 //
 // The list holds every sphere whose centre is within R_p + r_s + skin of where the particle
-// was when the list was built, in ascending surface index (the order find_contacts gives, so
-// sums over contacts come out in the same order). It is exact, not approximate, as long as the
+// was when the list was built, in ascending surface index (the order find_contacts gives). It
+// is exact, not approximate, as long as the
 // particle has moved less than the skin since the build: a sphere outside the list was at
 // least R_p + r_s + skin away, and it cannot have moved, because only spheres in contact flow.
 // So the list is rebuilt only when the particle has moved a skin (every few hundred steps in
@@ -90,11 +90,6 @@ struct NeighbourList {
     std::size_t capacity() const { return index.size(); }
     std::array<Column*, 30> columns();
 
-private:
-    void place_columns();  // neighbour_list.cpp
-
-public:
-
     // True if the particle at p may have a contact the list does not hold.
     bool stale(const Eigen::Vector3d& p) const {
         return !built || (p - centre).squaredNorm() >= skin * skin;
@@ -105,6 +100,9 @@ public:
     void write_back(Surface& surface) const;
     // Forgets the working set without writing it back, and clears the touched set.
     void clear();
+
+private:
+    void place_columns();  // neighbour_list.cpp
 };
 
 }  // namespace wearsim::detail
