@@ -60,7 +60,7 @@ struct ContactTerms {
 // contact-point velocity v_p + w_p x (-R_p n) - v_i, force F_n n + F_t on the particle, torque
 // (-(R_p - delta/2) n) x F_t. (dx, dy, dz) = x_p - x_i; the spring (xi, kt) is updated in
 // place. Every loop of contacts (batched or masked) calls this one function, so they agree
-// bit for bit.
+// bit for bit per contact.
 template <class Normal, class Tangential>
 inline ContactTerms contact_terms(double dx, double dy, double dz, double sphere_vz,
                                   double& xi_x, double& xi_y, double& xi_z, double& kt,

@@ -3,7 +3,8 @@
 // contact test in the same loop. Lanes that are not in contact compute a throw-away value that
 // a select replaces with zero, so the loop has no branches and no gathers: every array is read
 // and written at the loop index. The per-contact arithmetic is the one function of batch.hpp
-// (contact_terms, paper_wear), so a masked loop gives the batched loop's numbers bit for bit.
+// (contact_terms, paper_wear), so per contact a masked loop gives the batched loop's numbers
+// bit for bit; only the sums over contacts (lane_sums, below) are ordered differently.
 #pragma once
 
 #include <array>
