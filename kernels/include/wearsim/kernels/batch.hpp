@@ -66,7 +66,8 @@ inline ContactTerms contact_terms(double dx, double dy, double dz, double sphere
                                   double& xi_x, double& xi_y, double& xi_z, double& kt,
                                   const Normal& normal, const Tangential& tangential,
                                   const ParticleKinematics& p, double dt) {
-    const double dist = std::sqrt(dx * dx + dy * dy + dz * dz);
+    const double d2 = dx * dx + dy * dy + dz * dz;
+    const double dist = std::sqrt(d2);
     // one division, as LAMMPS's pair granular (rinv = 1/r): divisions and square roots, not
     // multiplications, bound the throughput of this loop
     const double inv_dist = 1.0 / dist;
@@ -80,10 +81,13 @@ inline ContactTerms contact_terms(double dx, double dy, double dz, double sphere
         const double vx = p.v[0] + (p.w[1] * rz - p.w[2] * ry);
         const double vy = p.v[1] + (p.w[2] * rx - p.w[0] * rz);
         const double vz = p.v[2] + (p.w[0] * ry - p.w[1] * rx) - sphere_vz;
-        const double vn = vx * nx + vy * ny + vz * nz;
-        const TangentialForce ft = tangential.update(xi_x, xi_y, xi_z, kt, nx, ny, nz,
-                                                     vx - vn * nx, vy - vn * ny, vz - vn * nz,
-                                                     delta, fn, dt);
+        // The tangential parts from d = x_p - x_i and 1/|d|^2, in parallel with the square root
+        // of the distance: v_t = v - (v.d) d / |d|^2, the same as v - (v.n) n.
+        const double inv_d2 = 1.0 / d2;
+        const double vd = (vx * dx + vy * dy + vz * dz) * inv_d2;
+        const TangentialForce ft =
+            tangential.update(xi_x, xi_y, xi_z, kt, dx, dy, dz, inv_d2, vx - vd * dx,
+                              vy - vd * dy, vz - vd * dz, delta, fn, dt);
         t.fx = fn * nx + ft.fx;
         t.fy = fn * ny + ft.fy;
         t.fz = fn * nz + ft.fz;
@@ -102,6 +106,7 @@ inline ContactTerms contact_terms(double dx, double dy, double dz, double sphere
         t.stiffness_work = ft.stiffness_work;
     } else {  // normal force only: no torque, the spin stays zero and is not needed
         (void)sphere_vz, (void)xi_x, (void)xi_y, (void)xi_z, (void)kt, (void)tangential, (void)dt;
+        (void)d2;
         t.fx = fn * nx;
         t.fy = fn * ny;
         t.fz = fn * nz;

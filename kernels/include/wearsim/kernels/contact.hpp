@@ -87,14 +87,18 @@ struct MindlinTangential {
         return {8.0 * g_star * std::sqrt(r_star), mu};
     }
 
+    // (nx, ny, nz) is the normal's direction, of any length, and inv_n2 = 1/|n|^2: the contact
+    // loop passes x_p - x_i and 1/|x_p - x_i|^2, which are known before the square root of the
+    // distance, so the rotation does not wait for it (the step's dependent chain is its cost).
     TangentialForce update(double& xi_x, double& xi_y, double& xi_z,  // spring [m], in/out
                            double& kt_prev,                           // k_t of last step, in/out
-                           double nx, double ny, double nz,           // unit normal
+                           double nx, double ny, double nz,           // normal direction
+                           double inv_n2,                             // 1 / |n|^2
                            double vtx, double vty, double vtz,        // tangential velocity
                            double delta, double normal_force, double dt) const {
         const double kt = stiffness_coeff * std::sqrt(delta);
-        // 1. rotate into the tangent plane, length preserved
-        const double xn = xi_x * nx + xi_y * ny + xi_z * nz;
+        // 1. rotate into the tangent plane, length preserved: xi - (xi.n) n / |n|^2
+        const double xn = (xi_x * nx + xi_y * ny + xi_z * nz) * inv_n2;
         const double len2 = xi_x * xi_x + xi_y * xi_y + xi_z * xi_z;
         double px = xi_x - xn * nx, py = xi_y - xn * ny, pz = xi_z - xn * nz;
         const double plen2 = px * px + py * py + pz * pz;
@@ -132,7 +136,7 @@ struct NoTangential {
     // No tangential force, hence no torque: loops skip the particle's spin at compile time.
     static constexpr bool has_force = false;
     TangentialForce update(double&, double&, double&, double&, double, double, double, double,
-                           double, double, double, double, double) const {
+                           double, double, double, double, double, double) const {
         return {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
     }
 };
