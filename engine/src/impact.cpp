@@ -219,16 +219,16 @@ ImpactResult run_impact(const Scene& scene, Workspace& workspace, HistoryObserve
         // a run on a reused workspace allocates nothing but its result.
         const double skin = detail::kSkinPerSphereRadius * scene.surface.sphere_radius;
         const auto capacity = static_cast<std::size_t>(surface.grid.max_in_box(reach + skin));
-        if (!storage->list || storage->list->capacity() < capacity ||
-            storage->list->is_touched.size() != spheres || storage->list->skin != skin) {
+        // (the storage is per lattice, so spheres and skin are the same as the list's; a larger
+        // particle may need more room)
+        if (!storage->list || storage->list->capacity() < capacity)
             storage->list.emplace(capacity, spheres, reach + skin, skin);
-        }
-        storage->list->radius = reach + skin;
+        storage->list->radius = reach + skin;  // this particle's
         detail::NeighbourList& list = *storage->list;
         auto run = [&](const auto& tangential, auto energy) {
             using T = std::decay_t<decltype(tangential)>;
             auto make = [&](detail::RunState& st) {
-                return detail::ListStepper<T, decltype(energy), false>(scene, surface,
+                return detail::ListStepper<T, decltype(energy)>(scene, surface,
                                                                      tangential, st, list);
             };
             return integrate(scene, surface, make, &list.touched, history);

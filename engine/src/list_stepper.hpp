@@ -11,7 +11,7 @@
 //  - Tangential = NoTangential: no spring, torque or spin terms (kernels/batch.hpp);
 //  - Energy = DropEnergy: no strain, slip, stiffness or lever energy (run.energy_balance =
 //    false);
-//  - Areas = false: no load-bearing area sums (only history samples and scratches use them);
+//  - no load-bearing area sums (scratches use them, and run in the reference loop);
 //  - the lateral part of the flow rule (Eqs. 5, 8) is skipped in a step where the particle has
 //    no horizontal velocity at all (it gives exactly zero there).
 #pragma once
@@ -27,7 +27,7 @@ namespace wearsim::detail {
 // 0.3-1 um), a few hundred; a larger skin only adds candidates that are never in contact.
 constexpr double kSkinPerSphereRadius = 0.25;
 
-template <class Tangential, class Energy, bool Areas>
+template <class Tangential, class Energy>
 class ListStepper {
 public:
     ListStepper(const Scene& scene, Surface& surface, const Tangential& tangential,
@@ -90,11 +90,7 @@ public:
             }
         }
 
-        // the stability guard of the reference loop (stepper.hpp)
-        const double omega_dt = std::sqrt(sums.stiffness / p.mass) * dt;
-        sums.omega_dt = omega_dt;
-        if (Motion::dynamic && omega_dt > kMaxOmegaDt)
-            throw_time_step_too_large(dt, omega_dt, contacts, state_.step);
+        sums.omega_dt = checked_omega_dt<Motion>(sums, p.mass, dt, state_.step);
 
         // 4. second half step and the external work of the step
         state_.energy.external_work += motion.second_half(p, dt);
@@ -116,15 +112,6 @@ public:
             state_.wear_normal_sum += n_sum;
             state_.wear_scratch_sum += s_sum;
             pending_ = {n_sum, s_sum, work};  // applied (and counted) in step 1 of the next step
-        }
-        if constexpr (Areas) {
-            for (std::int32_t k = 0; k < L.n; ++k) {
-                if (L.contact[k] == 0.0) continue;
-                const double area = kernels::effective_area(a_s, laws_.reach, L.gap[k]);  // Eq. A.1
-                sums.area_contact += area;
-                sums.area_vertical += L.flow_vertical[k] != 0.0 ? area : 0.0;
-                sums.area_lateral += L.flow_lateral[k] != 0.0 ? area : 0.0;
-            }
         }
 
         end_of_step<Energy::value>(state_, sums, dt);

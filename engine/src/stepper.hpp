@@ -168,6 +168,16 @@ inline std::string format_position(double x, double y) {
     throw RunError(m.str());
 }
 
+// omega dt = sqrt(sum k_n / m) dt of the particle on its contacts, and the stability guard on it
+// (both loops): a step with dynamic motion stops above kMaxOmegaDt.
+template <class Motion>
+inline double checked_omega_dt(const StepSums& sums, double mass, double dt, std::int64_t step) {
+    const double omega_dt = std::sqrt(sums.stiffness / mass) * dt;
+    if (Motion::dynamic && omega_dt > kMaxOmegaDt)
+        throw_time_step_too_large(dt, omega_dt, sums.contacts, step);
+    return omega_dt;
+}
+
 // The step's inputs of the flow rule shared by all contacts (Eqs. 4, 5): |V_z| dt when moving
 // down, the horizontal advance |V_h| dt and the unit vector e of V_h, from the full-step
 // velocity v. |V_h| is sqrt(v_x^2 + v_y^2), not std::hypot, a libm call that guards against an
@@ -334,10 +344,7 @@ public:
         // The particle on its contacts is a spring-mass system of angular frequency
         // omega = sqrt(sum k_n / m); velocity Verlet is stable for omega dt < 2 and accurate
         // only well below it.
-        const double omega_dt = std::sqrt(sums.stiffness / p.mass) * dt;
-        sums.omega_dt = omega_dt;
-        if (Motion::dynamic && omega_dt > kMaxOmegaDt)
-            throw_time_step_too_large(dt, omega_dt, sums.contacts, state_.step);
+        sums.omega_dt = checked_omega_dt<Motion>(sums, p.mass, dt, state_.step);
 
         // 4. second half step and the external work of the step
         state_.energy.external_work += motion.second_half(p, dt);
