@@ -48,53 +48,56 @@ struct ParticleKinematics {
 };
 
 // Everything one contact contributes in a step: force and torque on the particle, energies.
-struct ContactTerms {
-    double fx, fy, fz;          // F_n n + F_t on the particle [N]
-    double tx, ty, tz;          // torque on the particle [N m]
-    double strain_normal, strain_tangential, slip_work, stiffness_work;  // [J]
-    double normal_stiffness;    // dF_n/d(delta) [N/m]
-    double lever_work;          // [J] (below)
+template <class V>
+struct BasicContactTerms {
+    V fx, fy, fz;          // F_n n + F_t on the particle [N]
+    V tx, ty, tz;          // torque on the particle [N m]
+    V strain_normal, strain_tangential, slip_work, stiffness_work;  // [J]
+    V normal_stiffness;    // dF_n/d(delta) [N/m]
+    V lever_work;          // [J] (below)
 };
+using ContactTerms = BasicContactTerms<double>;
 
 // One contact (MODEL.md section 2): n = (x_p - x_i)/|x_p - x_i|, delta = r - |x_p - x_i|,
 // contact-point velocity v_p + w_p x (-R_p n) - v_i, force F_n n + F_t on the particle, torque
 // (-(R_p - delta/2) n) x F_t. (dx, dy, dz) = x_p - x_i; the spring (xi, kt) is updated in
-// place. Every loop of contacts (batched or masked) calls this one function, so they agree
-// bit for bit per contact.
-template <class Normal, class Tangential>
-inline ContactTerms contact_terms(double dx, double dy, double dz, double sphere_vz,
-                                  double& xi_x, double& xi_y, double& xi_z, double& kt,
-                                  const Normal& normal, const Tangential& tangential,
-                                  const ParticleKinematics& p, double dt) {
-    const double d2 = dx * dx + dy * dy + dz * dz;
-    const double dist = std::sqrt(d2);
+// place. Every loop of contacts (batched, scalar, or masked, eight lanes at a time) calls this
+// one function, so they agree bit for bit per contact. V: double or D8 (simd.hpp); P: the
+// precision policy of the distance's square root and divisions (simd.hpp).
+template <class Normal, class Tangential, class V, class P = ExactChain>
+inline BasicContactTerms<V> contact_terms(V dx, V dy, V dz, V sphere_vz, V& xi_x, V& xi_y,
+                                          V& xi_z, V& kt, const Normal& normal,
+                                          const Tangential& tangential,
+                                          const ParticleKinematics& p, double dt, P = {}) {
+    const V d2 = dx * dx + dy * dy + dz * dz;
+    const V dist = P::sqrt(d2);
     // one division, as LAMMPS's pair granular (rinv = 1/r): divisions and square roots, not
     // multiplications, bound the throughput of this loop
-    const double inv_dist = 1.0 / dist;
-    const double nx = dx * inv_dist, ny = dy * inv_dist, nz = dz * inv_dist;
-    const double delta = p.reach - dist;
-    const double fn = normal.force(delta);
-    ContactTerms t;
+    const V inv_dist = P::div(splat<V>(1.0), dist);
+    const V nx = dx * inv_dist, ny = dy * inv_dist, nz = dz * inv_dist;
+    const V delta = P::overlap(p.reach, p.reach * p.reach, d2, dist);
+    const V fn = normal.force(delta, P{});
+    BasicContactTerms<V> t;
     if constexpr (Tangential::has_force) {
         // w x (-R_p n)
-        const double rx = -p.radius * nx, ry = -p.radius * ny, rz = -p.radius * nz;
-        const double vx = p.v[0] + (p.w[1] * rz - p.w[2] * ry);
-        const double vy = p.v[1] + (p.w[2] * rx - p.w[0] * rz);
-        const double vz = p.v[2] + (p.w[0] * ry - p.w[1] * rx) - sphere_vz;
+        const V rx = -p.radius * nx, ry = -p.radius * ny, rz = -p.radius * nz;
+        const V vx = p.v[0] + (p.w[1] * rz - p.w[2] * ry);
+        const V vy = p.v[1] + (p.w[2] * rx - p.w[0] * rz);
+        const V vz = p.v[2] + (p.w[0] * ry - p.w[1] * rx) - sphere_vz;
         // The tangential parts from d = x_p - x_i and 1/|d|^2, in parallel with the square root
         // of the distance: v_t = v - (v.d) d / |d|^2, the same as v - (v.n) n.
-        const double inv_d2 = 1.0 / d2;
-        const double vd = (vx * dx + vy * dy + vz * dz) * inv_d2;
-        const TangentialForce ft =
+        const V inv_d2 = P::div(splat<V>(1.0), d2);
+        const V vd = (vx * dx + vy * dy + vz * dz) * inv_d2;
+        const BasicTangentialForce<V> ft =
             tangential.update(xi_x, xi_y, xi_z, kt, dx, dy, dz, inv_d2, vx - vd * dx,
-                              vy - vd * dy, vz - vd * dz, delta, fn, dt);
+                              vy - vd * dy, vz - vd * dz, delta, fn, dt, P{});
         t.fx = fn * nx + ft.fx;
         t.fy = fn * ny + ft.fy;
         t.fz = fn * nz + ft.fz;
         // (-(R_p - delta/2) n) x F_t
-        const double arm = -(p.radius - 0.5 * delta);
-        const double cx = ny * ft.fz - nz * ft.fy, cy = nz * ft.fx - nx * ft.fz,
-                     cz = nx * ft.fy - ny * ft.fx;  // n x F_t
+        const V arm = -(p.radius - 0.5 * delta);
+        const V cx = ny * ft.fz - nz * ft.fy, cy = nz * ft.fx - nx * ft.fz,
+                cz = nx * ft.fy - ny * ft.fx;  // n x F_t
         t.tx = arm * cx;
         t.ty = arm * cy;
         t.tz = arm * cz;
@@ -106,15 +109,14 @@ inline ContactTerms contact_terms(double dx, double dy, double dz, double sphere
         t.stiffness_work = ft.stiffness_work;
     } else {  // normal force only: no torque, the spin stays zero and is not needed
         (void)sphere_vz, (void)xi_x, (void)xi_y, (void)xi_z, (void)kt, (void)tangential, (void)dt;
-        (void)d2;
         t.fx = fn * nx;
         t.fy = fn * ny;
         t.fz = fn * nz;
-        t.tx = t.ty = t.tz = 0.0;
-        t.lever_work = t.strain_tangential = t.slip_work = t.stiffness_work = 0.0;
+        t.tx = t.ty = t.tz = splat<V>(0.0);
+        t.lever_work = t.strain_tangential = t.slip_work = t.stiffness_work = splat<V>(0.0);
     }
-    t.strain_normal = normal.strain_energy(delta);
-    t.normal_stiffness = normal.stiffness(delta);
+    t.strain_normal = normal.strain_energy(delta, P{});
+    t.normal_stiffness = normal.stiffness(delta, P{});
     return t;
 }
 

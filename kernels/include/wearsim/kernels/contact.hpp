@@ -1,13 +1,17 @@
 // Contact law particle - surface sphere (MODEL.md section 2; paper Sec. 2 and Sec. 3).
 //
-// Pure, stateless and branch-light so that the compiler can vectorise a loop of them over the
-// contacts of a step. Laid out as LAMMPS's pair granular: a normal sub-model (Hertz) and a
+// Pure, stateless and branch-free, and templates on the value type V (a double, or eight doubles
+// as one vector value, simd.hpp) and on a precision policy P (simd.hpp: ExactChain, the
+// default, or MixedChain), so that the scalar reference loop and the vector loop of the fast
+// path run this one source. Laid out as LAMMPS's pair granular: a normal sub-model (Hertz) and a
 // tangential sub-model (Mindlin with history, or none), each a small evaluator type that the
 // engine's templated step loop instantiates. No damping (the paper's choice).
 #pragma once
 
 #include <cmath>
 #include <limits>
+
+#include "wearsim/kernels/simd.hpp"
 
 namespace wearsim::kernels {
 
@@ -40,24 +44,29 @@ struct HertzNormal {
     static HertzNormal from(double e_star, double r_star) {
         return {4.0 / 3.0 * e_star * std::sqrt(r_star)};
     }
-    double force(double delta) const { return coeff * delta * std::sqrt(delta); }
+    template <class V, class P = ExactChain>
+    V force(V delta, P = {}) const { return coeff * delta * P::sqrt(delta); }
     // dF_n/d(delta) = 3/2 coeff sqrt(delta): the contact's spring constant now, which sets the
     // stable time step (engine/src/stepper.hpp).
-    double stiffness(double delta) const { return 1.5 * coeff * std::sqrt(delta); }
+    template <class V, class P = ExactChain>
+    V stiffness(V delta, P = {}) const { return 1.5 * coeff * P::sqrt(delta); }
     // integral of F_n d(delta) = 2/5 coeff delta^(5/2) = 8/15 E* sqrt(R*) delta^(5/2) (Sec. 4.4).
-    double strain_energy(double delta) const {
-        return 0.4 * coeff * delta * delta * std::sqrt(delta);
+    template <class V, class P = ExactChain>
+    V strain_energy(V delta, P = {}) const {
+        return 0.4 * coeff * delta * delta * P::sqrt(delta);
     }
 };
 
 // Tangential force of one contact after a step, and the energy the step's slip dissipated.
-struct TangentialForce {
-    double fx, fy, fz;  // F_t on the particle [N]
-    double kt;          // k_t used this step [N/m] (0 where there is no spring)
-    double slip_work;   // energy dissipated by Coulomb slip this step [J]
-    double stiffness_work;  // energy the change of k_t put into the spring this step [J]
-    double strain_energy;   // |F_t|^2 / (2 k_t) = k_t |xi|^2 / 2, held by the spring [J]
+template <class V>
+struct BasicTangentialForce {
+    V fx, fy, fz;  // F_t on the particle [N]
+    V kt;          // k_t used this step [N/m] (0 where there is no spring)
+    V slip_work;   // energy dissipated by Coulomb slip this step [J]
+    V stiffness_work;  // energy the change of k_t put into the spring this step [J]
+    V strain_energy;   // |F_t|^2 / (2 k_t) = k_t |xi|^2 / 2, held by the spring [J]
 };
+using TangentialForce = BasicTangentialForce<double>;
 
 // Mindlin tangential spring with history and Coulomb cap: LAMMPS pair granular
 // `tangential mindlin NULL 0 mu` (2021 release), no damping.
@@ -90,43 +99,52 @@ struct MindlinTangential {
     // (nx, ny, nz) is the normal's direction, of any length, and inv_n2 = 1/|n|^2: the contact
     // loop passes x_p - x_i and 1/|x_p - x_i|^2, which are known before the square root of the
     // distance, so the rotation does not wait for it (the step's dependent chain is its cost).
-    TangentialForce update(double& xi_x, double& xi_y, double& xi_z,  // spring [m], in/out
-                           double& kt_prev,                           // k_t of last step, in/out
-                           double nx, double ny, double nz,           // normal direction
-                           double inv_n2,                             // 1 / |n|^2
-                           double vtx, double vty, double vtz,        // tangential velocity
-                           double delta, double normal_force, double dt) const {
-        const double kt = stiffness_coeff * std::sqrt(delta);
+    // The spring's own lengths (|xi|, the rotation's scale, the Coulomb cap) are always formed
+    // in double: a spring can be any length, down to 0, which float would not hold. In a vector
+    // loop the slip branch is skipped when no lane slips (a scalar loop computes it always, so
+    // that it stays branch-free).
+    template <class V, class P = ExactChain>
+    BasicTangentialForce<V> update(V& xi_x, V& xi_y, V& xi_z,  // spring [m], in/out
+                                   V& kt_prev,                 // k_t of last step, in/out
+                                   Same<V> nx, Same<V> ny, Same<V> nz,  // normal direction
+                                   Same<V> inv_n2,                      // 1 / |n|^2
+                                   Same<V> vtx, Same<V> vty, Same<V> vtz,  // tangential velocity
+                                   Same<V> delta, Same<V> normal_force, double dt,
+                                   P = {}) const {
+        const V kt = stiffness_coeff * P::sqrt(delta);
         // 1. rotate into the tangent plane, length preserved: xi - (xi.n) n / |n|^2
-        const double xn = (xi_x * nx + xi_y * ny + xi_z * nz) * inv_n2;
-        const double len2 = xi_x * xi_x + xi_y * xi_y + xi_z * xi_z;
-        double px = xi_x - xn * nx, py = xi_y - xn * ny, pz = xi_z - xn * nz;
-        const double plen2 = px * px + py * py + pz * pz;
-        const double scale = plen2 > 0.0 ? std::sqrt(len2 / plen2) : 0.0;
+        const V xn = (xi_x * nx + xi_y * ny + xi_z * nz) * inv_n2;
+        const V len2 = xi_x * xi_x + xi_y * xi_y + xi_z * xi_z;
+        V px = xi_x - xn * nx, py = xi_y - xn * ny, pz = xi_z - xn * nz;
+        const V plen2 = px * px + py * py + pz * pz;
+        const V scale = select(plen2 > 0.0, vsqrt(len2 / plen2), splat<V>(0.0));
         // 2. accumulate the tangential displacement of the step
         px = px * scale + vtx * dt;
         py = py * scale + vty * dt;
         pz = pz * scale + vtz * dt;
         // 3. Coulomb cap
-        double fx = -kt * px, fy = -kt * py, fz = -kt * pz;
-        const double f2 = fx * fx + fy * fy + fz * fz;
-        const double fcrit = friction * normal_force;
-        const bool slip = f2 > fcrit * fcrit;
-        const double cap = slip ? fcrit / std::sqrt(f2) : 1.0;
-        const double slip_work =
-            slip ? 0.5 * (std::sqrt(len2) + fcrit / kt) * (std::sqrt(f2) - fcrit) : 0.0;
+        V fx = -kt * px, fy = -kt * py, fz = -kt * pz;
+        const V f2 = fx * fx + fy * fy + fz * fz;
+        const V fcrit = friction * normal_force;
+        const auto slip = f2 > fcrit * fcrit;
+        V cap = splat<V>(1.0), slip_work = splat<V>(0.0);
+        if (!is_vector<V> || any(slip)) {
+            const V f = vsqrt(f2);
+            cap = select(slip, fcrit / f, splat<V>(1.0));
+            slip_work = select(slip, 0.5 * (vsqrt(len2) + fcrit / kt) * (f - fcrit), splat<V>(0.0));
+        }
         fx *= cap;
         fy *= cap;
         fz *= cap;
         xi_x = px * cap;
         xi_y = py * cap;
         xi_z = pz * cap;
-        const double stiffness_work = 0.5 * (kt - kt_prev) * len2;
+        const V stiffness_work = 0.5 * (kt - kt_prev) * len2;
         kt_prev = kt;
         // Energy held by the spring (Sec. 4.4), |F_t|^2 / (2 k_t), as k_t |xi|^2 / 2 since
         // F_t = -k_t xi: no division (this loop's throughput is bound by its divisions and
         // square roots).
-        const double strain = 0.5 * kt * (xi_x * xi_x + xi_y * xi_y + xi_z * xi_z);
+        const V strain = 0.5 * kt * (xi_x * xi_x + xi_y * xi_y + xi_z * xi_z);
         return {fx, fy, fz, kt, slip_work, stiffness_work, strain};
     }
 };
@@ -135,9 +153,11 @@ struct MindlinTangential {
 struct NoTangential {
     // No tangential force, hence no torque: loops skip the particle's spin at compile time.
     static constexpr bool has_force = false;
-    TangentialForce update(double&, double&, double&, double&, double, double, double, double,
-                           double, double, double, double, double, double) const {
-        return {0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0};
+    template <class V, class P = ExactChain>
+    BasicTangentialForce<V> update(V&, V&, V&, V&, V, V, V, V, V, V, V, V, V, double,
+                                   P = {}) const {
+        const V z = splat<V>(0.0);
+        return {z, z, z, z, z, z, z};
     }
 };
 

@@ -96,7 +96,10 @@ struct ContactCounts {
 };
 
 namespace detail {
-template <class Energy, class Normal, class Tangential>
+// Eight candidates at a time as one vector value (simd.hpp), so that a branch can skip work no
+// lane of the vector needs (the Coulomb cap, the lateral flow rule); n is a multiple of kPad.
+static_assert(kPad % kWidth == 0);
+template <class Energy, class P, class Normal, class Tangential>
 inline ContactCounts masked_contact_loop(
     std::int32_t n, const double* WEARSIM_RESTRICT x, const double* WEARSIM_RESTRICT y,
     const double* WEARSIM_RESTRICT z, double* WEARSIM_RESTRICT svz,
@@ -110,40 +113,41 @@ inline ContactCounts masked_contact_loop(
     const Tangential tangential, const ParticleKinematics p, const double px, const double py,
     const double pz, const double dt) {
     const double reach2 = p.reach * p.reach;
+    const D8 zero = splat<D8>(0.0), one = splat<D8>(1.0);
     std::int64_t contacts = 0, edge = 0;
-    WEARSIM_INDEPENDENT_ITERATIONS
-    for (std::int32_t k = 0; k < n; ++k) {
+    for (std::int32_t k = 0; k < n; k += kWidth) {
         // the contact test of find_contacts (surface.hpp), in the same arithmetic
-        const double dx = px - x[k], dy = py - y[k], dz = pz - z[k];
-        const bool in = dx * dx + dy * dy + dz * dz < reach2;
-        double sx = xi_x[k], sy = xi_y[k], sz = xi_z[k], sk = kt[k];
-        const ContactTerms t =
-            contact_terms(dx, dy, dz, svz[k], sx, sy, sz, sk, normal, tangential, p, dt);
-        contact[k] = in ? 1.0 : 0.0;
-        contacts += in;
-        edge += in && on_edge[k] != 0.0;
-        svz[k] = in ? svz[k] : 0.0;  // a sphere out of contact does not flow
-        gap[k] = dz;
-        fx[k] = in ? t.fx : 0.0;
-        fy[k] = in ? t.fy : 0.0;
-        fz[k] = in ? t.fz : 0.0;
-        kn[k] = in ? t.normal_stiffness : 0.0;
+        const D8 dx = px - load(x + k), dy = py - load(y + k), dz = pz - load(z + k);
+        const M8 in = dx * dx + dy * dy + dz * dz < reach2;
+        const D8 vz = load(svz + k);
+        D8 sx = load(xi_x + k), sy = load(xi_y + k), sz = load(xi_z + k), sk = load(kt + k);
+        const BasicContactTerms<D8> t =
+            contact_terms(dx, dy, dz, vz, sx, sy, sz, sk, normal, tangential, p, dt, P{});
+        store(contact + k, select(in, one, zero));
+        contacts += count(in);
+        edge += count(mask_and(in, load(on_edge + k) != 0.0));
+        store(svz + k, select(in, vz, zero));  // a sphere out of contact does not flow
+        store(gap + k, dz);
+        store(fx + k, select(in, t.fx, zero));
+        store(fy + k, select(in, t.fy, zero));
+        store(fz + k, select(in, t.fz, zero));
+        store(kn + k, select(in, t.normal_stiffness, zero));
         if constexpr (Tangential::has_force) {
-            xi_x[k] = in ? sx : 0.0;
-            xi_y[k] = in ? sy : 0.0;
-            xi_z[k] = in ? sz : 0.0;
-            kt[k] = in ? sk : 0.0;
-            tx[k] = in ? t.tx : 0.0;
-            ty[k] = in ? t.ty : 0.0;
-            tz[k] = in ? t.tz : 0.0;
+            store(xi_x + k, select(in, sx, zero));
+            store(xi_y + k, select(in, sy, zero));
+            store(xi_z + k, select(in, sz, zero));
+            store(kt + k, select(in, sk, zero));
+            store(tx + k, select(in, t.tx, zero));
+            store(ty + k, select(in, t.ty, zero));
+            store(tz + k, select(in, t.tz, zero));
         }
         if constexpr (Energy::value) {
-            e_n[k] = in ? t.strain_normal : 0.0;
+            store(e_n + k, select(in, t.strain_normal, zero));
             if constexpr (Tangential::has_force) {
-                e_t[k] = in ? t.strain_tangential : 0.0;
-                slip[k] = in ? t.slip_work : 0.0;
-                stiff[k] = in ? t.stiffness_work : 0.0;
-                lever[k] = in ? t.lever_work : 0.0;
+                store(e_t + k, select(in, t.strain_tangential, zero));
+                store(slip + k, select(in, t.slip_work, zero));
+                store(stiff + k, select(in, t.stiffness_work, zero));
+                store(lever + k, select(in, t.lever_work, zero));
             }
         }
     }
@@ -154,12 +158,12 @@ inline ContactCounts masked_contact_loop(
 // Contact test and contact law (batch.hpp contact_terms) for the n candidates of `b`, with the
 // particle centre at (px, py, pz). Outputs that the template leaves out (torques and spring
 // without a tangential force, energies with DropEnergy) are not written.
-template <class Energy, class Normal, class Tangential>
+template <class Energy, class P = ExactChain, class Normal, class Tangential>
 inline ContactCounts masked_contact_forces(const CandidateBatch& b, std::int32_t n,
                                            const Normal& normal, const Tangential& tangential,
                                            const ParticleKinematics& p, double px, double py,
                                            double pz, double dt) {
-    return detail::masked_contact_loop<Energy>(
+    return detail::masked_contact_loop<Energy, P>(
         n, b.x, b.y, b.z, b.vz, b.xi_x, b.xi_y, b.xi_z, b.kt, b.on_edge, b.contact, b.gap, b.fx,
         b.fy, b.fz,
         b.tx, b.ty, b.tz, b.strain_normal, b.strain_tangential, b.slip_work, b.stiffness_work,
@@ -173,7 +177,7 @@ struct FlowCounts {
     std::int64_t vertical = 0, lateral = 0;  // contacts with iV, iL
 };
 namespace detail {
-template <bool Lateral>
+template <bool Lateral, class P>
 inline FlowCounts masked_paper_wear_loop(std::int32_t n, const double* WEARSIM_RESTRICT contact,
                                    const double* WEARSIM_RESTRICT fx,
                                    const double* WEARSIM_RESTRICT fy,
@@ -185,24 +189,25 @@ inline FlowCounts masked_paper_wear_loop(std::int32_t n, const double* WEARSIM_R
                                    double* WEARSIM_RESTRICT work,
                                    double* WEARSIM_RESTRICT wear_n,
                                    double* WEARSIM_RESTRICT wear_s, const WearStep s) {
+    const D8 zero = splat<D8>(0.0), one = splat<D8>(1.0);
     std::int64_t vertical = 0, lateral = 0;
-    WEARSIM_INDEPENDENT_ITERATIONS
-    for (std::int32_t k = 0; k < n; ++k) {
-        const bool in = contact[k] != 0.0;
-        const double fz_down = fz[k];
-        const double fx_along = -(fx[k] * s.ex + fy[k] * s.ey);
-        const WearIncrement w =
-            paper_wear<Lateral>(fz_down, fx_along, gap[k], s.reach, s.area_per_sphere,
-                                s.hardness, s.shear_hardness, s.dz_vertical, s.dx);
-        dzn[k] = in ? w.dz_normal : 0.0;
-        dzs[k] = in ? w.dz_scratch : 0.0;
-        iv[k] = in ? (w.vertical ? 1.0 : 0.0) : iv[k];
-        il[k] = in ? (w.lateral ? 1.0 : 0.0) : il[k];
-        work[k] = in ? fz_down * (w.dz_normal + w.dz_scratch) : 0.0;  // F_z,i dz (Eqs. 21, 22)
-        wear_n[k] += dzn[k];
-        wear_s[k] += dzs[k];
-        vertical += in && w.vertical;
-        lateral += in && w.lateral;
+    for (std::int32_t k = 0; k < n; k += kWidth) {
+        const M8 in = load(contact + k) != 0.0;
+        const D8 fz_down = load(fz + k);
+        const D8 fx_along = -(load(fx + k) * s.ex + load(fy + k) * s.ey);
+        const BasicWearIncrement<D8> w =
+            paper_wear<Lateral>(fz_down, fx_along, load(gap + k), s.reach, s.area_per_sphere,
+                                s.hardness, s.shear_hardness, s.dz_vertical, s.dx, P{});
+        const D8 dn = select(in, w.dz_normal, zero), ds = select(in, w.dz_scratch, zero);
+        store(dzn + k, dn);
+        store(dzs + k, ds);
+        store(iv + k, select(in, select(w.vertical, one, zero), load(iv + k)));
+        store(il + k, select(in, select(w.lateral, one, zero), load(il + k)));
+        store(work + k, select(in, fz_down * (w.dz_normal + w.dz_scratch), zero));  // F_z,i dz (Eqs. 21, 22)
+        store(wear_n + k, load(wear_n + k) + dn);
+        store(wear_s + k, load(wear_s + k) + ds);
+        vertical += count(mask_and(in, w.vertical));
+        lateral += count(mask_and(in, w.lateral));
     }
     return {vertical, lateral};
 }
@@ -219,9 +224,9 @@ struct CandidateWear {
     double *wear_normal, *wear_scratch;  // in/out: the spheres' accumulated dz iV, dz_x iL
 };
 
-template <bool Lateral>
+template <bool Lateral, class P = ExactChain>
 inline FlowCounts masked_paper_wear(const CandidateWear& b, std::int32_t n, const WearStep& s) {
-    return detail::masked_paper_wear_loop<Lateral>(n, b.contact, b.fx, b.fy, b.fz, b.gap,
+    return detail::masked_paper_wear_loop<Lateral, P>(n, b.contact, b.fx, b.fy, b.fz, b.gap,
                                                    b.dz_normal, b.dz_scratch, b.vertical,
                                                    b.lateral, b.dz_work, b.wear_normal,
                                                    b.wear_scratch, s);

@@ -8,6 +8,8 @@
 
 #include <cmath>
 
+#include "wearsim/kernels/simd.hpp"
+
 namespace wearsim::kernels {
 
 // Area per sphere of the flat triangular lattice, a_s = (sqrt(3)/2) d^2.
@@ -17,9 +19,10 @@ inline double lattice_area_per_sphere(double spacing) {
 
 // Indentation depth h_i = r - (z_p - z_i) with r = R_p + r_s, clamped at 0.
 // `gap` is z_p - z_i = r - h_i.
-inline double indentation_depth(double r, double gap) {
-    const double h = r - gap;
-    return h > 0.0 ? h : 0.0;
+template <class V>
+inline V indentation_depth(double r, V gap) {
+    const V h = r - gap;
+    return select(h > 0.0, h, splat<V>(0.0));
 }
 
 // Eq. A.1: effective area a_i = a_s r / (r - h_i). As a sphere sinks under the curved particle
@@ -48,40 +51,53 @@ inline double vertical_increment(double particle_vz, double dt) {
 // the particle has moved dx. Evaluated in the algebraically identical form S/(sqrt(g^2 + S) + g)
 // with g = r - h and S = 2 sqrt(h (2 r - h)) dx: the literal form subtracts two numbers of
 // order r to get one of order dx h/r, losing about 9 digits at the paper's sizes.
-inline double lateral_increment(double r, double h, double gap, double dx) {
-    const double s = 2.0 * std::sqrt(h * (2.0 * r - h)) * dx;
-    return s / (std::sqrt(gap * gap + s) + gap);
+// Both square roots and the division are of lengths of order r (P = MixedChain may take them
+// in float: the stable form loses nothing there).
+template <class V, class P = ExactChain>
+inline V lateral_increment(double r, V h, V gap, double dx, P = {}) {
+    const V s = 2.0 * P::sqrt(h * (2.0 * r - h)) * dx;
+    return P::div(s, P::sqrt(gap * gap + s) + gap);
 }
 
 // Eqs. 7 and 8 as F > a_i cap with a_i = a_s r / gap (Eq. A.1), written without its division:
 // F gap > a_s r cap (gap = r - h_i > 0 for every contact). Divisions bound the throughput of
 // the wear loop; the decision is the same but for rounding at the threshold itself.
-inline bool exceeds_cap(double force, double gap, double area_per_sphere, double r,
-                        double cap_pressure) {
+template <class V>
+inline auto exceeds_cap(V force, V gap, double area_per_sphere, double r, double cap_pressure) {
     return force * gap > area_per_sphere * r * cap_pressure;
 }
 
-// Both flow decisions and the total downward displacement of one sphere (Eq. 9).
-struct WearIncrement {
-    double dz_normal;   // dz iV [m]
-    double dz_scratch;  // dz_x iL [m]
-    bool vertical;      // iV
-    bool lateral;       // iL
+// Both flow decisions and the total downward displacement of one sphere (Eq. 9), for a value
+// type V (simd.hpp); the flags are bools, or lane masks of a vector value.
+template <class V>
+using MaskOf = decltype(V{} > 0.0);
+template <class V>
+struct BasicWearIncrement {
+    V dz_normal;   // dz iV [m]
+    V dz_scratch;  // dz_x iL [m]
+    MaskOf<V> vertical;  // iV
+    MaskOf<V> lateral;   // iL
 };
+using WearIncrement = BasicWearIncrement<double>;
 
 // The paper's flow rule for one contact. `Lateral` = false leaves out Eqs. 5 and 8 (a scene
-// without horizontal motion), at compile time.
-template <bool Lateral>
-inline WearIncrement paper_wear(double fz_down, double fx_along, double gap, double r,
-                                double area_per_sphere, double hardness, double shear_hardness,
-                                double dz_vertical, double dx) {
-    const bool iv = exceeds_cap(fz_down, gap, area_per_sphere, r, hardness);  // Eq. 7
-    WearIncrement w{iv ? dz_vertical : 0.0, 0.0, iv, false};
+// without horizontal motion), at compile time; a vector loop skips Eq. 5 when no lane flows
+// laterally.
+template <bool Lateral, class V, class P = ExactChain>
+inline BasicWearIncrement<V> paper_wear(V fz_down, V fx_along, V gap, double r,
+                                        double area_per_sphere, double hardness,
+                                        double shear_hardness, double dz_vertical, double dx,
+                                        P = {}) {
+    const auto iv = exceeds_cap(fz_down, gap, area_per_sphere, r, hardness);  // Eq. 7
+    BasicWearIncrement<V> w{select(iv, splat<V>(dz_vertical), splat<V>(0.0)), splat<V>(0.0), iv,
+                            MaskOf<V>{}};
     if constexpr (Lateral) {
-        const bool il = exceeds_cap(fx_along, gap, area_per_sphere, r, shear_hardness);  // Eq. 8
-        const double h = indentation_depth(r, gap);
+        const auto il = exceeds_cap(fx_along, gap, area_per_sphere, r, shear_hardness);  // Eq. 8
         w.lateral = il;
-        w.dz_scratch = il ? lateral_increment(r, h, gap, dx) : 0.0;
+        if (!is_vector<V> || any(il)) {
+            const V h = indentation_depth(r, gap);
+            w.dz_scratch = select(il, lateral_increment(r, h, gap, dx, P{}), splat<V>(0.0));
+        }
     }
     return w;
 }
