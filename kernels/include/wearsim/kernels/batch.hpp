@@ -64,19 +64,19 @@ using ContactTerms = BasicContactTerms<double>;
 // place. Every loop of contacts (batched, scalar, or masked, eight lanes at a time) calls this
 // one function, so they agree bit for bit per contact. V: double or D8 (simd.hpp); P: the
 // precision policy of the distance's square root and divisions (simd.hpp).
-template <class Normal, class Tangential, class V, class P = ExactChain>
+template <class Normal, class Tangential, class V>
 inline BasicContactTerms<V> contact_terms(V dx, V dy, V dz, V sphere_vz, V& xi_x, V& xi_y,
                                           V& xi_z, V& kt, const Normal& normal,
                                           const Tangential& tangential,
-                                          const ParticleKinematics& p, double dt, P = {}) {
+                                          const ParticleKinematics& p, double dt) {
     const V d2 = dx * dx + dy * dy + dz * dz;
-    const V dist = P::sqrt(d2);
+    const V dist = vsqrt(d2);
     // one division, as LAMMPS's pair granular (rinv = 1/r): divisions and square roots, not
     // multiplications, bound the throughput of this loop
-    const V inv_dist = P::div(splat<V>(1.0), dist);
+    const V inv_dist = 1.0 / dist;
     const V nx = dx * inv_dist, ny = dy * inv_dist, nz = dz * inv_dist;
-    const V delta = P::overlap(p.reach, p.reach * p.reach, d2, dist);
-    const V fn = normal.force(delta, P{});
+    const V delta = p.reach - dist;
+    const V fn = normal.force(delta);
     BasicContactTerms<V> t;
     if constexpr (Tangential::has_force) {
         // w x (-R_p n)
@@ -86,11 +86,11 @@ inline BasicContactTerms<V> contact_terms(V dx, V dy, V dz, V sphere_vz, V& xi_x
         const V vz = p.v[2] + (p.w[0] * ry - p.w[1] * rx) - sphere_vz;
         // The tangential parts from d = x_p - x_i and 1/|d|^2, in parallel with the square root
         // of the distance: v_t = v - (v.d) d / |d|^2, the same as v - (v.n) n.
-        const V inv_d2 = P::div(splat<V>(1.0), d2);
+        const V inv_d2 = 1.0 / d2;
         const V vd = (vx * dx + vy * dy + vz * dz) * inv_d2;
         const BasicTangentialForce<V> ft =
             tangential.update(xi_x, xi_y, xi_z, kt, dx, dy, dz, inv_d2, vx - vd * dx,
-                              vy - vd * dy, vz - vd * dz, delta, fn, dt, P{});
+                              vy - vd * dy, vz - vd * dz, delta, fn, dt);
         t.fx = fn * nx + ft.fx;
         t.fy = fn * ny + ft.fy;
         t.fz = fn * nz + ft.fz;
@@ -115,8 +115,8 @@ inline BasicContactTerms<V> contact_terms(V dx, V dy, V dz, V sphere_vz, V& xi_x
         t.tx = t.ty = t.tz = splat<V>(0.0);
         t.lever_work = t.strain_tangential = t.slip_work = t.stiffness_work = splat<V>(0.0);
     }
-    t.strain_normal = normal.strain_energy(delta, P{});
-    t.normal_stiffness = normal.stiffness(delta, P{});
+    t.strain_normal = normal.strain_energy(delta);
+    t.normal_stiffness = normal.stiffness(delta);
     return t;
 }
 

@@ -1,9 +1,8 @@
 // Contact law particle - surface sphere (MODEL.md section 2; paper Sec. 2 and Sec. 3).
 //
 // Pure, stateless and branch-free, and templates on the value type V (a double, or eight doubles
-// as one vector value, simd.hpp) and on a precision policy P (simd.hpp: ExactChain, the
-// default, or MixedChain), so that the scalar reference loop and the vector loop of the fast
-// path run this one source. Laid out as LAMMPS's pair granular: a normal sub-model (Hertz) and a
+// as one vector value, simd.hpp), so that the scalar reference loop and the vector loop of the
+// fast path run this one source. Laid out as LAMMPS's pair granular: a normal sub-model (Hertz) and a
 // tangential sub-model (Mindlin with history, or none), each a small evaluator type that the
 // engine's templated step loop instantiates. No damping (the paper's choice).
 #pragma once
@@ -44,16 +43,16 @@ struct HertzNormal {
     static HertzNormal from(double e_star, double r_star) {
         return {4.0 / 3.0 * e_star * std::sqrt(r_star)};
     }
-    template <class V, class P = ExactChain>
-    V force(V delta, P = {}) const { return coeff * delta * P::sqrt(delta); }
+    template <class V>
+    V force(V delta) const { return coeff * delta * vsqrt(delta); }
     // dF_n/d(delta) = 3/2 coeff sqrt(delta): the contact's spring constant now, which sets the
     // stable time step (engine/src/stepper.hpp).
-    template <class V, class P = ExactChain>
-    V stiffness(V delta, P = {}) const { return 1.5 * coeff * P::sqrt(delta); }
+    template <class V>
+    V stiffness(V delta) const { return 1.5 * coeff * vsqrt(delta); }
     // integral of F_n d(delta) = 2/5 coeff delta^(5/2) = 8/15 E* sqrt(R*) delta^(5/2) (Sec. 4.4).
-    template <class V, class P = ExactChain>
-    V strain_energy(V delta, P = {}) const {
-        return 0.4 * coeff * delta * delta * P::sqrt(delta);
+    template <class V>
+    V strain_energy(V delta) const {
+        return 0.4 * coeff * delta * delta * vsqrt(delta);
     }
 };
 
@@ -103,15 +102,14 @@ struct MindlinTangential {
     // in double: a spring can be any length, down to 0, which float would not hold. In a vector
     // loop the slip branch is skipped when no lane slips (a scalar loop computes it always, so
     // that it stays branch-free).
-    template <class V, class P = ExactChain>
+    template <class V>
     BasicTangentialForce<V> update(V& xi_x, V& xi_y, V& xi_z,  // spring [m], in/out
                                    V& kt_prev,                 // k_t of last step, in/out
                                    Same<V> nx, Same<V> ny, Same<V> nz,  // normal direction
                                    Same<V> inv_n2,                      // 1 / |n|^2
                                    Same<V> vtx, Same<V> vty, Same<V> vtz,  // tangential velocity
-                                   Same<V> delta, Same<V> normal_force, double dt,
-                                   P = {}) const {
-        const V kt = stiffness_coeff * P::sqrt(delta);
+                                   Same<V> delta, Same<V> normal_force, double dt) const {
+        const V kt = stiffness_coeff * vsqrt(delta);
         // 1. rotate into the tangent plane, length preserved: xi - (xi.n) n / |n|^2
         const V xn = (xi_x * nx + xi_y * ny + xi_z * nz) * inv_n2;
         const V len2 = xi_x * xi_x + xi_y * xi_y + xi_z * xi_z;
@@ -153,9 +151,8 @@ struct MindlinTangential {
 struct NoTangential {
     // No tangential force, hence no torque: loops skip the particle's spin at compile time.
     static constexpr bool has_force = false;
-    template <class V, class P = ExactChain>
-    BasicTangentialForce<V> update(V&, V&, V&, V&, V, V, V, V, V, V, V, V, V, double,
-                                   P = {}) const {
+    template <class V>
+    BasicTangentialForce<V> update(V&, V&, V&, V&, V, V, V, V, V, V, V, V, V, double) const {
         const V z = splat<V>(0.0);
         return {z, z, z, z, z, z, z};
     }

@@ -99,7 +99,7 @@ namespace detail {
 // Eight candidates at a time as one vector value (simd.hpp), so that a branch can skip work no
 // lane of the vector needs (the Coulomb cap, the lateral flow rule); n is a multiple of kPad.
 static_assert(kPad % kWidth == 0);
-template <class Energy, class P, class Normal, class Tangential>
+template <class Energy, class Normal, class Tangential>
 inline ContactCounts masked_contact_loop(
     std::int32_t n, const double* WEARSIM_RESTRICT x, const double* WEARSIM_RESTRICT y,
     const double* WEARSIM_RESTRICT z, double* WEARSIM_RESTRICT svz,
@@ -122,7 +122,7 @@ inline ContactCounts masked_contact_loop(
         const D8 vz = load(svz + k);
         D8 sx = load(xi_x + k), sy = load(xi_y + k), sz = load(xi_z + k), sk = load(kt + k);
         const BasicContactTerms<D8> t =
-            contact_terms(dx, dy, dz, vz, sx, sy, sz, sk, normal, tangential, p, dt, P{});
+            contact_terms(dx, dy, dz, vz, sx, sy, sz, sk, normal, tangential, p, dt);
         store(contact + k, select(in, one, zero));
         contacts += count(in);
         edge += count(mask_and(in, load(on_edge + k) != 0.0));
@@ -158,12 +158,12 @@ inline ContactCounts masked_contact_loop(
 // Contact test and contact law (batch.hpp contact_terms) for the n candidates of `b`, with the
 // particle centre at (px, py, pz). Outputs that the template leaves out (torques and spring
 // without a tangential force, energies with DropEnergy) are not written.
-template <class Energy, class P = ExactChain, class Normal, class Tangential>
+template <class Energy, class Normal, class Tangential>
 inline ContactCounts masked_contact_forces(const CandidateBatch& b, std::int32_t n,
                                            const Normal& normal, const Tangential& tangential,
                                            const ParticleKinematics& p, double px, double py,
                                            double pz, double dt) {
-    return detail::masked_contact_loop<Energy, P>(
+    return detail::masked_contact_loop<Energy>(
         n, b.x, b.y, b.z, b.vz, b.xi_x, b.xi_y, b.xi_z, b.kt, b.on_edge, b.contact, b.gap, b.fx,
         b.fy, b.fz,
         b.tx, b.ty, b.tz, b.strain_normal, b.strain_tangential, b.slip_work, b.stiffness_work,
@@ -177,7 +177,7 @@ struct FlowCounts {
     std::int64_t vertical = 0, lateral = 0;  // contacts with iV, iL
 };
 namespace detail {
-template <bool Lateral, class P>
+template <bool Lateral>
 inline FlowCounts masked_paper_wear_loop(std::int32_t n, const double* WEARSIM_RESTRICT contact,
                                    const double* WEARSIM_RESTRICT fx,
                                    const double* WEARSIM_RESTRICT fy,
@@ -197,7 +197,7 @@ inline FlowCounts masked_paper_wear_loop(std::int32_t n, const double* WEARSIM_R
         const D8 fx_along = -(load(fx + k) * s.ex + load(fy + k) * s.ey);
         const BasicWearIncrement<D8> w =
             paper_wear<Lateral>(fz_down, fx_along, load(gap + k), s.reach, s.area_per_sphere,
-                                s.hardness, s.shear_hardness, s.dz_vertical, s.dx, P{});
+                                s.hardness, s.shear_hardness, s.dz_vertical, s.dx);
         const D8 dn = select(in, w.dz_normal, zero), ds = select(in, w.dz_scratch, zero);
         store(dzn + k, dn);
         store(dzs + k, ds);
@@ -224,9 +224,9 @@ struct CandidateWear {
     double *wear_normal, *wear_scratch;  // in/out: the spheres' accumulated dz iV, dz_x iL
 };
 
-template <bool Lateral, class P = ExactChain>
+template <bool Lateral>
 inline FlowCounts masked_paper_wear(const CandidateWear& b, std::int32_t n, const WearStep& s) {
-    return detail::masked_paper_wear_loop<Lateral, P>(n, b.contact, b.fx, b.fy, b.fz, b.gap,
+    return detail::masked_paper_wear_loop<Lateral>(n, b.contact, b.fx, b.fy, b.fz, b.gap,
                                                    b.dz_normal, b.dz_scratch, b.vertical,
                                                    b.lateral, b.dz_work, b.wear_normal,
                                                    b.wear_scratch, s);

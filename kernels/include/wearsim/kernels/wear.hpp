@@ -51,12 +51,10 @@ inline double vertical_increment(double particle_vz, double dt) {
 // the particle has moved dx. Evaluated in the algebraically identical form S/(sqrt(g^2 + S) + g)
 // with g = r - h and S = 2 sqrt(h (2 r - h)) dx: the literal form subtracts two numbers of
 // order r to get one of order dx h/r, losing about 9 digits at the paper's sizes.
-// Both square roots and the division are of lengths of order r (P = MixedChain may take them
-// in float: the stable form loses nothing there).
-template <class V, class P = ExactChain>
-inline V lateral_increment(double r, V h, V gap, double dx, P = {}) {
-    const V s = 2.0 * P::sqrt(h * (2.0 * r - h)) * dx;
-    return P::div(s, P::sqrt(gap * gap + s) + gap);
+template <class V>
+inline V lateral_increment(double r, V h, V gap, double dx) {
+    const V s = 2.0 * vsqrt(h * (2.0 * r - h)) * dx;
+    return s / (vsqrt(gap * gap + s) + gap);
 }
 
 // Eqs. 7 and 8 as F > a_i cap with a_i = a_s r / gap (Eq. A.1), written without its division:
@@ -83,11 +81,10 @@ using WearIncrement = BasicWearIncrement<double>;
 // The paper's flow rule for one contact. `Lateral` = false leaves out Eqs. 5 and 8 (a scene
 // without horizontal motion), at compile time; a vector loop skips Eq. 5 when no lane flows
 // laterally.
-template <bool Lateral, class V, class P = ExactChain>
+template <bool Lateral, class V>
 inline BasicWearIncrement<V> paper_wear(V fz_down, V fx_along, V gap, double r,
                                         double area_per_sphere, double hardness,
-                                        double shear_hardness, double dz_vertical, double dx,
-                                        P = {}) {
+                                        double shear_hardness, double dz_vertical, double dx) {
     const auto iv = exceeds_cap(fz_down, gap, area_per_sphere, r, hardness);  // Eq. 7
     BasicWearIncrement<V> w{select(iv, splat<V>(dz_vertical), splat<V>(0.0)), splat<V>(0.0), iv,
                             MaskOf<V>{}};
@@ -96,7 +93,7 @@ inline BasicWearIncrement<V> paper_wear(V fz_down, V fx_along, V gap, double r,
         w.lateral = il;
         if (!is_vector<V> || any(il)) {
             const V h = indentation_depth(r, gap);
-            w.dz_scratch = select(il, lateral_increment(r, h, gap, dx, P{}), splat<V>(0.0));
+            w.dz_scratch = select(il, lateral_increment(r, h, gap, dx), splat<V>(0.0));
         }
     }
     return w;
