@@ -60,35 +60,20 @@ public:
         const std::int32_t np = L.np;
         const kernels::ParticleKinematics kin{
             p.radius, laws_.reach, {p.v.x(), p.v.y(), p.v.z()}, {p.w.x(), p.w.y(), p.w.z()}};
-        const kernels::ContactCounts counted = kernels::masked_contact_forces<Energy>(
+        const kernels::ContactSums c = kernels::masked_contact_forces<Energy>(
             candidates(), np, laws_.normal, tangential_, kin, p.x.x(), p.x.y(), p.x.z(), dt);
         StepSums sums;
-        if (counted.on_edge) edge_error();
-        const int contacts = static_cast<int>(counted.contacts);
-        sums.contacts = contacts;
+        if (c.on_edge) edge_error();
+        sums.contacts = static_cast<int>(c.contacts);
         sums.candidates = L.n;
-        const auto [fx, fy, fz, stiffness] = kernels::lane_sums(
-            np, L.fx.data(), L.fy.data(), L.fz.data(), L.normal_stiffness.data());
-        sums.stiffness = stiffness;
-        p.f = Vec3(fx, fy, fz);
-        if constexpr (Tangential::has_force) {
-            const auto [tx, ty, tz] = kernels::lane_sums(np, L.tx.data(), L.ty.data(), L.tz.data());
-            p.torque = Vec3(tx, ty, tz);
-        } else {
-            p.torque = Vec3::Zero();
-        }
-        if constexpr (Energy::value) {
-            sums.strain_normal = kernels::lane_sums(np, L.strain_normal.data())[0];
-            if constexpr (Tangential::has_force) {
-                const auto [e_t, slip, stiff, lever] =
-                    kernels::lane_sums(np, L.strain_tangential.data(), L.slip_work.data(),
-                                       L.stiffness_work.data(), L.lever_work.data());
-                sums.strain_tangential = e_t;
-                sums.slip_work = slip;
-                sums.stiffness_work = stiff;
-                sums.lever_work = lever;
-            }
-        }
+        sums.stiffness = c.stiffness;
+        p.f = Vec3(c.fx, c.fy, c.fz);
+        p.torque = Vec3(c.tx, c.ty, c.tz);  // 0 without a tangential force
+        sums.strain_normal = c.strain_normal;  // energies: 0 with DropEnergy
+        sums.strain_tangential = c.strain_tangential;
+        sums.slip_work = c.slip_work;
+        sums.stiffness_work = c.stiffness_work;
+        sums.lever_work = c.lever_work;
 
         sums.omega_dt = checked_omega_dt<Motion>(sums, p.mass, dt, state_.step);
 
@@ -100,19 +85,16 @@ public:
             wear_step(p.v, dt, laws_.reach, a_s, laws_.hardness, laws_.shear_hardness);
         // With no horizontal velocity F_x,i = 0 and Eq. 8 never fires: the lateral part of the
         // rule gives exactly zero and is left out.
-        const kernels::FlowCounts flowing =
+        const kernels::FlowSums flowing =
             ws.ex != 0.0 || ws.ey != 0.0  // V_h > 0
                 ? kernels::masked_paper_wear<true>(candidate_wear(), np, ws)
                 : kernels::masked_paper_wear<false>(candidate_wear(), np, ws);
         sums.flowing_vertical = static_cast<int>(flowing.vertical);
         sums.flowing_lateral = static_cast<int>(flowing.lateral);
-        {
-            const auto [n_sum, s_sum, work] =
-                kernels::lane_sums(np, L.dz_normal.data(), L.dz_scratch.data(), L.dz_work.data());
-            state_.wear_normal_sum += n_sum;
-            state_.wear_scratch_sum += s_sum;
-            pending_ = {n_sum, s_sum, work};  // applied (and counted) in step 1 of the next step
-        }
+        state_.wear_normal_sum += flowing.dz_normal;
+        state_.wear_scratch_sum += flowing.dz_scratch;
+        // applied (and counted) in step 1 of the next step
+        pending_ = {flowing.dz_normal, flowing.dz_scratch, flowing.work};
 
         end_of_step<Energy::value>(state_, sums, dt);
         return sums;
@@ -130,17 +112,14 @@ private:
     kernels::CandidateBatch candidates() {
         NeighbourList& L = list_;
         return {L.x.data(), L.y.data(), L.z.data(), L.vz.data(), L.xi_x.data(), L.xi_y.data(),
-                L.xi_z.data(), L.kt.data(), L.on_edge.data(), L.contact.data(), L.gap.data(), L.fx.data(),
-                L.fy.data(), L.fz.data(), L.tx.data(), L.ty.data(), L.tz.data(),
-                L.strain_normal.data(), L.strain_tangential.data(), L.slip_work.data(),
-                L.stiffness_work.data(), L.normal_stiffness.data(), L.lever_work.data()};
+                L.xi_z.data(), L.kt.data(), L.on_edge.data(), L.contact.data(), L.gap.data(),
+                L.fx.data(), L.fy.data(), L.fz.data()};
     }
     kernels::CandidateWear candidate_wear() {
         NeighbourList& L = list_;
         return {L.contact.data(), L.fx.data(), L.fy.data(), L.fz.data(), L.gap.data(),
                 L.dz_normal.data(), L.dz_scratch.data(), L.flow_vertical.data(),
-                L.flow_lateral.data(), L.dz_work.data(), L.wear_normal.data(),
-                L.wear_scratch.data()};
+                L.flow_lateral.data(), L.wear_normal.data(), L.wear_scratch.data()};
     }
     [[noreturn]] void edge_error() const {
         const NeighbourList& L = list_;

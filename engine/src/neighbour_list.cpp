@@ -27,12 +27,10 @@ NeighbourList::NeighbourList(std::size_t capacity, std::size_t spheres, double l
     is_touched.assign(spheres, 0);
 }
 
-std::array<Column*, 30> NeighbourList::columns() {
+std::array<Column*, 20> NeighbourList::columns() {
     return {&x, &y, &z, &vz, &xi_x, &xi_y, &xi_z, &kt, &wear_normal, &wear_scratch,
             &flow_vertical, &flow_lateral, &on_edge, &contact, &gap, &fx, &fy, &fz,
-            &tx, &ty, &tz, &strain_normal, &strain_tangential, &slip_work,
-            &stiffness_work, &normal_stiffness, &lever_work, &dz_normal,
-            &dz_scratch, &dz_work};
+            &dz_normal, &dz_scratch};
 }
 
 void NeighbourList::place_columns() {
@@ -109,7 +107,7 @@ void NeighbourList::build(Surface& surface, const Eigen::Vector3d& p) {
         on_edge[k] = a.on_edge[i] ? 1.0 : 0.0;
         // The wear still to apply is applied at the start of a step, before a rebuild, so
         // nothing is pending here.
-        dz_normal[k] = dz_scratch[k] = dz_work[k] = 0.0;
+        dz_normal[k] = dz_scratch[k] = 0.0;
         if (!is_touched[i]) {
             is_touched[i] = 1;
             touched.push_back(i);
@@ -119,7 +117,7 @@ void NeighbourList::build(Surface& surface, const Eigen::Vector3d& p) {
     for (std::int32_t k = n; k < np; ++k) {  // padding: never in contact, contributes 0
         x[k] = y[k] = std::numeric_limits<double>::infinity();
         z[k] = vz[k] = xi_x[k] = xi_y[k] = xi_z[k] = kt[k] = 0.0;
-        dz_normal[k] = dz_scratch[k] = dz_work[k] = 0.0;
+        dz_normal[k] = dz_scratch[k] = 0.0;
         contact[k] = on_edge[k] = 0.0;
     }
     centre = p;

@@ -58,12 +58,11 @@ struct NeighbourList {
     Column wear_normal, wear_scratch;
     // flags as 1.0 / 0.0, so that the kernels' arrays all have one width (kernels/masked.hpp)
     Column flow_vertical, flow_lateral, on_edge;
-    // Per-step values: the contact loop's outputs and the wear to apply next step.
+    // Per-step values: the contact loop's outputs that the flow rule reads, and the wear to
+    // apply next step (what is only summed, torques and energies, is summed in the loops).
     Column contact;
-    Column gap, fx, fy, fz, tx, ty, tz;
-    Column strain_normal, strain_tangential, slip_work, stiffness_work;
-    Column normal_stiffness, lever_work;
-    Column dz_normal, dz_scratch, dz_work;
+    Column gap, fx, fy, fz;
+    Column dz_normal, dz_scratch;
     // The columns' storage, one cache-aligned block (neighbour_list.cpp: the layout).
     std::vector<double, CacheAligned<double>> arena;
     std::size_t stride = 0;  // doubles from one column to the next
@@ -88,7 +87,7 @@ struct NeighbourList {
     // capacity: the most spheres a box of half-width `radius` can hold (CellGrid::max_in_box).
     NeighbourList(std::size_t capacity, std::size_t spheres, double list_radius, double list_skin);
     std::size_t capacity() const { return index.size(); }
-    std::array<Column*, 30> columns();
+    std::array<Column*, 20> columns();
 
     // True if the particle at p may have a contact the list does not hold.
     bool stale(const Eigen::Vector3d& p) const {

@@ -1,65 +1,42 @@
 // Masked kernels: the per-contact laws of batch.hpp evaluated over all candidate spheres near
 // the particle (a neighbour list's working set, engine/src/neighbour_list.hpp), with the
-// contact test in the same loop. Lanes that are not in contact compute a throw-away value that
-// a select replaces with zero, so the loop has no branches and no gathers: every array is read
-// and written at the loop index. The per-contact arithmetic is the one function of batch.hpp
-// (contact_terms, paper_wear), so per contact a masked loop gives the batched loop's numbers
-// bit for bit; only the sums over contacts (lane_sums, below) are ordered differently.
+// contact test in the same loop. The loops take eight candidates at a time as one vector value
+// (simd.hpp); lanes that are not in contact compute a throw-away value that a select replaces
+// with zero, so there are no gathers and every array is read and written at the loop index. The
+// per-contact arithmetic is the one function of batch.hpp (contact_terms, paper_wear), so per
+// contact a masked loop gives the batched loop's numbers bit for bit; only the sums over
+// contacts (below) are ordered differently. The step's sums are formed in the same loops, so
+// what is only summed (torques, energies, dF_n/d(delta), the work of the moves) is never stored.
 #pragma once
 
-#include <array>
-#include <cstddef>
 #include <cstdint>
-#include <utility>
 
 #include "wearsim/kernels/batch.hpp"
+#include "wearsim/kernels/simd.hpp"
 
 namespace wearsim::kernels {
 
-// Sums over the candidates are formed as kLanes partial sums (candidate k goes to lane
-// k mod kLanes), which are then added in a fixed tree: a few vector adds instead of a chain of
-// dependent scalar adds, which would cost about 4 cycles per candidate and sum. The order is
-// fixed by this code, not by the instruction set (an SSE build does the same additions two
-// lanes at a time), so the results are the same on every machine; they differ from the
-// in-order sums of the reference loop by rounding only (tests/test_step_loops). Measured per
-// step (Fig. 5 / Fig. 4, bench_impact): 8 lanes as a vector type 140-155 ns / 1.0-1.1 us; as
-// arrays the compiler vectorises, 8 lanes 170 ns / 1.3 us, 4 lanes 153-165 ns / 1.2-1.4 us,
-// 2 lanes 160 ns / 1.23 us; 4 lanes as a vector type 180 ns / 1.17 us.
-inline constexpr std::int32_t kLanes = 8;
-// Working sets are padded to a multiple of kPad (an AVX-512 vector of doubles, and of kLanes)
-// with candidates that are never in contact.
-inline constexpr std::int32_t kPad = 8;
-static_assert(kPad % kLanes == 0);
+// Sums over the candidates are formed in kWidth lanes (candidate k goes to lane k mod 8: one
+// vector accumulator per sum), which are then added in a fixed tree: a few vector adds instead
+// of a chain of dependent scalar adds, which would cost about 4 cycles per candidate and sum.
+// The order is fixed by this code, not by the instruction set (an SSE build does the same
+// additions two lanes at a time), so the results are the same on every machine; they differ
+// from the in-order sums of the reference loop by rounding only (tests/test_step_loops).
+// Measured per step (Fig. 5 / Fig. 4, bench_impact, when the sums were a loop of their own):
+// 8 lanes as a vector type 140-155 ns / 1.0-1.1 us; as arrays the compiler vectorises, 8 lanes
+// 170 ns / 1.3 us, 4 lanes 153-165 ns / 1.2-1.4 us, 2 lanes 160 ns / 1.23 us; 4 lanes as a
+// vector type 180 ns / 1.17 us.
+// Working sets are padded to a multiple of kPad (one vector value) with candidates that are
+// never in contact.
+inline constexpr std::int32_t kPad = kWidth;
 constexpr std::int32_t padded_size(std::int32_t n) { return (n + kPad - 1) / kPad * kPad; }
 
 namespace detail {
-// kLanes doubles as one value: GCC's vector extension, lowered to whatever the instruction set
-// has (one AVX add, or two SSE adds), with the same lane-wise arithmetic either way.
-typedef double Lanes __attribute__((vector_size(kLanes * sizeof(double))));
-inline Lanes load_lanes(const double* p) {
-    Lanes v;
-    __builtin_memcpy(&v, p, sizeof v);  // unaligned load
-    return v;
-}
-inline double tree_sum(Lanes v) {
-    static_assert(kLanes == 8);
+inline double tree_sum(D8 v) {
+    static_assert(kWidth == 8);
     return ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));
 }
-template <std::size_t... J, class... P>
-[[gnu::always_inline]] inline std::array<double, sizeof...(P)> lane_sums(
-    std::index_sequence<J...>, std::int32_t np, const P* WEARSIM_RESTRICT... arrays) {
-    Lanes acc[sizeof...(P)] = {};
-    for (std::int32_t b = 0; b < np; b += kLanes) ((acc[J] += load_lanes(arrays + b)), ...);
-    return {tree_sum(acc[J])...};
-}
 }  // namespace detail
-
-// {sum_k a[k] for each array a} over the np = padded_size(n) entries, in lanes as above.
-template <class... P>
-[[gnu::always_inline]] inline std::array<double, sizeof...(P)> lane_sums(std::int32_t np,
-                                                                         const P*... arrays) {
-    return detail::lane_sums(std::index_sequence_for<P...>{}, np, arrays...);
-}
 
 // Candidate spheres of one step and what the step computes for them (views, length n). The
 // spring (xi, kt) is updated where there is a contact and cleared where there is none (a
@@ -74,9 +51,7 @@ struct CandidateBatch {
     // runs the few candidates of an impact in the scalar remainder.
     double* contact;
     double* gap;                      // out: z_p - z_i [m]
-    double *fx, *fy, *fz, *tx, *ty, *tz;  // out: force and torque on the particle
-    double *strain_normal, *strain_tangential, *slip_work, *stiffness_work;  // out [J]
-    double *normal_stiffness, *lever_work;  // out [N/m], [J]
+    double *fx, *fy, *fz;             // out: contact force on the particle [N]
 };
 
 // Which outputs a loop computes (chosen at compile time, once per run): the energy terms are
@@ -89,10 +64,15 @@ struct DropEnergy {
     static constexpr bool value = false;
 };
 
-// What a contact loop counts: contacts, and contacts with a sphere on the patch edge (integer
-// reductions, vectorised in any order; 64-bit so that every lane of the loop has one width).
-struct ContactCounts {
+// What a contact loop counts and sums over its candidates: contacts, contacts with a sphere on
+// the patch edge, and the sums of the contacts' terms (0 where the template leaves them out).
+struct ContactSums {
     std::int64_t contacts = 0, on_edge = 0;
+    double fx = 0, fy = 0, fz = 0;  // force on the particle [N]
+    double tx = 0, ty = 0, tz = 0;  // torque on the particle [N m]
+    double stiffness = 0;           // sum of dF_n/d(delta) [N/m]
+    double strain_normal = 0, strain_tangential = 0, slip_work = 0, stiffness_work = 0,
+           lever_work = 0;          // [J]
 };
 
 namespace detail {
@@ -100,21 +80,21 @@ namespace detail {
 // lane of the vector needs (the Coulomb cap, the lateral flow rule); n is a multiple of kPad.
 static_assert(kPad % kWidth == 0);
 template <class Energy, class Normal, class Tangential>
-inline ContactCounts masked_contact_loop(
+inline ContactSums masked_contact_loop(
     std::int32_t n, const double* WEARSIM_RESTRICT x, const double* WEARSIM_RESTRICT y,
     const double* WEARSIM_RESTRICT z, double* WEARSIM_RESTRICT svz,
     double* WEARSIM_RESTRICT xi_x, double* WEARSIM_RESTRICT xi_y, double* WEARSIM_RESTRICT xi_z,
     double* WEARSIM_RESTRICT kt, const double* WEARSIM_RESTRICT on_edge,
-    double* WEARSIM_RESTRICT contact, double* WEARSIM_RESTRICT gap, double* WEARSIM_RESTRICT fx, double* WEARSIM_RESTRICT fy,
-    double* WEARSIM_RESTRICT fz, double* WEARSIM_RESTRICT tx, double* WEARSIM_RESTRICT ty,
-    double* WEARSIM_RESTRICT tz, double* WEARSIM_RESTRICT e_n, double* WEARSIM_RESTRICT e_t,
-    double* WEARSIM_RESTRICT slip, double* WEARSIM_RESTRICT stiff,
-    double* WEARSIM_RESTRICT kn, double* WEARSIM_RESTRICT lever, const Normal normal,
+    double* WEARSIM_RESTRICT contact, double* WEARSIM_RESTRICT gap, double* WEARSIM_RESTRICT fx,
+    double* WEARSIM_RESTRICT fy, double* WEARSIM_RESTRICT fz, const Normal normal,
     const Tangential tangential, const ParticleKinematics p, const double px, const double py,
     const double pz, const double dt) {
     const double reach2 = p.reach * p.reach;
     const D8 zero = splat<D8>(0.0), one = splat<D8>(1.0);
     std::int64_t contacts = 0, edge = 0;
+    // lane accumulators of the sums: force, torque, stiffness, energies
+    D8 s_fx = zero, s_fy = zero, s_fz = zero, s_tx = zero, s_ty = zero, s_tz = zero,
+       s_kn = zero, s_en = zero, s_et = zero, s_slip = zero, s_stiff = zero, s_lever = zero;
     for (std::int32_t k = 0; k < n; k += kWidth) {
         // the contact test of find_contacts (surface.hpp), in the same arithmetic
         const D8 dx = px - load(x + k), dy = py - load(y + k), dz = pz - load(z + k);
@@ -128,69 +108,80 @@ inline ContactCounts masked_contact_loop(
         edge += count(mask_and(in, load(on_edge + k) != 0.0));
         store(svz + k, select(in, vz, zero));  // a sphere out of contact does not flow
         store(gap + k, dz);
-        store(fx + k, select(in, t.fx, zero));
-        store(fy + k, select(in, t.fy, zero));
-        store(fz + k, select(in, t.fz, zero));
-        store(kn + k, select(in, t.normal_stiffness, zero));
+        const D8 f_x = select(in, t.fx, zero), f_y = select(in, t.fy, zero),
+                 f_z = select(in, t.fz, zero);
+        store(fx + k, f_x);
+        store(fy + k, f_y);
+        store(fz + k, f_z);
+        s_fx += f_x;
+        s_fy += f_y;
+        s_fz += f_z;
+        s_kn += select(in, t.normal_stiffness, zero);
         if constexpr (Tangential::has_force) {
             store(xi_x + k, select(in, sx, zero));
             store(xi_y + k, select(in, sy, zero));
             store(xi_z + k, select(in, sz, zero));
             store(kt + k, select(in, sk, zero));
-            store(tx + k, select(in, t.tx, zero));
-            store(ty + k, select(in, t.ty, zero));
-            store(tz + k, select(in, t.tz, zero));
+            s_tx += select(in, t.tx, zero);
+            s_ty += select(in, t.ty, zero);
+            s_tz += select(in, t.tz, zero);
         }
         if constexpr (Energy::value) {
-            store(e_n + k, select(in, t.strain_normal, zero));
+            s_en += select(in, t.strain_normal, zero);
             if constexpr (Tangential::has_force) {
-                store(e_t + k, select(in, t.strain_tangential, zero));
-                store(slip + k, select(in, t.slip_work, zero));
-                store(stiff + k, select(in, t.stiffness_work, zero));
-                store(lever + k, select(in, t.lever_work, zero));
+                s_et += select(in, t.strain_tangential, zero);
+                s_slip += select(in, t.slip_work, zero);
+                s_stiff += select(in, t.stiffness_work, zero);
+                s_lever += select(in, t.lever_work, zero);
             }
         }
     }
-    return {contacts, edge};
+    using detail::tree_sum;
+    return {contacts,           edge,
+            tree_sum(s_fx),     tree_sum(s_fy),    tree_sum(s_fz),
+            tree_sum(s_tx),     tree_sum(s_ty),    tree_sum(s_tz),
+            tree_sum(s_kn),     tree_sum(s_en),    tree_sum(s_et),
+            tree_sum(s_slip),   tree_sum(s_stiff), tree_sum(s_lever)};
 }
 }  // namespace detail
 
 // Contact test and contact law (batch.hpp contact_terms) for the n candidates of `b`, with the
-// particle centre at (px, py, pz). Outputs that the template leaves out (torques and spring
-// without a tangential force, energies with DropEnergy) are not written.
+// particle centre at (px, py, pz). Without a tangential force the spring is not written; the
+// sums the template leaves out (torques without a tangential force, energies with DropEnergy)
+// are 0.
 template <class Energy, class Normal, class Tangential>
-inline ContactCounts masked_contact_forces(const CandidateBatch& b, std::int32_t n,
-                                           const Normal& normal, const Tangential& tangential,
-                                           const ParticleKinematics& p, double px, double py,
-                                           double pz, double dt) {
+inline ContactSums masked_contact_forces(const CandidateBatch& b, std::int32_t n,
+                                         const Normal& normal, const Tangential& tangential,
+                                         const ParticleKinematics& p, double px, double py,
+                                         double pz, double dt) {
     return detail::masked_contact_loop<Energy>(
         n, b.x, b.y, b.z, b.vz, b.xi_x, b.xi_y, b.xi_z, b.kt, b.on_edge, b.contact, b.gap, b.fx,
-        b.fy, b.fz,
-        b.tx, b.ty, b.tz, b.strain_normal, b.strain_tangential, b.slip_work, b.stiffness_work,
-        b.normal_stiffness, b.lever_work, normal, tangential, p, px, py, pz, dt);
+        b.fy, b.fz, normal, tangential, p, px, py, pz, dt);
 }
 
 // The paper's flow rule (Eqs. 4-9) for the candidates of a step: as paper_wear_increments
 // (batch.hpp) where contact[k] = 1, and dz = 0, flags unchanged off contact; the spheres'
-// accumulated wear is updated and the flowing contacts counted in the same loop.
-struct FlowCounts {
+// accumulated wear is updated, the flowing contacts counted and the moves summed in the same
+// loop.
+struct FlowSums {
     std::int64_t vertical = 0, lateral = 0;  // contacts with iV, iL
+    double dz_normal = 0, dz_scratch = 0;    // sums of dz iV, dz_x iL [m]
+    double work = 0;                         // sum of F_z,i (dz iV + dz_x iL) [J]
 };
 namespace detail {
 template <bool Lateral>
-inline FlowCounts masked_paper_wear_loop(std::int32_t n, const double* WEARSIM_RESTRICT contact,
-                                   const double* WEARSIM_RESTRICT fx,
-                                   const double* WEARSIM_RESTRICT fy,
-                                   const double* WEARSIM_RESTRICT fz,
-                                   const double* WEARSIM_RESTRICT gap,
-                                   double* WEARSIM_RESTRICT dzn, double* WEARSIM_RESTRICT dzs,
-                                   double* WEARSIM_RESTRICT iv,
-                                   double* WEARSIM_RESTRICT il,
-                                   double* WEARSIM_RESTRICT work,
-                                   double* WEARSIM_RESTRICT wear_n,
-                                   double* WEARSIM_RESTRICT wear_s, const WearStep s) {
+inline FlowSums masked_paper_wear_loop(std::int32_t n, const double* WEARSIM_RESTRICT contact,
+                                       const double* WEARSIM_RESTRICT fx,
+                                       const double* WEARSIM_RESTRICT fy,
+                                       const double* WEARSIM_RESTRICT fz,
+                                       const double* WEARSIM_RESTRICT gap,
+                                       double* WEARSIM_RESTRICT dzn, double* WEARSIM_RESTRICT dzs,
+                                       double* WEARSIM_RESTRICT iv, double* WEARSIM_RESTRICT il,
+                                       double* WEARSIM_RESTRICT wear_n,
+                                       double* WEARSIM_RESTRICT wear_s, const WearStep s) {
     const D8 zero = splat<D8>(0.0), one = splat<D8>(1.0);
     std::int64_t vertical = 0, lateral = 0;
+    D8 s_n = zero, s_s = zero, s_work = zero;
     for (std::int32_t k = 0; k < n; k += kWidth) {
         const M8 in = load(contact + k) != 0.0;
         const D8 fz_down = load(fz + k);
@@ -203,13 +194,16 @@ inline FlowCounts masked_paper_wear_loop(std::int32_t n, const double* WEARSIM_R
         store(dzs + k, ds);
         store(iv + k, select(in, select(w.vertical, one, zero), load(iv + k)));
         store(il + k, select(in, select(w.lateral, one, zero), load(il + k)));
-        store(work + k, select(in, fz_down * (w.dz_normal + w.dz_scratch), zero));  // F_z,i dz (Eqs. 21, 22)
         store(wear_n + k, load(wear_n + k) + dn);
         store(wear_s + k, load(wear_s + k) + ds);
+        s_n += dn;
+        s_s += ds;
+        // F_z,i dz (Eqs. 21, 22)
+        s_work += select(in, fz_down * (w.dz_normal + w.dz_scratch), zero);
         vertical += count(mask_and(in, w.vertical));
         lateral += count(mask_and(in, w.lateral));
     }
-    return {vertical, lateral};
+    return {vertical, lateral, tree_sum(s_n), tree_sum(s_s), tree_sum(s_work)};
 }
 }  // namespace detail
 
@@ -220,16 +214,14 @@ struct CandidateWear {
     const double *fx, *fy, *fz, *gap;
     double *dz_normal, *dz_scratch;  // out: dz iV, dz_x iL [m], 0 off contact
     double *vertical, *lateral;      // out where in contact: iV, iL (1.0 or 0.0)
-    double* dz_work;                 // out: F_z,i (dz iV + dz_x iL) [J]
     double *wear_normal, *wear_scratch;  // in/out: the spheres' accumulated dz iV, dz_x iL
 };
 
 template <bool Lateral>
-inline FlowCounts masked_paper_wear(const CandidateWear& b, std::int32_t n, const WearStep& s) {
+inline FlowSums masked_paper_wear(const CandidateWear& b, std::int32_t n, const WearStep& s) {
     return detail::masked_paper_wear_loop<Lateral>(n, b.contact, b.fx, b.fy, b.fz, b.gap,
                                                    b.dz_normal, b.dz_scratch, b.vertical,
-                                                   b.lateral, b.dz_work, b.wear_normal,
-                                                   b.wear_scratch, s);
+                                                   b.lateral, b.wear_normal, b.wear_scratch, s);
 }
 
 }  // namespace wearsim::kernels
