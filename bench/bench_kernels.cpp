@@ -104,7 +104,8 @@ void BM_MindlinTangential_update(benchmark::State& state) {
         for (std::size_t i = 0; i < n; ++i) {
             const k::TangentialForce t =
                 mindlin.update(c.xi_x[i], c.xi_y[i], c.xi_z[i], c.kt[i], c.nx[i], c.ny[i], c.nz[i], 1.0,
-                               c.vtx[i], c.vty[i], c.vtz[i], c.delta[i], c.fn[i], kDt);
+                               c.vtx[i] * kDt, c.vty[i] * kDt, c.vtz[i] * kDt, c.delta[i],
+                               c.fn[i]);
             c.out_x[i] = t.fx;
             c.out_y[i] = t.fy;
             c.out_z[i] = t.fz;

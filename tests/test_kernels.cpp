@@ -38,7 +38,7 @@ TEST(Kernels, HertzMindlinMatchLammpsTwoAtomCheck) {
     EXPECT_NEAR(fn, 70.38600167, 70.38600167 * 2e-9);
     const auto mindlin = k::MindlinTangential::from(gstar, rstar, 0.5);
     double xi[3] = {0, 0, 0}, kt_prev = 0;
-    const auto ft = mindlin.update(xi[0], xi[1], xi[2], kt_prev, 0, 0, 1, 1.0, 1.0, 0, 0, delta, fn, 1e-8);
+    const auto ft = mindlin.update(xi[0], xi[1], xi[2], kt_prev, 0, 0, 1, 1.0, 1e-8, 0, 0, delta, fn);  // v_t dt = 1 m/s x 10 ns
     EXPECT_NEAR(ft.fx, -0.08694741383, 0.08694741383 * 2e-9);
     EXPECT_EQ(ft.fy, 0.0);
     EXPECT_EQ(ft.fz, 0.0);
@@ -63,7 +63,7 @@ TEST(Kernels, MindlinCoulombCapAndSlipWork) {
     const k::MindlinTangential m{1e9, 0.5};  // k_t = 1e9 sqrt(delta)
     const double delta = 1e-4, fn = 100.0, kt = 1e9 * std::sqrt(delta);  // kt = 1e7 N/m
     double xi[3] = {2e-5, 0, 0}, kt_prev = kt;  // |F| = 200 N > mu F_n = 50 N
-    const auto f = m.update(xi[0], xi[1], xi[2], kt_prev, 0, 0, 1, 1.0, 0, 0, 0, delta, fn, 1e-8);
+    const auto f = m.update(xi[0], xi[1], xi[2], kt_prev, 0, 0, 1, 1.0, 0, 0, 0, delta, fn);
     EXPECT_NEAR(f.fx, -50.0, 1e-12);
     EXPECT_NEAR(xi[0], 5e-6, 1e-18);  // xi = -F_t/k_t
     // dissipated: mean force (|F_old| + mu F_n)/2 = (200 + 50)/2 N times the slip
@@ -79,7 +79,7 @@ TEST(Kernels, MindlinSteadySlidingDissipatesTheWorkDone) {
     const k::MindlinTangential m{1e9, 0.5};
     const double delta = 1e-4, fn = 100.0, kt = 1e7;
     double xi[3] = {5e-6, 0, 0}, kt_prev = kt;
-    const auto f = m.update(xi[0], xi[1], xi[2], kt_prev, 0, 0, 1, 1.0, 100.0, 0, 0, delta, fn, 1e-8);
+    const auto f = m.update(xi[0], xi[1], xi[2], kt_prev, 0, 0, 1, 1.0, 1e-6, 0, 0, delta, fn);  // 100 m/s x 10 ns
     EXPECT_NEAR(f.fx, -50.0, 1e-12);
     EXPECT_NEAR(xi[0], 5e-6, 1e-18);
     EXPECT_NEAR(f.slip_work, 50.0 * 1e-6, 1e-15);
@@ -90,7 +90,7 @@ TEST(Kernels, MindlinSpringTurnsIntoTangentPlaneKeepingItsLength) {
     // spring (3, 0, 4) um against the normal z: turned to (5, 0, 0) um.
     double xi[3] = {3e-6, 0, 4e-6}, kt_prev = 0;
     const double delta = 1e-4;
-    const auto f = m.update(xi[0], xi[1], xi[2], kt_prev, 0, 0, 1, 1.0, 0, 0, 0, delta, 1e6, 1e-8);
+    const auto f = m.update(xi[0], xi[1], xi[2], kt_prev, 0, 0, 1, 1.0, 0, 0, 0, delta, 1e6);
     EXPECT_NEAR(xi[0], 5e-6, 1e-20);
     EXPECT_EQ(xi[2], 0.0);
     // the stiffness rose from 0 to k_t with |xi| = 5 um: work k_t |xi|^2 / 2

@@ -79,18 +79,23 @@ inline BasicContactTerms<V> contact_terms(V dx, V dy, V dz, V sphere_vz, V& xi_x
     const V fn = normal.force(delta);
     BasicContactTerms<V> t;
     if constexpr (Tangential::has_force) {
-        // w x (-R_p n)
-        const V rx = -p.radius * nx, ry = -p.radius * ny, rz = -p.radius * nz;
-        const V vx = p.v[0] + (p.w[1] * rz - p.w[2] * ry);
-        const V vy = p.v[1] + (p.w[2] * rx - p.w[0] * rz);
-        const V vz = p.v[2] + (p.w[0] * ry - p.w[1] * rx) - sphere_vz;
-        // The tangential parts from d = x_p - x_i and 1/|d|^2, in parallel with the square root
-        // of the distance: v_t = v - (v.d) d / |d|^2, the same as v - (v.n) n.
+        // The contact point's velocity relative to the sphere is u + w x (-R_p n) with
+        // u = v_p - v_i; w x (-R_p n) = n x (R_p w) is tangential already, so the tangential
+        // part is v_t = u - (u.d) d / |d|^2 + n x (R_p w), taken times dt at once (the spring
+        // needs v_t dt). The particle's terms (v dt, R_p w dt) are per step, not per contact.
+        const double vx_dt = p.v[0] * dt, vy_dt = p.v[1] * dt, vz_dt = p.v[2] * dt;
+        const double rw_x = p.radius * p.w[0] * dt, rw_y = p.radius * p.w[1] * dt,
+                     rw_z = p.radius * p.w[2] * dt;
+        const V uz_dt = vz_dt - sphere_vz * dt;
+        // 1/|d|^2 in parallel with the square root of the distance: the spring's rotation and
+        // v_t from d do not wait for it.
         const V inv_d2 = 1.0 / d2;
-        const V vd = (vx * dx + vy * dy + vz * dz) * inv_d2;
+        const V ud = (vx_dt * dx + vy_dt * dy + uz_dt * dz) * inv_d2;
+        const V utx = (vx_dt - ud * dx) + (ny * rw_z - nz * rw_y);
+        const V uty = (vy_dt - ud * dy) + (nz * rw_x - nx * rw_z);
+        const V utz = (uz_dt - ud * dz) + (nx * rw_y - ny * rw_x);
         const BasicTangentialForce<V> ft =
-            tangential.update(xi_x, xi_y, xi_z, kt, dx, dy, dz, inv_d2, vx - vd * dx,
-                              vy - vd * dy, vz - vd * dz, delta, fn, dt);
+            tangential.update(xi_x, xi_y, xi_z, kt, dx, dy, dz, inv_d2, utx, uty, utz, delta, fn);
         t.fx = fn * nx + ft.fx;
         t.fy = fn * ny + ft.fy;
         t.fz = fn * nz + ft.fz;
@@ -103,7 +108,8 @@ inline BasicContactTerms<V> contact_terms(V dx, V dy, V dz, V sphere_vz, V& xi_x
         t.tz = arm * cz;
         // The contact point moves with w x (-R_p n) but the torque acts at R_p - delta/2, so
         // the spin gains (delta/2) w . (n x F_t) dt more than the contact gives up.
-        t.lever_work = 0.5 * delta * (p.w[0] * cx + p.w[1] * cy + p.w[2] * cz) * dt;
+        const double hw_x = 0.5 * dt * p.w[0], hw_y = 0.5 * dt * p.w[1], hw_z = 0.5 * dt * p.w[2];
+        t.lever_work = delta * (hw_x * cx + hw_y * cy + hw_z * cz);
         t.strain_tangential = ft.strain_energy;
         t.slip_work = ft.slip_work;
         t.stiffness_work = ft.stiffness_work;

@@ -98,17 +98,18 @@ struct MindlinTangential {
     // (nx, ny, nz) is the normal's direction, of any length, and inv_n2 = 1/|n|^2: the contact
     // loop passes x_p - x_i and 1/|x_p - x_i|^2, which are known before the square root of the
     // distance, so the rotation does not wait for it (the step's dependent chain is its cost).
-    // The spring's own lengths (|xi|, the rotation's scale, the Coulomb cap) are always formed
-    // in double: a spring can be any length, down to 0, which float would not hold. In a vector
-    // loop the slip branch is skipped when no lane slips (a scalar loop computes it always, so
-    // that it stays branch-free).
+    // (utx, uty, utz) = v_t dt is the step's tangential displacement of the contact point.
+    // Written for few multiplications (the fast loop's throughput is bound by them, two 512-bit
+    // multiplies per cycle at most): the cap scales the spring, F_t = -k_t xi after it, and
+    // |F_trial|^2 = k_t^2 |xi_trial|^2. In a vector loop the slip branch is skipped when no lane
+    // slips (a scalar loop computes it always, so that it stays branch-free).
     template <class V>
     BasicTangentialForce<V> update(V& xi_x, V& xi_y, V& xi_z,  // spring [m], in/out
                                    V& kt_prev,                 // k_t of last step, in/out
                                    Same<V> nx, Same<V> ny, Same<V> nz,  // normal direction
                                    Same<V> inv_n2,                      // 1 / |n|^2
-                                   Same<V> vtx, Same<V> vty, Same<V> vtz,  // tangential velocity
-                                   Same<V> delta, Same<V> normal_force, double dt) const {
+                                   Same<V> utx, Same<V> uty, Same<V> utz,  // v_t dt [m]
+                                   Same<V> delta, Same<V> normal_force) const {
         const V kt = stiffness_coeff * vsqrt(delta);
         // 1. rotate into the tangent plane, length preserved: xi - (xi.n) n / |n|^2
         const V xn = (xi_x * nx + xi_y * ny + xi_z * nz) * inv_n2;
@@ -117,33 +118,33 @@ struct MindlinTangential {
         const V plen2 = px * px + py * py + pz * pz;
         const V scale = select(plen2 > 0.0, vsqrt(len2 / plen2), splat<V>(0.0));
         // 2. accumulate the tangential displacement of the step
-        px = px * scale + vtx * dt;
-        py = py * scale + vty * dt;
-        pz = pz * scale + vtz * dt;
-        // 3. Coulomb cap
-        V fx = -kt * px, fy = -kt * py, fz = -kt * pz;
-        const V f2 = fx * fx + fy * fy + fz * fz;
+        px = px * scale + utx;
+        py = py * scale + uty;
+        pz = pz * scale + utz;
+        // 3. Coulomb cap: |F_trial|^2 = k_t^2 |xi|^2 against (mu F_n)^2
+        const V p2 = px * px + py * py + pz * pz;
+        const V f2 = (kt * kt) * p2;
         const V fcrit = friction * normal_force;
         const auto slip = f2 > fcrit * fcrit;
-        V cap = splat<V>(1.0), slip_work = splat<V>(0.0);
+        // Energy held by the spring (Sec. 4.4), |F_t|^2 / (2 k_t) = k_t |xi|^2 / 2 (F_t = -k_t
+        // xi), no division; times cap^2 below if the spring is capped.
+        V strain = (0.5 * kt) * p2;
+        V slip_work = splat<V>(0.0);
         if (!is_vector<V> || any(slip)) {
             const V f = vsqrt(f2);
-            cap = select(slip, fcrit / f, splat<V>(1.0));
+            const V cap = select(slip, fcrit / f, splat<V>(1.0));
             slip_work = select(slip, 0.5 * (vsqrt(len2) + fcrit / kt) * (f - fcrit), splat<V>(0.0));
+            px *= cap;
+            py *= cap;
+            pz *= cap;
+            strain *= cap * cap;
         }
-        fx *= cap;
-        fy *= cap;
-        fz *= cap;
-        xi_x = px * cap;
-        xi_y = py * cap;
-        xi_z = pz * cap;
+        xi_x = px;
+        xi_y = py;
+        xi_z = pz;
         const V stiffness_work = 0.5 * (kt - kt_prev) * len2;
         kt_prev = kt;
-        // Energy held by the spring (Sec. 4.4), |F_t|^2 / (2 k_t), as k_t |xi|^2 / 2 since
-        // F_t = -k_t xi: no division (this loop's throughput is bound by its divisions and
-        // square roots).
-        const V strain = 0.5 * kt * (xi_x * xi_x + xi_y * xi_y + xi_z * xi_z);
-        return {fx, fy, fz, kt, slip_work, stiffness_work, strain};
+        return {-kt * px, -kt * py, -kt * pz, kt, slip_work, stiffness_work, strain};
     }
 };
 
@@ -152,7 +153,7 @@ struct NoTangential {
     // No tangential force, hence no torque: loops skip the particle's spin at compile time.
     static constexpr bool has_force = false;
     template <class V>
-    BasicTangentialForce<V> update(V&, V&, V&, V&, V, V, V, V, V, V, V, V, V, double) const {
+    BasicTangentialForce<V> update(V&, V&, V&, V&, V, V, V, V, V, V, V, V, V) const {
         const V z = splat<V>(0.0);
         return {z, z, z, z, z, z, z};
     }
