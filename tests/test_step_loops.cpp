@@ -205,3 +205,35 @@ TEST(StepLoops, NoEnergyBookkeepingChangesNothingElse) {
 }
 
 }  // namespace
+
+namespace {
+
+// run.rotation = "auto" leaves the spin out of the fast loop for a normal impact aimed at a
+// lattice sphere, where the lattice's mirror symmetry cancels every torque: the full loop
+// ("always") then spins only by rounding (|w| ~ 1e-17 rad/s), so the two agree as the fast and
+// the reference loop do (kAgreement). Anywhere else "auto" is "always", bit for bit.
+TEST(StepLoops, SpinIsLeftOutOnlyWhereItStaysZero) {
+    for (const bool fig4 : {true, false}) {
+        wearsim::Scene s = fig4 ? wearsim::test::fig4_normal() : fig5_at(90);
+        s.model.rotation = wearsim::Rotation::always;
+        const auto spinning = wearsim::run_impact(s);
+        s.model.rotation = wearsim::Rotation::automatic;
+        const auto still = wearsim::run_impact(s);
+        for (const double w : still.rebound_angular_velocity) EXPECT_EQ(w, 0.0);
+        for (const double w : spinning.rebound_angular_velocity)
+            EXPECT_LT(std::abs(w), 1e-9) << "the symmetric impact spins: the symmetry is broken";
+        ASSERT_GT(still.wear_volume, 0.0);
+        expect_agree(still, spinning, s);
+
+        s.impact.aim = {0.17e-3, -0.09e-3};  // off the symmetry lines: "auto" computes the spin
+        const auto off_auto = wearsim::run_impact(s);
+        s.model.rotation = wearsim::Rotation::always;
+        expect_identical(off_auto, wearsim::run_impact(s));
+        EXPECT_GT(std::abs(off_auto.rebound_angular_velocity[0]) +
+                      std::abs(off_auto.rebound_angular_velocity[1]),
+                  1.0)
+            << "an off-centre normal impact should spin the particle";
+    }
+}
+
+}  // namespace

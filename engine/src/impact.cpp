@@ -25,6 +25,19 @@ constexpr double kPi = std::numbers::pi;
 // closes to a few 1e-3 or better): it stops rather than return its numbers.
 constexpr double kImpactBalanceLimit = 0.02;
 
+// A normal impact (theta = pi/2 to 1e-12) starts with exactly zero horizontal velocity.
+bool is_normal_impact(const ImpactSpec& im) { return std::abs(im.angle - kPi / 2) < 1e-12; }
+
+// The particle's spin stays zero when a normal impact is aimed at a lattice sphere (the origin
+// sphere, aim = (0, 0)): the lattice is mirror-symmetric in x and in y about every sphere, so
+// every force has a mirror image and the torques cancel (to rounding: the full loop gives
+// |w| ~ 1e-17 rad/s on Fig. 4, tests/test_step_loops.cpp). The edge of the patch is not
+// symmetric, but the edge guard stops any run that reaches it.
+bool spin_stays_zero(const Scene& scene) {
+    return scene.model.rotation == Rotation::automatic && is_normal_impact(scene.impact) &&
+           scene.impact.aim[0] == 0.0 && scene.impact.aim[1] == 0.0;
+}
+
 // One impact with the step loop that make_stepper(run_state) builds (stepper.hpp or
 // list_stepper.hpp); `touched`, when given, lists the only spheres that can have changed.
 template <class MakeStepper>
@@ -45,7 +58,7 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         // Start with the lowest point start_gap above the sphere tops, on the line through
         // (aim_x, aim_y, R_p + r_s). A normal impact gets exactly zero horizontal motion.
         const double th = scene.impact.angle, speed = scene.impact.speed;
-        const bool normal_impact = std::abs(th - kPi / 2) < 1e-12;
+        const bool normal_impact = is_normal_impact(scene.impact);
         const double gap = scene.run.start_gap;
         const double cot = normal_impact ? 0.0 : std::cos(th) / std::sin(th);
         p.x = Vec3(scene.impact.aim[0] - gap * cot, scene.impact.aim[1], reach + gap);
@@ -225,17 +238,21 @@ ImpactResult run_impact(const Scene& scene, Workspace& workspace, HistoryObserve
             storage->list.emplace(capacity, spheres, reach + skin, skin);
         storage->list->radius = reach + skin;  // this particle's
         detail::NeighbourList& list = *storage->list;
-        auto run = [&](const auto& tangential, auto energy) {
+        auto run = [&](const auto& tangential, auto energy, auto spin) {
             using T = std::decay_t<decltype(tangential)>;
             auto make = [&](detail::RunState& st) {
-                return detail::ListStepper<T, decltype(energy)>(scene, surface,
-                                                                     tangential, st, list);
+                return detail::ListStepper<T, decltype(energy), decltype(spin)>(
+                    scene, surface, tangential, st, list);
             };
             return integrate(scene, surface, make, &list.touched, history);
         };
+        auto with_energy = [&](const auto& tangential, auto spin) {
+            if (scene.run.energy_balance) return run(tangential, kernels::KeepEnergy{}, spin);
+            return run(tangential, kernels::DropEnergy{}, spin);
+        };
         return detail::with_tangential(scene, [&](const auto& tangential) {
-            if (scene.run.energy_balance) return run(tangential, kernels::KeepEnergy{});
-            return run(tangential, kernels::DropEnergy{});
+            if (spin_stays_zero(scene)) return with_energy(tangential, kernels::NoSpin{});
+            return with_energy(tangential, kernels::WithSpin{});
         });
     }
 

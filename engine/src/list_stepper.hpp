@@ -11,6 +11,8 @@
 //  - Tangential = NoTangential: no spring, torque or spin terms (kernels/batch.hpp);
 //  - Energy = DropEnergy: no strain, slip, stiffness or lever energy (run.energy_balance =
 //    false);
+//  - Spin = NoSpin: no torque, lever work or spin velocity where the spin stays zero by symmetry
+//    (a normal impact on a lattice sphere, run.rotation = "auto"; engine/src/impact.cpp);
 //  - no load-bearing area sums (scratches use them, and run in the reference loop);
 //  - the lateral part of the flow rule (Eqs. 5, 8) is skipped in a step where the particle has
 //    no horizontal velocity at all (it gives exactly zero there).
@@ -27,7 +29,7 @@ namespace wearsim::detail {
 // 0.3-1 um), a few hundred; a larger skin only adds candidates that are never in contact.
 constexpr double kSkinPerSphereRadius = 0.25;
 
-template <class Tangential, class Energy>
+template <class Tangential, class Energy, class Spin>
 class ListStepper {
 public:
     ListStepper(const Scene& scene, Surface& surface, const Tangential& tangential,
@@ -60,7 +62,7 @@ public:
         const std::int32_t np = L.np;
         const kernels::ParticleKinematics kin{
             p.radius, laws_.reach, {p.v.x(), p.v.y(), p.v.z()}, {p.w.x(), p.w.y(), p.w.z()}};
-        const kernels::ContactSums c = kernels::masked_contact_forces<Energy>(
+        const kernels::ContactSums c = kernels::masked_contact_forces<Energy, Spin>(
             candidates(), np, laws_.normal, tangential_, kin, p.x.x(), p.x.y(), p.x.z(), dt);
         StepSums sums;
         if (c.on_edge) edge_error();
@@ -68,7 +70,7 @@ public:
         sums.candidates = L.n;
         sums.stiffness = c.stiffness;
         p.f = Vec3(c.fx, c.fy, c.fz);
-        p.torque = Vec3(c.tx, c.ty, c.tz);  // 0 without a tangential force
+        p.torque = Vec3(c.tx, c.ty, c.tz);  // 0 without a tangential force or with NoSpin
         sums.strain_normal = c.strain_normal;  // energies: 0 with DropEnergy
         sums.strain_tangential = c.strain_tangential;
         sums.slip_work = c.slip_work;

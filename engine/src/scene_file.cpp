@@ -418,6 +418,7 @@ const std::vector<Field>& fields() {
         {"contact.tangential", optional, model_of(&ModelSpec::tangential, kTangentialLaws)},
         {"wear.flow_rule", optional, model_of(&ModelSpec::flow_rule, kFlowRules)},
         {"run.step_loop", optional, model_of(&ModelSpec::step_loop, kStepLoops)},
+        {"run.rotation", optional, model_of(&ModelSpec::rotation, kRotations)},
         {"run.energy_balance", optional, boolean_of(&S::run, &RunSpec::energy_balance)},
     };
     return all;

@@ -28,10 +28,17 @@ enum class StepLoop {
     reference,       // grid search, gather, batched kernels and scatter every step
 };
 
+// Whether an impact computes the particle's spin (engine/src/impact.cpp).
+enum class Rotation {
+    automatic,  // left out where it stays zero by symmetry: a normal impact on a lattice sphere
+    always,     // computed in every impact (to check the above against)
+};
+
 struct ModelSpec {
     TangentialLaw tangential = TangentialLaw::mindlin;
     FlowRule flow_rule = FlowRule::paper;
     StepLoop step_loop = StepLoop::neighbour_list;
+    Rotation rotation = Rotation::automatic;
 };
 
 template <class Model>
@@ -58,6 +65,13 @@ inline constexpr std::array<RegisteredModel<StepLoop>, 2> kStepLoops{{
      "neighbour list with a skin and masked SIMD kernels (fast; impacts with the paper flow rule)"},
     {StepLoop::reference, "reference",
      "grid search and gathered contacts every step (the scalar reference, same numbers)"},
+}};
+
+inline constexpr std::array<RegisteredModel<Rotation>, 2> kRotations{{
+    {Rotation::automatic, "auto",
+     "the spin is left out of the fast loop where it stays zero by symmetry (a normal impact "
+     "aimed at a lattice sphere: every torque cancels), computed everywhere else"},
+    {Rotation::always, "always", "the spin is computed in every impact"},
 }};
 
 // Name -> model, empty if the name is not registered.

@@ -58,17 +58,28 @@ struct BasicContactTerms {
 };
 using ContactTerms = BasicContactTerms<double>;
 
+// Whether the particle's spin is computed (chosen once per run, engine/src/impact.cpp): NoSpin
+// leaves out the torque, the lever work and the spin's part of the contact-point velocity, for
+// a particle whose spin stays zero (a normal impact on a lattice sphere, where the lattice's
+// mirror symmetry cancels every torque).
+struct WithSpin {
+    static constexpr bool value = true;
+};
+struct NoSpin {
+    static constexpr bool value = false;
+};
+
 // One contact (MODEL.md section 2): n = (x_p - x_i)/|x_p - x_i|, delta = r - |x_p - x_i|,
 // contact-point velocity v_p + w_p x (-R_p n) - v_i, force F_n n + F_t on the particle, torque
 // (-(R_p - delta/2) n) x F_t. (dx, dy, dz) = x_p - x_i; the spring (xi, kt) is updated in
 // place. Every loop of contacts (batched, scalar, or masked, eight lanes at a time) calls this
 // one function, so they agree bit for bit per contact. V: double or D8 (simd.hpp); P: the
 // precision policy of the distance's square root and divisions (simd.hpp).
-template <class Normal, class Tangential, class V>
+template <class Normal, class Tangential, class V, class Spin = WithSpin>
 inline BasicContactTerms<V> contact_terms(V dx, V dy, V dz, V sphere_vz, V& xi_x, V& xi_y,
                                           V& xi_z, V& kt, const Normal& normal,
                                           const Tangential& tangential,
-                                          const ParticleKinematics& p, double dt) {
+                                          const ParticleKinematics& p, double dt, Spin = {}) {
     const V d2 = dx * dx + dy * dy + dz * dz;
     const V dist = vsqrt(d2);
     // one division, as LAMMPS's pair granular (rinv = 1/r): divisions and square roots, not
@@ -91,25 +102,33 @@ inline BasicContactTerms<V> contact_terms(V dx, V dy, V dz, V sphere_vz, V& xi_x
         // v_t from d do not wait for it.
         const V inv_d2 = 1.0 / d2;
         const V ud = (vx_dt * dx + vy_dt * dy + uz_dt * dz) * inv_d2;
-        const V utx = (vx_dt - ud * dx) + (ny * rw_z - nz * rw_y);
-        const V uty = (vy_dt - ud * dy) + (nz * rw_x - nx * rw_z);
-        const V utz = (uz_dt - ud * dz) + (nx * rw_y - ny * rw_x);
+        V utx = vx_dt - ud * dx, uty = vy_dt - ud * dy, utz = uz_dt - ud * dz;
+        if constexpr (Spin::value) {
+            utx += ny * rw_z - nz * rw_y;
+            uty += nz * rw_x - nx * rw_z;
+            utz += nx * rw_y - ny * rw_x;
+        }
         const BasicTangentialForce<V> ft =
             tangential.update(xi_x, xi_y, xi_z, kt, dx, dy, dz, inv_d2, utx, uty, utz, delta, fn);
         t.fx = fn * nx + ft.fx;
         t.fy = fn * ny + ft.fy;
         t.fz = fn * nz + ft.fz;
-        // (-(R_p - delta/2) n) x F_t
-        const V arm = -(p.radius - 0.5 * delta);
-        const V cx = ny * ft.fz - nz * ft.fy, cy = nz * ft.fx - nx * ft.fz,
-                cz = nx * ft.fy - ny * ft.fx;  // n x F_t
-        t.tx = arm * cx;
-        t.ty = arm * cy;
-        t.tz = arm * cz;
-        // The contact point moves with w x (-R_p n) but the torque acts at R_p - delta/2, so
-        // the spin gains (delta/2) w . (n x F_t) dt more than the contact gives up.
-        const double hw_x = 0.5 * dt * p.w[0], hw_y = 0.5 * dt * p.w[1], hw_z = 0.5 * dt * p.w[2];
-        t.lever_work = delta * (hw_x * cx + hw_y * cy + hw_z * cz);
+        if constexpr (Spin::value) {
+            // (-(R_p - delta/2) n) x F_t
+            const V arm = -(p.radius - 0.5 * delta);
+            const V cx = ny * ft.fz - nz * ft.fy, cy = nz * ft.fx - nx * ft.fz,
+                    cz = nx * ft.fy - ny * ft.fx;  // n x F_t
+            t.tx = arm * cx;
+            t.ty = arm * cy;
+            t.tz = arm * cz;
+            // The contact point moves with w x (-R_p n) but the torque acts at R_p - delta/2,
+            // so the spin gains (delta/2) w . (n x F_t) dt more than the contact gives up.
+            const double hw_x = 0.5 * dt * p.w[0], hw_y = 0.5 * dt * p.w[1],
+                         hw_z = 0.5 * dt * p.w[2];
+            t.lever_work = delta * (hw_x * cx + hw_y * cy + hw_z * cz);
+        } else {
+            t.tx = t.ty = t.tz = t.lever_work = splat<V>(0.0);
+        }
         t.strain_tangential = ft.strain_energy;
         t.slip_work = ft.slip_work;
         t.stiffness_work = ft.stiffness_work;

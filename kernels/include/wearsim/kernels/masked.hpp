@@ -79,7 +79,7 @@ namespace detail {
 // Eight candidates at a time as one vector value (simd.hpp), so that a branch can skip work no
 // lane of the vector needs (the Coulomb cap, the lateral flow rule); n is a multiple of kPad.
 static_assert(kPad % kWidth == 0);
-template <class Energy, class Normal, class Tangential>
+template <class Energy, class Spin, class Normal, class Tangential>
 inline ContactSums masked_contact_loop(
     std::int32_t n, const double* WEARSIM_RESTRICT x, const double* WEARSIM_RESTRICT y,
     const double* WEARSIM_RESTRICT z, double* WEARSIM_RESTRICT svz,
@@ -102,7 +102,7 @@ inline ContactSums masked_contact_loop(
         const D8 vz = load(svz + k);
         D8 sx = load(xi_x + k), sy = load(xi_y + k), sz = load(xi_z + k), sk = load(kt + k);
         const BasicContactTerms<D8> t =
-            contact_terms(dx, dy, dz, vz, sx, sy, sz, sk, normal, tangential, p, dt);
+            contact_terms(dx, dy, dz, vz, sx, sy, sz, sk, normal, tangential, p, dt, Spin{});
         store(contact + k, select(in, one, zero));
         contacts += count(in);
         edge += count(mask_and(in, load(on_edge + k) != 0.0));
@@ -122,9 +122,11 @@ inline ContactSums masked_contact_loop(
             store(xi_y + k, select(in, sy, zero));
             store(xi_z + k, select(in, sz, zero));
             store(kt + k, select(in, sk, zero));
-            s_tx += select(in, t.tx, zero);
-            s_ty += select(in, t.ty, zero);
-            s_tz += select(in, t.tz, zero);
+            if constexpr (Spin::value) {
+                s_tx += select(in, t.tx, zero);
+                s_ty += select(in, t.ty, zero);
+                s_tz += select(in, t.tz, zero);
+            }
         }
         if constexpr (Energy::value) {
             s_en += select(in, t.strain_normal, zero);
@@ -132,7 +134,7 @@ inline ContactSums masked_contact_loop(
                 s_et += select(in, t.strain_tangential, zero);
                 s_slip += select(in, t.slip_work, zero);
                 s_stiff += select(in, t.stiffness_work, zero);
-                s_lever += select(in, t.lever_work, zero);
+                if constexpr (Spin::value) s_lever += select(in, t.lever_work, zero);
             }
         }
     }
@@ -147,14 +149,14 @@ inline ContactSums masked_contact_loop(
 
 // Contact test and contact law (batch.hpp contact_terms) for the n candidates of `b`, with the
 // particle centre at (px, py, pz). Without a tangential force the spring is not written; the
-// sums the template leaves out (torques without a tangential force, energies with DropEnergy)
-// are 0.
-template <class Energy, class Normal, class Tangential>
+// sums the template leaves out (torques without a tangential force or with NoSpin, energies
+// with DropEnergy) are 0.
+template <class Energy, class Spin, class Normal, class Tangential>
 inline ContactSums masked_contact_forces(const CandidateBatch& b, std::int32_t n,
                                          const Normal& normal, const Tangential& tangential,
                                          const ParticleKinematics& p, double px, double py,
                                          double pz, double dt) {
-    return detail::masked_contact_loop<Energy>(
+    return detail::masked_contact_loop<Energy, Spin>(
         n, b.x, b.y, b.z, b.vz, b.xi_x, b.xi_y, b.xi_z, b.kt, b.on_edge, b.contact, b.gap, b.fx,
         b.fy, b.fz, normal, tangential, p, px, py, pz, dt);
 }
