@@ -122,6 +122,17 @@ void BM_impact_fig5_features(benchmark::State& state) {
 }
 BENCHMARK(BM_impact_fig5_features)->ArgName("variant")->DenseRange(0, 4)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
+// The spin specialisation (run.rotation, engine/src/impact.cpp) on the Fig. 4 scene, a normal
+// impact on a lattice sphere: 0 = "auto" (the spin left out: it stays zero by symmetry),
+// 1 = "always" (spin, torques and lever work computed).
+void BM_impact_fig4_rotation(benchmark::State& state) {
+    wearsim::Scene scene = fig4_scene();
+    scene.model.rotation =
+        state.range(0) == 0 ? wearsim::Rotation::automatic : wearsim::Rotation::always;
+    run(state, scene);
+}
+BENCHMARK(BM_impact_fig4_rotation)->ArgName("always")->Arg(0)->Arg(1)->Unit(benchmark::kMicrosecond)->UseRealTime();
+
 // Cost against the size of the surface patch (issue 5, goal 2): the Fig. 5 impact on the
 // paper's 179 x 28 patch, on 50,000 and on 500,000 spheres (same spacing, the impact in the
 // middle). Counters: time per step (runs on a reused workspace), the set-up of the first run
