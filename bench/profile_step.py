@@ -8,8 +8,11 @@ source line they fall on, grouped into the phases of engine/src/list_stepper.hpp
 
   search       the neighbour list: stale test, rebuilds, write-back (neighbour_list.*)
   contact      the contact test and law: masked_contact_loop, contact_terms, Mindlin, Hertz
-  sums         the lane sums of forces, torques, energies and wear (kernels/masked.hpp)
+  sums         the lane sums of forces, torques, energies and wear, formed inside the loops
+               (their accumulator lines in kernels/masked.hpp)
   wear         the flow rule: masked_paper_wear_loop, paper_wear (wear.hpp)
+  vector helpers  loads, stores, selects and square roots (kernels/simd.hpp), which every
+               vector loop inlines: mostly the contact loop's
   integration  the rest of the step: velocity Verlet, guards, energy terms, run bookkeeping
 
   python3 bench/profile_step.py scenes/paper_fig5_oblique.toml [--impacts 3000] [--set K=V]
@@ -51,8 +54,13 @@ def function_ranges(path, names):
     return ranges
 
 
+MASKED_LINES = open(os.path.join(ROOT, "kernels/include/wearsim/kernels/masked.hpp")).read().split("\n")
+
+
 def phase_of(file, line, masked):
     base = os.path.basename(file)
+    if base == "simd.hpp":  # loads, stores, selects, square roots of every vector loop
+        return "vector helpers (simd.hpp)"
     if base.startswith("neighbour_list"):
         return "search"
     if base in ("contact.hpp", "batch.hpp"):
@@ -60,8 +68,12 @@ def phase_of(file, line, masked):
     if base == "wear.hpp":
         return "wear"
     if base == "masked.hpp":
+        # the sums are formed inside the loops: their accumulator lines (s_... +=) and the tree
+        text = MASKED_LINES[line - 1] if 0 < line <= len(MASKED_LINES) else ""
+        if re.search(r"\bs_\w+ \+=|tree_sum", text):
+            return "sums"
         for name, phase in (("masked_contact_loop", "contact"), ("masked_paper_wear_loop", "wear"),
-                            ("tree_sum", "sums"), ("lane_sums", "sums")):
+                            ("tree_sum", "sums")):
             a, b = masked[name]
             if a <= line < b:
                 return phase
@@ -96,7 +108,7 @@ def main():
     report = run(["perf", "report", "-i", data, "--no-children", "--stdio", "--sort", "srcline"],
                  capture_output=True).stdout
     masked = function_ranges(os.path.join(ROOT, "kernels/include/wearsim/kernels/masked.hpp"),
-                             ["masked_contact_loop", "masked_paper_wear_loop", "tree_sum", "lane_sums"])
+                             ["masked_contact_loop", "masked_paper_wear_loop", "tree_sum"])
     totals = collections.Counter()
     for line in report.splitlines():
         m = re.match(r"\s+([\d.]+)%\s+(\S+):(\d+)", line)
@@ -106,7 +118,8 @@ def main():
             totals["other (libc, kernel, set-up)"] += float(line.split("%")[0])
     step = sum(v for k, v in totals.items() if not k.startswith("other"))
     print(f"{'phase':<30} {'% of samples':>12} {'% of the step':>14}")
-    for phase in ("search", "contact", "sums", "wear", "integration", "other (libc, kernel, set-up)"):
+    for phase in ("search", "contact", "sums", "wear", "vector helpers (simd.hpp)", "integration",
+                  "other (libc, kernel, set-up)"):
         v = totals.get(phase, 0.0)
         share = f"{100 * v / step:14.1f}" if not phase.startswith("other") and step else f"{'':>14}"
         print(f"{phase:<30} {v:12.1f} {share}")

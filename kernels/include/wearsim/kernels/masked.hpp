@@ -32,9 +32,23 @@ inline constexpr std::int32_t kPad = kWidth;
 constexpr std::int32_t padded_size(std::int32_t n) { return (n + kPad - 1) / kPad * kPad; }
 
 namespace detail {
+// The tree of one accumulator: ((v0 + v1) + (v2 + v3)) + ((v4 + v5) + (v6 + v7)).
 inline double tree_sum(D8 v) {
     static_assert(kWidth == 8);
     return ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));
+}
+// One level of the tree for two vectors at once: the even lanes of (a, b) plus the odd lanes,
+// [a0+a1, a2+a3, a4+a5, a6+a7, b0+b1, b2+b3, b4+b5, b6+b7].
+inline D8 pair_sums(D8 a, D8 b) {
+    const M8 even{0, 2, 4, 6, 8, 10, 12, 14}, odd{1, 3, 5, 7, 9, 11, 13, 15};
+    return __builtin_shuffle(a, b, even) + __builtin_shuffle(a, b, odd);
+}
+// The trees of eight accumulators at once, lane j = tree_sum(v[j]) bit for bit (the same
+// additions in the same grouping): three levels of pair_sums, 7 adds and 14 shuffles instead
+// of 56 adds and the lane extractions of eight scalar trees (13 % of a Fig. 5 step).
+inline D8 tree_sums(D8 v0, D8 v1, D8 v2, D8 v3, D8 v4, D8 v5, D8 v6, D8 v7) {
+    return pair_sums(pair_sums(pair_sums(v0, v1), pair_sums(v2, v3)),
+                     pair_sums(pair_sums(v4, v5), pair_sums(v6, v7)));
 }
 }  // namespace detail
 
@@ -138,12 +152,9 @@ inline ContactSums masked_contact_loop(
             }
         }
     }
-    using detail::tree_sum;
-    return {contacts,           edge,
-            tree_sum(s_fx),     tree_sum(s_fy),    tree_sum(s_fz),
-            tree_sum(s_tx),     tree_sum(s_ty),    tree_sum(s_tz),
-            tree_sum(s_kn),     tree_sum(s_en),    tree_sum(s_et),
-            tree_sum(s_slip),   tree_sum(s_stiff), tree_sum(s_lever)};
+    const D8 a = detail::tree_sums(s_fx, s_fy, s_fz, s_tx, s_ty, s_tz, s_kn, s_en);
+    const D8 b = detail::tree_sums(s_et, s_slip, s_stiff, s_lever, zero, zero, zero, zero);
+    return {contacts, edge, a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], b[0], b[1], b[2], b[3]};
 }
 }  // namespace detail
 
@@ -205,7 +216,8 @@ inline FlowSums masked_paper_wear_loop(std::int32_t n, const double* WEARSIM_RES
         vertical += count(mask_and(in, w.vertical));
         lateral += count(mask_and(in, w.lateral));
     }
-    return {vertical, lateral, tree_sum(s_n), tree_sum(s_s), tree_sum(s_work)};
+    const D8 t = detail::tree_sums(s_n, s_s, s_work, zero, zero, zero, zero, zero);
+    return {vertical, lateral, t[0], t[1], t[2]};
 }
 }  // namespace detail
 

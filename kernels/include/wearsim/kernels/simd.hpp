@@ -83,7 +83,9 @@ inline std::int64_t count(M8 m) {
 inline double vsqrt(double x) { return std::sqrt(x); }
 inline D8 vsqrt(D8 x) {
 #if defined(__AVX512F__)
-    return (D8)_mm512_sqrt_pd((__m512d)x);
+    // _mm512_sqrt_pd's undefined pass-through makes GCC 12 warn (-Wmaybe-uninitialized); the
+    // masked form with every lane set is the same instruction
+    return (D8)_mm512_mask_sqrt_pd((__m512d)x, (__mmask8)0xFF, (__m512d)x);
 #else
     D8 r;
     for (int j = 0; j < kWidth; ++j) r[j] = std::sqrt(x[j]);
