@@ -49,6 +49,11 @@ target_include_directories(wearsim_kernels INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/kernels/include>
   $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_compile_features(wearsim_kernels INTERFACE cxx_std_20)
+# Without AVX-512, GCC notes (-Wpsabi) that passing the kernels' 64-byte vector values
+# (kernels/simd.hpp) by value changes the ABI; they are inline functions compiled with one set
+# of flags per program, so the note does not apply (and it is a note per translation unit).
+target_compile_options(wearsim_kernels INTERFACE
+  $<$<CXX_COMPILER_ID:GNU>:-Wno-psabi>)
 
 # ---- the library: engine (data layout, protocols, scene files, output) + kernels ----------
 add_library(wearsim STATIC

@@ -29,6 +29,7 @@ namespace wearsim::kernels {
 // Working sets are padded to a multiple of kPad (one vector value) with candidates that are
 // never in contact.
 inline constexpr std::int32_t kPad = kWidth;
+static_assert(kWidth % lanes<DNative> == 0);
 constexpr std::int32_t padded_size(std::int32_t n) { return (n + kPad - 1) / kPad * kPad; }
 
 namespace detail {
@@ -90,9 +91,9 @@ struct ContactSums {
 };
 
 namespace detail {
-// Eight candidates at a time as one vector value (simd.hpp), so that a branch can skip work no
-// lane of the vector needs (the Coulomb cap, the lateral flow rule); n is a multiple of kPad.
-static_assert(kPad % kWidth == 0);
+// Candidates in blocks of kWidth, each block as kWidth / lanes<V> vector values of the build's
+// register width (V = DNative, simd.hpp), so that a branch can skip work no lane of a vector
+// needs (the Coulomb cap, the lateral flow rule); n is a multiple of kPad.
 template <class Energy, class Spin, class Normal, class Tangential>
 inline ContactSums masked_contact_loop(
     std::int32_t n, const double* WEARSIM_RESTRICT x, const double* WEARSIM_RESTRICT y,
@@ -103,58 +104,67 @@ inline ContactSums masked_contact_loop(
     double* WEARSIM_RESTRICT fy, double* WEARSIM_RESTRICT fz, const Normal normal,
     const Tangential tangential, const ParticleKinematics p, const double px, const double py,
     const double pz, const double dt) {
+    using V = DNative;
+    using M = MaskOf<V>;
+    constexpr int W = lanes<V>;
     const double reach2 = p.reach * p.reach;
-    const D8 zero = splat<D8>(0.0), one = splat<D8>(1.0);
+    const V zero = splat<V>(0.0), one = splat<V>(1.0);
     std::int64_t contacts = 0, edge = 0;
-    // lane accumulators of the sums: force, torque, stiffness, energies
-    D8 s_fx = zero, s_fy = zero, s_fz = zero, s_tx = zero, s_ty = zero, s_tz = zero,
-       s_kn = zero, s_en = zero, s_et = zero, s_slip = zero, s_stiff = zero, s_lever = zero;
-    for (std::int32_t k = 0; k < n; k += kWidth) {
-        // the contact test of find_contacts (surface.hpp), in the same arithmetic
-        const D8 dx = px - load(x + k), dy = py - load(y + k), dz = pz - load(z + k);
-        const M8 in = dx * dx + dy * dy + dz * dz < reach2;
-        const D8 vz = load(svz + k);
-        D8 sx = load(xi_x + k), sy = load(xi_y + k), sz = load(xi_z + k), sk = load(kt + k);
-        const BasicContactTerms<D8> t =
-            contact_terms(dx, dy, dz, vz, sx, sy, sz, sk, normal, tangential, p, dt, Spin{});
-        store(contact + k, select(in, one, zero));
-        contacts += count(in);
-        edge += count(mask_and(in, load(on_edge + k) != 0.0));
-        store(svz + k, select(in, vz, zero));  // a sphere out of contact does not flow
-        store(gap + k, dz);
-        const D8 f_x = select(in, t.fx, zero), f_y = select(in, t.fy, zero),
-                 f_z = select(in, t.fz, zero);
-        store(fx + k, f_x);
-        store(fy + k, f_y);
-        store(fz + k, f_z);
-        s_fx += f_x;
-        s_fy += f_y;
-        s_fz += f_z;
-        s_kn += select(in, t.normal_stiffness, zero);
-        if constexpr (Tangential::has_force) {
-            store(xi_x + k, select(in, sx, zero));
-            store(xi_y + k, select(in, sy, zero));
-            store(xi_z + k, select(in, sz, zero));
-            store(kt + k, select(in, sk, zero));
-            if constexpr (Spin::value) {
-                s_tx += select(in, t.tx, zero);
-                s_ty += select(in, t.ty, zero);
-                s_tz += select(in, t.tz, zero);
-            }
-        }
-        if constexpr (Energy::value) {
-            s_en += select(in, t.strain_normal, zero);
+    // the sums: force, torque, stiffness, energies
+    LaneSum<V> s_fx, s_fy, s_fz, s_tx, s_ty, s_tz, s_kn, s_en, s_et, s_slip, s_stiff, s_lever;
+    for (std::int32_t b = 0; b < n; b += kWidth) {
+        for (int h = 0; h < LaneSum<V>::kParts; ++h) {
+            const std::int32_t k = b + h * W;
+            // the contact test of find_contacts (surface.hpp), in the same arithmetic
+            const V dx = px - load<V>(x + k), dy = py - load<V>(y + k), dz = pz - load<V>(z + k);
+            const M in = dx * dx + dy * dy + dz * dz < reach2;
+            const V vz = load<V>(svz + k);
+            V sx = load<V>(xi_x + k), sy = load<V>(xi_y + k), sz = load<V>(xi_z + k),
+              sk = load<V>(kt + k);
+            const BasicContactTerms<V> t =
+                contact_terms(dx, dy, dz, vz, sx, sy, sz, sk, normal, tangential, p, dt, Spin{});
+            store(contact + k, select(in, one, zero));
+            contacts += count(in);
+            edge += count(mask_and(in, load<V>(on_edge + k) != 0.0));
+            store(svz + k, select(in, vz, zero));  // a sphere out of contact does not flow
+            store(gap + k, dz);
+            const V f_x = select(in, t.fx, zero), f_y = select(in, t.fy, zero),
+                    f_z = select(in, t.fz, zero);
+            store(fx + k, f_x);
+            store(fy + k, f_y);
+            store(fz + k, f_z);
+            s_fx.add(h, f_x);
+            s_fy.add(h, f_y);
+            s_fz.add(h, f_z);
+            s_kn.add(h, select(in, t.normal_stiffness, zero));
             if constexpr (Tangential::has_force) {
-                s_et += select(in, t.strain_tangential, zero);
-                s_slip += select(in, t.slip_work, zero);
-                s_stiff += select(in, t.stiffness_work, zero);
-                if constexpr (Spin::value) s_lever += select(in, t.lever_work, zero);
+                store(xi_x + k, select(in, sx, zero));
+                store(xi_y + k, select(in, sy, zero));
+                store(xi_z + k, select(in, sz, zero));
+                store(kt + k, select(in, sk, zero));
+                if constexpr (Spin::value) {
+                    s_tx.add(h, select(in, t.tx, zero));
+                    s_ty.add(h, select(in, t.ty, zero));
+                    s_tz.add(h, select(in, t.tz, zero));
+                }
+            }
+            if constexpr (Energy::value) {
+                s_en.add(h, select(in, t.strain_normal, zero));
+                if constexpr (Tangential::has_force) {
+                    s_et.add(h, select(in, t.strain_tangential, zero));
+                    s_slip.add(h, select(in, t.slip_work, zero));
+                    s_stiff.add(h, select(in, t.stiffness_work, zero));
+                    if constexpr (Spin::value) s_lever.add(h, select(in, t.lever_work, zero));
+                }
             }
         }
     }
-    const D8 a = detail::tree_sums(s_fx, s_fy, s_fz, s_tx, s_ty, s_tz, s_kn, s_en);
-    const D8 b = detail::tree_sums(s_et, s_slip, s_stiff, s_lever, zero, zero, zero, zero);
-    return {contacts, edge, a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], b[0], b[1], b[2], b[3]};
+    const D8 none = splat<D8>(0.0);
+    const D8 a = tree_sums(s_fx.whole(), s_fy.whole(), s_fz.whole(), s_tx.whole(), s_ty.whole(),
+                           s_tz.whole(), s_kn.whole(), s_en.whole());
+    const D8 c = tree_sums(s_et.whole(), s_slip.whole(), s_stiff.whole(), s_lever.whole(), none,
+                           none, none, none);
+    return {contacts, edge, a[0], a[1], a[2], a[3], a[4], a[5], a[6], a[7], c[0], c[1], c[2], c[3]};
 }
 }  // namespace detail
 
@@ -192,31 +202,39 @@ inline FlowSums masked_paper_wear_loop(std::int32_t n, const double* WEARSIM_RES
                                        double* WEARSIM_RESTRICT iv, double* WEARSIM_RESTRICT il,
                                        double* WEARSIM_RESTRICT wear_n,
                                        double* WEARSIM_RESTRICT wear_s, const WearStep s) {
-    const D8 zero = splat<D8>(0.0), one = splat<D8>(1.0);
+    using V = DNative;
+    using M = MaskOf<V>;
+    constexpr int W = lanes<V>;
+    const V zero = splat<V>(0.0), one = splat<V>(1.0);
     std::int64_t vertical = 0, lateral = 0;
-    D8 s_n = zero, s_s = zero, s_work = zero;
-    for (std::int32_t k = 0; k < n; k += kWidth) {
-        const M8 in = load(contact + k) != 0.0;
-        const D8 fz_down = load(fz + k);
-        const D8 fx_along = -(load(fx + k) * s.ex + load(fy + k) * s.ey);
-        const BasicWearIncrement<D8> w =
-            paper_wear<Lateral>(fz_down, fx_along, load(gap + k), s.reach, s.area_per_sphere,
-                                s.hardness, s.shear_hardness, s.dz_vertical, s.dx);
-        const D8 dn = select(in, w.dz_normal, zero), ds = select(in, w.dz_scratch, zero);
-        store(dzn + k, dn);
-        store(dzs + k, ds);
-        store(iv + k, select(in, select(w.vertical, one, zero), load(iv + k)));
-        store(il + k, select(in, select(w.lateral, one, zero), load(il + k)));
-        store(wear_n + k, load(wear_n + k) + dn);
-        store(wear_s + k, load(wear_s + k) + ds);
-        s_n += dn;
-        s_s += ds;
-        // F_z,i dz (Eqs. 21, 22)
-        s_work += select(in, fz_down * (w.dz_normal + w.dz_scratch), zero);
-        vertical += count(mask_and(in, w.vertical));
-        lateral += count(mask_and(in, w.lateral));
+    LaneSum<V> s_n, s_s, s_work;
+    for (std::int32_t b = 0; b < n; b += kWidth) {
+        for (int h = 0; h < LaneSum<V>::kParts; ++h) {
+            const std::int32_t k = b + h * W;
+            const M in = load<V>(contact + k) != 0.0;
+            const V fz_down = load<V>(fz + k);
+            const V fx_along = -(load<V>(fx + k) * s.ex + load<V>(fy + k) * s.ey);
+            const BasicWearIncrement<V> w =
+                paper_wear<Lateral>(fz_down, fx_along, load<V>(gap + k), s.reach,
+                                    s.area_per_sphere, s.hardness, s.shear_hardness,
+                                    s.dz_vertical, s.dx);
+            const V dn = select(in, w.dz_normal, zero), ds = select(in, w.dz_scratch, zero);
+            store(dzn + k, dn);
+            store(dzs + k, ds);
+            store(iv + k, select(in, select(w.vertical, one, zero), load<V>(iv + k)));
+            store(il + k, select(in, select(w.lateral, one, zero), load<V>(il + k)));
+            store(wear_n + k, load<V>(wear_n + k) + dn);
+            store(wear_s + k, load<V>(wear_s + k) + ds);
+            s_n.add(h, dn);
+            s_s.add(h, ds);
+            // F_z,i dz (Eqs. 21, 22)
+            s_work.add(h, select(in, fz_down * (w.dz_normal + w.dz_scratch), zero));
+            vertical += count(mask_and(in, w.vertical));
+            lateral += count(mask_and(in, w.lateral));
+        }
     }
-    const D8 t = detail::tree_sums(s_n, s_s, s_work, zero, zero, zero, zero, zero);
+    const D8 none = splat<D8>(0.0);
+    const D8 t = tree_sums(s_n.whole(), s_s.whole(), s_work.whole(), none, none, none, none, none);
     return {vertical, lateral, t[0], t[1], t[2]};
 }
 }  // namespace detail

@@ -68,8 +68,6 @@ inline auto exceeds_cap(V force, V gap, double area_per_sphere, double r, double
 // Both flow decisions and the total downward displacement of one sphere (Eq. 9), for a value
 // type V (simd.hpp); the flags are bools, or lane masks of a vector value.
 template <class V>
-using MaskOf = decltype(V{} > 0.0);
-template <class V>
 struct BasicWearIncrement {
     V dz_normal;   // dz iV [m]
     V dz_scratch;  // dz_x iL [m]
