@@ -4,11 +4,12 @@
 // list rebuilds, a crater at the patch edge).
 //
 // Per contact both loops call the same functions (kernels/batch.hpp contact_terms, wear.hpp
-// paper_wear; the fast loop with eight candidates as one vector value, the same arithmetic per
-// lane), so they differ only in the order of the sums over the contacts (the fast loop adds in
-// 8 lanes, kernels/masked.hpp): a relative rounding of ~1e-16 per step. In the normal impacts
-// aimed at a sphere (fig4_normal, fig5_90deg) the fast loop also leaves out the spin, which
-// the reference computes and which stays at rounding level there (run.rotation = "auto"). Over a run of
+// paper_wear; the fast loop with a register of candidates as one vector value, the same
+// arithmetic per lane), so they differ only in the order of the sums over the contacts (the
+// fast loop adds in 8 lanes, kernels/masked.hpp): a relative rounding of ~1e-16 per step. In
+// the normal impacts aimed at a sphere (fig4_normal, fig5_90deg) the fast loop also leaves out
+// the spin, which the reference computes and which stays at rounding level there
+// (run.rotation = "auto"). Over a run of
 // a few thousand steps that grows to ~1e-13 at most through the particle's trajectory; a flow
 // decision that flips at its threshold moves one sphere by |V_z| dt (~1e-7 of WV in the Fig. 5
 // scene). The bound 1e-9 (relative; scaled by the impact energy, speed or 1 degree for terms

@@ -1,7 +1,7 @@
 // Masked kernels: the per-contact laws of batch.hpp evaluated over all candidate spheres near
 // the particle (a neighbour list's working set, engine/src/neighbour_list.hpp), with the
-// contact test in the same loop. The loops take eight candidates at a time as one vector value
-// (simd.hpp); lanes that are not in contact compute a throw-away value that a select replaces
+// contact test in the same loop. The loops take one register of candidates at a time as one
+// vector value (simd.hpp DNative: 8 with AVX-512, 4 with AVX, 2 with SSE2); lanes that are not in contact compute a throw-away value that a select replaces
 // with zero, so there are no gathers and every array is read and written at the loop index. The
 // per-contact arithmetic is the one function of batch.hpp (contact_terms, paper_wear), so per
 // contact a masked loop gives the batched loop's numbers bit for bit; only the sums over
