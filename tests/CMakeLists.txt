@@ -12,7 +12,8 @@ add_executable(wearsim_tests
   test_stability.cpp
   test_converge.cpp
   test_sweep.cpp
-  test_step_loops.cpp)
+  test_step_loops.cpp
+  test_text.cpp)
 target_link_libraries(wearsim_tests PRIVATE wearsim::wearsim GTest::gtest_main)
 target_compile_options(wearsim_tests PRIVATE ${WEARSIM_CODEGEN_FLAGS})  # the library's (WEARSIM_ARCH)
 target_compile_definitions(wearsim_tests PRIVATE

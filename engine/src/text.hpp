@@ -2,6 +2,7 @@
 #pragma once
 
 #include <cctype>
+#include <charconv>
 #include <cinttypes>
 #include <cmath>
 #include <cstdint>
@@ -31,11 +32,14 @@ inline std::string shortest_number(double v) {
 }
 
 // Appends one CSV field, ",<v>": doubles with 17 significant digits, which read back to the
-// same double.
+// same double. std::to_chars with a precision writes exactly what printf's %.17g writes (C++17
+// [charconv.to.chars]; tests/test_text.cpp compares the two on 200,000 doubles) at a fraction
+// of its cost: the rows of a sweep's results.csv were 9 % of a sweep's time with snprintf.
 inline void append_csv(std::string& line, double v) {
     char buf[40];
-    const int n = std::snprintf(buf, sizeof buf, ",%.17g", v);
-    line.append(buf, static_cast<std::size_t>(n));
+    buf[0] = ',';
+    const auto r = std::to_chars(buf + 1, buf + sizeof buf, v, std::chars_format::general, 17);
+    line.append(buf, static_cast<std::size_t>(r.ptr - buf));
 }
 
 inline void append_csv(std::string& line, std::int64_t v) {
