@@ -54,13 +54,16 @@ def function_ranges(path, names):
     return ranges
 
 
-MASKED_LINES = open(os.path.join(ROOT, "kernels/include/wearsim/kernels/masked.hpp")).read().split("\n")
+KERNELS = os.path.join(ROOT, "kernels/include/wearsim/kernels")
+MASKED_LINES = open(os.path.join(KERNELS, "masked.hpp")).read().split("\n")
+SIMD_LINES = open(os.path.join(KERNELS, "simd.hpp")).read().split("\n")
 
 
 def phase_of(file, line, masked):
     base = os.path.basename(file)
     if base == "simd.hpp":  # loads, stores, selects, square roots of every vector loop
-        return "vector helpers (simd.hpp)"
+        text = SIMD_LINES[line - 1] if 0 < line <= len(SIMD_LINES) else ""
+        return "sums" if "part[" in text else "vector helpers (simd.hpp)"  # LaneSum
     if base.startswith("neighbour_list"):
         return "search"
     if base in ("contact.hpp", "batch.hpp"):
@@ -68,12 +71,12 @@ def phase_of(file, line, masked):
     if base == "wear.hpp":
         return "wear"
     if base == "masked.hpp":
-        # the sums are formed inside the loops: their accumulator lines (s_... +=) and the tree
+        # the sums are formed inside the loops: their accumulator lines (s_....add) and the trees
         text = MASKED_LINES[line - 1] if 0 < line <= len(MASKED_LINES) else ""
-        if re.search(r"\bs_\w+ \+=|tree_sum", text):
+        if re.search(r"\bs_\w+\.add\(|tree_sums|pair_sums", text):
             return "sums"
         for name, phase in (("masked_contact_loop", "contact"), ("masked_paper_wear_loop", "wear"),
-                            ("tree_sum", "sums")):
+                            ("tree_sums", "sums")):
             a, b = masked[name]
             if a <= line < b:
                 return phase
@@ -108,7 +111,7 @@ def main():
     report = run(["perf", "report", "-i", data, "--no-children", "--stdio", "--sort", "srcline"],
                  capture_output=True).stdout
     masked = function_ranges(os.path.join(ROOT, "kernels/include/wearsim/kernels/masked.hpp"),
-                             ["masked_contact_loop", "masked_paper_wear_loop", "tree_sum"])
+                             ["masked_contact_loop", "masked_paper_wear_loop", "tree_sums"])
     totals = collections.Counter()
     for line in report.splitlines():
         m = re.match(r"\s+([\d.]+)%\s+(\S+):(\d+)", line)

@@ -251,7 +251,9 @@ ImpactResult run_impact(const Scene& scene, Workspace& workspace, HistoryObserve
             return run(tangential, kernels::DropEnergy{}, spin);
         };
         return detail::with_tangential(scene, [&](const auto& tangential) {
-            if (spin_stays_zero(scene)) return with_energy(tangential, kernels::NoSpin{});
+            // without a tangential force there is no torque and no spin term to leave out
+            if constexpr (std::decay_t<decltype(tangential)>::has_force)
+                if (spin_stays_zero(scene)) return with_energy(tangential, kernels::NoSpin{});
             return with_energy(tangential, kernels::WithSpin{});
         });
     }

@@ -1,9 +1,9 @@
 // Contact law particle - surface sphere (MODEL.md section 2; paper Sec. 2 and Sec. 3).
 //
-// Pure, stateless and branch-free, and templates on the value type V (a double, or eight doubles
-// as one vector value, simd.hpp), so that the scalar reference loop and the vector loop of the
-// fast path run this one source. Laid out as LAMMPS's pair granular: a normal sub-model (Hertz) and a
-// tangential sub-model (Mindlin with history, or none), each a small evaluator type that the
+// Pure, stateless and branch-free, and templates on the value type V (a double, or a register
+// of doubles as one vector value, simd.hpp), so that the scalar reference loop and the vector
+// loop of the fast path run this one source. Laid out as LAMMPS's pair granular: a normal
+// sub-model (Hertz) and a tangential sub-model (Mindlin with history, or none), each a small evaluator type that the
 // engine's templated step loop instantiates. No damping (the paper's choice).
 #pragma once
 

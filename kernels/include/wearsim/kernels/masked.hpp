@@ -1,8 +1,9 @@
 // Masked kernels: the per-contact laws of batch.hpp evaluated over all candidate spheres near
 // the particle (a neighbour list's working set, engine/src/neighbour_list.hpp), with the
 // contact test in the same loop. The loops take one register of candidates at a time as one
-// vector value (simd.hpp DNative: 8 with AVX-512, 4 with AVX, 2 with SSE2); lanes that are not in contact compute a throw-away value that a select replaces
-// with zero, so there are no gathers and every array is read and written at the loop index. The
+// vector value (simd.hpp DNative: 8 with AVX-512, 4 with AVX, 2 with SSE2); lanes that are not
+// in contact compute a throw-away value that a select replaces with zero, so there are no
+// gathers and every array is read and written at the loop index. The
 // per-contact arithmetic is the one function of batch.hpp (contact_terms, paper_wear), so per
 // contact a masked loop gives the batched loop's numbers bit for bit; only the sums over
 // contacts (below) are ordered differently. The step's sums are formed in the same loops, so
@@ -26,26 +27,22 @@ namespace wearsim::kernels {
 // 8 lanes as a vector type 140-155 ns / 1.0-1.1 us; as arrays the compiler vectorises, 8 lanes
 // 170 ns / 1.3 us, 4 lanes 153-165 ns / 1.2-1.4 us, 2 lanes 160 ns / 1.23 us; 4 lanes as a
 // vector type 180 ns / 1.17 us.
-// Working sets are padded to a multiple of kPad (one vector value) with candidates that are
-// never in contact.
+// Working sets are padded to a multiple of kPad (one block of kWidth lanes, a whole number of
+// registers on every instruction set) with candidates that are never in contact.
 inline constexpr std::int32_t kPad = kWidth;
 static_assert(kWidth % lanes<DNative> == 0);
 constexpr std::int32_t padded_size(std::int32_t n) { return (n + kPad - 1) / kPad * kPad; }
 
 namespace detail {
-// The tree of one accumulator: ((v0 + v1) + (v2 + v3)) + ((v4 + v5) + (v6 + v7)).
-inline double tree_sum(D8 v) {
-    static_assert(kWidth == 8);
-    return ((v[0] + v[1]) + (v[2] + v[3])) + ((v[4] + v[5]) + (v[6] + v[7]));
-}
+static_assert(kWidth == 8);
 // One level of the tree for two vectors at once: the even lanes of (a, b) plus the odd lanes,
 // [a0+a1, a2+a3, a4+a5, a6+a7, b0+b1, b2+b3, b4+b5, b6+b7].
 inline D8 pair_sums(D8 a, D8 b) {
     const M8 even{0, 2, 4, 6, 8, 10, 12, 14}, odd{1, 3, 5, 7, 9, 11, 13, 15};
     return __builtin_shuffle(a, b, even) + __builtin_shuffle(a, b, odd);
 }
-// The trees of eight accumulators at once, lane j = tree_sum(v[j]) bit for bit (the same
-// additions in the same grouping): three levels of pair_sums, 7 adds and 14 shuffles instead
+// The trees of eight accumulators at once: lane j is ((v0 + v1) + (v2 + v3)) + ((v4 + v5) +
+// (v6 + v7)) of accumulator v_j, the same additions in the same grouping as a scalar tree: three levels of pair_sums, 7 adds and 14 shuffles instead
 // of 56 adds and the lane extractions of eight scalar trees (13 % of a Fig. 5 step).
 inline D8 tree_sums(D8 v0, D8 v1, D8 v2, D8 v3, D8 v4, D8 v5, D8 v6, D8 v7) {
     return pair_sums(pair_sums(pair_sums(v0, v1), pair_sums(v2, v3)),

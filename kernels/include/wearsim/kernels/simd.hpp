@@ -85,7 +85,6 @@ template <class M, class V>
 inline V select(M m, V a, V b) requires is_vector<V> {
     return m ? a : b;
 }
-inline bool mask_and(bool a, bool b) { return a && b; }
 template <class M>
 inline M mask_and(M a, M b) {
     return a & b;
@@ -158,7 +157,6 @@ inline bool any(M m) {
     return detail::lane_bits(m) != 0;
 }
 // Number of set lanes.
-inline std::int64_t count(bool m) { return m ? 1 : 0; }
 template <class M>
 inline std::int64_t count(M m) {
     return __builtin_popcount(detail::lane_bits(m));
