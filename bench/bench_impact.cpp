@@ -165,29 +165,36 @@ BENCHMARK(BM_impact_fig4_rotation)->ArgName("always")->Arg(0)->Arg(1)->Unit(benc
 
 // Cost against the size of the surface patch (issue 5, goal 2): the Fig. 5 impact on the
 // paper's 179 x 28 patch, on 50,000 and on 500,000 spheres (same spacing, the impact in the
-// middle). Counters: time per step (runs on a reused workspace), the set-up of the first run
-// (building the lattice and its grid), and the heap the workspace holds per sphere (glibc
-// mallinfo2, measured around the first run).
+// middle), and on the unbounded lattice (spheres:0). Counters: time per step (runs on a reused
+// workspace), the set-up of the first run (building the lattice), the spheres stored, and the
+// heap the workspace holds per stored sphere (glibc mallinfo2, measured around the first run).
 void BM_impact_fig5_patch(benchmark::State& state) {
     wearsim::Scene scene = fig5_scene();
     const auto spheres = state.range(0);
-    if (spheres > 5012) {
+    if (spheres == 0) {
+        scene.surface.rows.reset();
+        scene.surface.columns.reset();
+        scene.run.surface_snapshot = true;  // to count the stored spheres
+    } else if (spheres > 5012) {
         scene.surface.columns = static_cast<int>(std::sqrt(static_cast<double>(spheres) / 2.0));
-        scene.surface.rows = static_cast<int>(spheres / scene.surface.columns);
+        scene.surface.rows = static_cast<int>(spheres / *scene.surface.columns);
     }
-    const double n = static_cast<double>(scene.surface.rows) * scene.surface.columns;
     const std::size_t heap_before = mallinfo2().uordblks;
     const auto t0 = std::chrono::steady_clock::now();
     wearsim::Workspace workspace;
-    wearsim::run_impact(scene, workspace);
+    const wearsim::ImpactResult first = wearsim::run_impact(scene, workspace);
     const double setup = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const std::size_t heap_after = mallinfo2().uordblks;
+    const double n = scene.surface.unbounded()
+                         ? static_cast<double>(first.surface.x.size())
+                         : static_cast<double>(*scene.surface.rows) * *scene.surface.columns;
+    scene.run.surface_snapshot = false;
     time_impacts(state, scene, workspace);
     state.counters["spheres"] = n;
     state.counters["first_run_ms"] = setup * 1e3;
     state.counters["heap_bytes_per_sphere"] = static_cast<double>(heap_after - heap_before) / n;
 }
-BENCHMARK(BM_impact_fig5_patch)->ArgName("spheres")->Arg(5012)->Arg(50'000)->Arg(500'000)->Unit(benchmark::kMicrosecond)->UseRealTime();
+BENCHMARK(BM_impact_fig5_patch)->ArgName("spheres")->Arg(0)->Arg(5012)->Arg(50'000)->Arg(500'000)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 // With the surface built for every impact and its snapshot copied (run_impact(scene) alone).
 void BM_impact_fig5_cold(benchmark::State& state) {

@@ -15,6 +15,8 @@ inline Scene fig4_normal(double speed = 45.0, double hardness = 1.7e9) {
     s.surface.hardness = hardness;
     s.impact.speed = speed;
     s.impact.angle = 90.0 * kDeg;
+    s.surface.rows = 179;  // the paper's patch
+    s.surface.columns = 28;
     s.run.dt = 1e-8;
     return s;
 }
@@ -28,6 +30,8 @@ inline Scene fig5_oblique(double angle_deg = 45.0, double speed = 35.0, double m
     s.surface.shear_hardness_ratio = mu_a;
     s.impact.speed = speed;
     s.impact.angle = angle_deg * kDeg;
+    s.surface.rows = 179;  // the paper's patch
+    s.surface.columns = 28;
     s.run.dt = 1e-8;
     return s;
 }

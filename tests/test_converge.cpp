@@ -138,6 +138,8 @@ wearsim::Scene fig10_short(double distance, std::array<double, 2> window) {
     s.projectile.density = 8000;
     s.surface.hardness = 1.7e9;
     s.surface.shear_hardness_ratio = 0.25;
+    s.surface.rows = 179;  // the paper's patch
+    s.surface.columns = 28;
     s.run.dt.reset();
     s.indentation.emplace();
     s.indentation->dt = 2e-6;

@@ -390,7 +390,7 @@ TEST(scene_file, UnknownTable) {
 
 TEST(scene_file, EveryRequiredKeyIsRequired) {
     const std::vector<std::string> required = {
-        "surface.sphere_radius", "surface.spacing", "surface.rows", "surface.columns",
+        "surface.sphere_radius", "surface.spacing",
         "surface.hardness", "surface.youngs_modulus", "surface.poisson_ratio", "surface.friction",
         "surface.shear_hardness_ratio", "projectile.radius", "projectile.density",
         "impact.speed", "impact.angle", "run.dt"};
@@ -861,4 +861,33 @@ TEST(scene_echo, RandomValuesRoundTripExactly) {
         wearsim::validate(s);
         expect_round_trip(s);
     }
+}
+
+// surface.rows and surface.columns: both (a finite patch) or neither (the unbounded lattice,
+// which the echo leaves without them and which loads back the same); one alone is an error
+// that names the other.
+TEST(scene_file, RowsAndColumnsBothOrNeither) {
+    const Scene patch = with_overrides_of(kBase, {});
+    ASSERT_TRUE(patch.surface.rows && patch.surface.columns);
+    EXPECT_FALSE(patch.surface.unbounded());
+
+    const std::string neither = [] {
+        std::istringstream in(kBase);
+        std::string out;
+        for (std::string line; std::getline(in, line);)
+            if (line.rfind("rows", 0) != 0 && line.rfind("columns", 0) != 0) out += line + "\n";
+        return out;
+    }();
+    const Scene open = wearsim::parse_scene(neither);
+    EXPECT_TRUE(open.surface.unbounded());
+    EXPECT_NO_THROW(wearsim::validate(open));
+    EXPECT_EQ(wearsim::scene_to_toml(open).find("rows"), std::string::npos);
+    expect_round_trip(open);
+
+    auto e = parse_error(with_line("rows", ""));
+    EXPECT_EQ(e.key(), "surface.rows");
+    EXPECT_NE(what(e).find("a value with surface.columns"), std::string::npos) << what(e);
+    e = parse_error(with_line("columns", ""));
+    EXPECT_EQ(e.key(), "surface.columns");
+    EXPECT_NE(what(e).find("neither for the unbounded lattice"), std::string::npos) << what(e);
 }

@@ -23,6 +23,8 @@ wearsim::Scene scene_c(double distance) {
     s.projectile.density = 8000;
     s.surface.hardness = 1.7e9;
     s.surface.shear_hardness_ratio = 0.25;
+    s.surface.rows = 179;  // the paper's patch
+    s.surface.columns = 28;
     s.run.dt = 1e-6;
     s.indentation.emplace();
     s.indentation->dt = 2e-6;
@@ -248,6 +250,34 @@ TEST(SavedState, ScratchFromAReadBackStateIsBitIdentical) {
     }
 }
 
+// A scratch on the unbounded lattice gives the paper patch's numbers bit for bit (its path
+// stays inside the patch), and its states (which then list the stored spheres' sites) continue
+// as the patch's do.
+TEST(SavedState, UnboundedLatticeScratchesAsThePatch) {
+    const wearsim::Scene patch = scene_c(2e-3);
+    wearsim::Scene open = patch;
+    open.surface.rows.reset();
+    open.surface.columns.reset();
+    const auto in_patch = wearsim::run_indentation(patch, {5000});
+    const auto in_open = wearsim::run_indentation(open, {5000});
+    EXPECT_EQ(in_open.steps, in_patch.steps);
+    EXPECT_EQ(std::memcmp(&in_open.final_depth, &in_patch.final_depth, 8), 0);
+    EXPECT_LT(in_open.states[0].bytes.size(), in_patch.states[0].bytes.size() / 4);
+    const auto a = wearsim::run_scratch(patch, in_patch.states[0]);
+    const auto b = wearsim::run_scratch(open, in_open.states[0]);
+    ASSERT_EQ(a.samples.size(), b.samples.size());
+    for (std::size_t k = 0; k < a.samples.size(); ++k) {
+        EXPECT_EQ(std::memcmp(&a.samples[k].depth, &b.samples[k].depth, 8), 0) << k;
+        EXPECT_EQ(std::memcmp(&a.samples[k].force_x, &b.samples[k].force_x, 8), 0) << k;
+        EXPECT_EQ(std::memcmp(&a.samples[k].wear_volume, &b.samples[k].wear_volume, 8), 0) << k;
+        EXPECT_EQ(std::memcmp(&a.samples[k].area_lateral, &b.samples[k].area_lateral, 8), 0) << k;
+    }
+    EXPECT_EQ(std::memcmp(&a.wear_volume_added, &b.wear_volume_added, 8), 0);
+    EXPECT_GT(a.wear_volume_added, 0.0);
+    // a state of the unbounded lattice is not one of the patch
+    EXPECT_THROW(wearsim::run_scratch(patch, in_open.states[0]), wearsim::RunError);
+}
+
 TEST(SavedState, ADamagedOrForeignStateIsRefused) {
     const wearsim::Scene s = scene_c(1e-3);
     auto in = wearsim::run_indentation(s, {1500});
@@ -256,6 +286,7 @@ TEST(SavedState, ADamagedOrForeignStateIsRefused) {
     EXPECT_THROW(wearsim::run_scratch(s, cut), wearsim::RunError);
     wearsim::Scene other = s;
     other.surface.rows = 181;  // another lattice
+    other.surface.columns = 28;
     try {
         wearsim::run_scratch(other, in.states[0]);
         FAIL() << "expected RunError";

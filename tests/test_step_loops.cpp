@@ -293,11 +293,68 @@ TEST(StepLoops, FastLoopResultsDoNotDependOnTheListOrThePatch) {
         expect_identical(thin, base);
         expect_identical(thick, base);
         wearsim::Scene wide = s;
-        wide.surface.rows += 30;
-        wide.surface.columns += 12;
+        *wide.surface.rows += 30;
+        *wide.surface.columns += 12;
         expect_same_scalars(run_fast_with_skin(wide, wearsim::detail::kSkinPerSphereRadius),
                             base);
     }
+}
+
+// The unbounded lattice (no surface.rows / columns) gives a patch's numbers bit for bit where
+// the crater stays inside the patch, in both loops: the searches visit the same spheres in the
+// same (site) order at the same positions, and the sums run in site order. It stores only the
+// spheres the particle came near, and its snapshot lists them with the patch's values.
+TEST(StepLoops, UnboundedLatticeGivesThePatchsNumbers) {
+    wearsim::Scene oblique = fig5_at(45);
+    oblique.impact.aim = {0.05e-3, 0.08e-3};  // spin, friction, both flow rules
+    wearsim::Scene normal = wearsim::test::fig4_normal();
+    for (wearsim::Scene s : {oblique, normal}) {
+        for (const auto loop : {wearsim::StepLoop::neighbour_list, wearsim::StepLoop::reference}) {
+            s.execution.step_loop = loop;
+            s.run.surface_snapshot = true;
+            wearsim::Scene open = s;
+            open.surface.rows.reset();
+            open.surface.columns.reset();
+            const wearsim::ImpactResult a = wearsim::run_impact(s), b = wearsim::run_impact(open);
+            ASSERT_GT(a.wear_volume, 0.0);
+            expect_same_scalars(a, b);
+            // the snapshot: the stored spheres, a few hundred of the patch's 5012, same values
+            ASSERT_LT(b.surface.x.size(), a.surface.x.size() / 4);
+            std::size_t worn = 0;
+            for (std::size_t k = 0; k < b.surface.x.size(); ++k) {
+                std::size_t match = 0;
+                for (std::size_t m = 0; m < a.surface.x.size(); ++m)
+                    if (a.surface.x[m] == b.surface.x[k] && a.surface.y[m] == b.surface.y[k]) {
+                        match = m;
+                        break;
+                    }
+                EXPECT_EQ(bits(a.surface.z[match]), bits(b.surface.z[k]));
+                worn += b.surface.z[k] != 0.0;
+            }
+            // every worn sphere of the patch is among the stored ones
+            std::size_t worn_patch = 0;
+            for (const double z : a.surface.z) worn_patch += z != 0.0;
+            EXPECT_EQ(worn, worn_patch);
+            EXPECT_GT(worn, 0u);
+        }
+    }
+}
+
+// Far from the origin, where no patch reaches, the unbounded lattice gives the numbers of an
+// impact at the origin's equivalent site: the lattice repeats itself every two rows.
+TEST(StepLoops, UnboundedLatticeHasNoEdge) {
+    wearsim::Scene s = fig5_at(45);
+    s.surface.rows.reset();
+    s.surface.columns.reset();
+    const wearsim::ImpactResult home = wearsim::run_impact(s);
+    const double pitch = s.surface.spacing * std::sqrt(3.0) / 2.0;
+    s.impact.aim = {2000 * pitch, 0.0};  // 1 m away in x (2000 rows), 0.6 m in y (1000 sites)
+    s.impact.aim[1] = 1000 * s.surface.spacing;
+    const wearsim::ImpactResult far = wearsim::run_impact(s);
+    // the same contacts in a shifted frame: equal to rounding of the larger coordinates
+    EXPECT_NEAR(far.wear_volume, home.wear_volume, 1e-9 * home.wear_volume);
+    EXPECT_NEAR(far.cor, home.cor, 1e-9);
+    EXPECT_EQ(far.max_contacts, home.max_contacts);
 }
 
 }  // namespace

@@ -27,6 +27,7 @@ std::string num(double v) {
 void write_csv(const std::filesystem::path& file, const ConvergeStudy& study) {
     std::ofstream out = detail::open_output(file);
     auto cell = [](double v) { return std::isfinite(v) ? num(v) : std::string(); };
+    auto count = [](std::optional<int> v) { return v ? std::to_string(*v) : std::string(); };
     out << "ladder,level,load,dt,sphere_radius,spacing,rows,columns,aims,steps,wall_time,"
            "wear_volume,wear_volume_se,cor,rebound_angle_deg,wear_rate,lateral_force,depth,"
            "energy_balance_error,error_wear_volume,error_cor,error_rebound_angle,"
@@ -36,8 +37,8 @@ void write_csv(const std::filesystem::path& file, const ConvergeStudy& study) {
     for (const ConvergeLadder& l : study.ladders)
         for (const ConvergeRung& r : l.rungs)
             out << r.ladder << ',' << r.level << ',' << num(r.load) << ',' << num(r.dt) << ','
-                << num(r.sphere_radius) << ',' << num(r.spacing) << ',' << r.rows << ','
-                << r.columns << ',' << r.aims << ',' << r.steps << ',' << num(r.wall_time) << ','
+                << num(r.sphere_radius) << ',' << num(r.spacing) << ',' << count(r.rows) << ','
+                << count(r.columns) << ',' << r.aims << ',' << r.steps << ',' << num(r.wall_time) << ','
                 << num(r.wear_volume) << ',' << num(r.wear_volume_se) << ',' << cell(r.cor) << ','
                 << cell(r.rebound_angle_deg) << ',' << cell(r.wear_rate) << ','
                 << cell(r.lateral_force) << ',' << cell(r.depth) << ','

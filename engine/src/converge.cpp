@@ -219,10 +219,11 @@ ConvergeStudy run_convergence(const Scene& scene, const ConvergeOptions& o) {
                          "0 to 16 rungs (r_s down to 2^-7.5 of the scene's)");
     // The resolution ladder keeps the patch: its last rung has 2^(levels - 1) times the
     // spheres. Refuse what cannot fit rather than run out of memory hours later.
-    if (o.resolution_levels > 0) {
+    // (The unbounded lattice stores only the spheres near the crater: nothing to refuse.)
+    if (o.resolution_levels > 0 && !scene.surface.unbounded()) {
         const double grow = std::pow(2.0, o.resolution_levels - 1);
-        const double spheres = static_cast<double>(scene.surface.rows) *
-                               static_cast<double>(scene.surface.columns) * grow;
+        const double spheres = static_cast<double>(*scene.surface.rows) *
+                               static_cast<double>(*scene.surface.columns) * grow;
         constexpr double kMostSpheres = 2e7;
         if (spheres > kMostSpheres) {
             // rung L - 1 holds rows columns 2^(L - 1) spheres
@@ -231,8 +232,9 @@ ConvergeStudy run_convergence(const Scene& scene, const ConvergeOptions& o) {
                              "at most " + detail::format_g(fit, 3) +
                                  " rungs on this patch (its finest rung would hold " +
                                  detail::format_g(spheres, 3) +
-                                 " spheres, more than 2e7): make surface.rows and "
-                                 "surface.columns just large enough for the crater");
+                                 " spheres, more than 2e7): leave out surface.rows and "
+                                 "surface.columns (the unbounded lattice), or make them just "
+                                 "large enough for the crater");
         }
     }
     if (o.aims < 0) throw InputError("--aims", std::to_string(o.aims), "a number >= 0");
@@ -253,16 +255,19 @@ ConvergeStudy run_convergence(const Scene& scene, const ConvergeOptions& o) {
         levels.push_back(rung(s, "dt", k));
     }
     add_ladders(study, "dt", levels, scene, 2.0);
-    // r_s and d scaled by 2^(-k/2); the patch keeps its size, so rows and columns grow. With a
-    // given dt it is kept; with dt = "auto" each rung takes its own.
+    // r_s and d scaled by 2^(-k/2); a patch keeps its size, so rows and columns grow (the
+    // unbounded lattice has none). With a given dt it is kept; with dt = "auto" each rung takes
+    // its own.
     levels.clear();
     for (int k = 0; k < o.resolution_levels; ++k) {
         Scene s = scene;
         const double f = std::pow(2.0, -0.5 * k);
         s.surface.sphere_radius *= f;
         s.surface.spacing *= f;
-        s.surface.rows = static_cast<int>(std::lround(scene.surface.rows / f));
-        s.surface.columns = static_cast<int>(std::lround(scene.surface.columns / f));
+        if (!scene.surface.unbounded()) {
+            s.surface.rows = static_cast<int>(std::lround(*scene.surface.rows / f));
+            s.surface.columns = static_cast<int>(std::lround(*scene.surface.columns / f));
+        }
         levels.push_back(rung(s, "resolution", k));
     }
     add_ladders(study, "resolution", levels, scene, std::sqrt(2.0));

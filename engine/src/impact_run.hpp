@@ -178,6 +178,7 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
 // the buffers of both step loops, sized for the largest particle so far.
 struct ImpactStorage {
     SurfaceSpec lattice;  // the lattice `surface` was built for
+    bool surface_made = false;
     Surface surface;
     std::optional<ContactBuffers> buffers;  // of the reference loop
     std::optional<NeighbourList> list;      // of the fast loop
@@ -197,13 +198,13 @@ inline bool same_lattice(const SurfaceSpec& a, const SurfaceSpec& b) {
 template <class Laws>
 ImpactResult run_impact_with(const Scene& scene, std::unique_ptr<ImpactStorage>& storage,
                              const Laws& laws, HistoryObserver* history) {
-    if (!storage || storage->surface.spheres.size() == 0 ||
-        !same_lattice(storage->lattice, scene.surface)) {
+    if (!storage || !storage->surface_made || !same_lattice(storage->lattice, scene.surface)) {
         const double skin = storage ? storage->skin_per_sphere_radius : kSkinPerSphereRadius;
         storage = std::make_unique<ImpactStorage>();
         storage->skin_per_sphere_radius = skin;  // a new lattice keeps the chosen skin
         storage->lattice = scene.surface;
         storage->surface = make_lattice_surface(scene.surface);
+        storage->surface_made = true;
     } else if (storage->all_touched || !storage->list) {
         reset(storage->surface);
     } else {
@@ -219,7 +220,7 @@ ImpactResult run_impact_with(const Scene& scene, std::unique_ptr<ImpactStorage>&
     // run on a reused workspace allocates nothing but its result.
     const auto fast = [&](auto energy, auto spin) {
         const double skin = storage->skin_per_sphere_radius * scene.surface.sphere_radius;
-        const auto capacity = static_cast<std::size_t>(surface.grid.max_in_box(reach + skin));
+        const auto capacity = static_cast<std::size_t>(surface.max_within(reach + skin));
         // (the storage is per lattice, so spheres and skin are the same as the list's; a larger
         // particle may need more room)
         if (!storage->list || storage->list->capacity() < capacity)
@@ -235,9 +236,9 @@ ImpactResult run_impact_with(const Scene& scene, std::unique_ptr<ImpactStorage>&
     // The reference loop (engine/src/stepper.hpp): grid search, gather, batched kernels.
     const auto reference = [&]() {
         storage->all_touched = true;
-        const auto capacity = static_cast<std::size_t>(surface.grid.max_in_box(reach));
+        const auto capacity = static_cast<std::size_t>(surface.max_within(reach));
         if (!storage->buffers || storage->buffers->capacity() < capacity ||
-            storage->buffers->last_touch.size() != spheres) {
+            storage->buffers->last_touch.size() < spheres) {
             storage->buffers.emplace(capacity, spheres);
         } else {
             storage->buffers->sphere.clear();

@@ -21,7 +21,7 @@ NeighbourList::NeighbourList(std::size_t capacity, std::size_t spheres, double l
                                       2 * kernels::kPad));
     found.reserve(capacity);
     touched.reserve(std::min(spheres, 8 * capacity));
-    is_touched.assign(spheres, 0);
+    is_touched.assign(spheres, 0);  // grows with an unbounded lattice (build)
 }
 
 void NeighbourList::allocate(std::size_t slots) {
@@ -97,18 +97,15 @@ void NeighbourList::build(Surface& surface, const Eigen::Vector3d& p) {
         if (!(dx * dx + dy * dy + dz * dz < r2))
             a.xi_x[i] = a.xi_y[i] = a.xi_z[i] = a.kt[i] = a.vz[i] = 0.0;
     }
+    // the candidates in site order (for_each_sphere_within); on the unbounded lattice the
+    // spheres reached for the first time are stored now
     found.clear();
-    surface.grid.for_each_range(p.x() - radius, p.x() + radius, p.y() - radius, p.y() + radius,
-                                [&](std::int32_t begin, std::int32_t end) {
-        for (std::int32_t i = begin; i < end; ++i) {
-            const double dx = p.x() - a.x[i], dy = p.y() - a.y[i], dz = p.z() - a.z[i];
-            if (dx * dx + dy * dy + dz * dz < r2) found.push_back(i);
-        }
-    });
+    for_each_sphere_within(surface, p.x(), p.y(), p.z(), radius,
+                           [&](std::int32_t i) { found.push_back(i); });
     n = static_cast<std::int32_t>(found.size());
-    // Slots by site: the lane from site_lane, the rank within the lane from site_key.
-    std::sort(found.begin(), found.end(),
-              [&](std::int32_t u, std::int32_t v) { return a.site[u] < a.site[v]; });
+    if (is_touched.size() < a.size()) is_touched.resize(a.size(), 0);
+    // Slots by site: the lane from site_lane, the rank within the lane from site_key (the
+    // order of `found`).
     std::array<std::int32_t, kernels::kWidth> in_lane{};
     for (const std::int32_t i : found) ++in_lane[site_lane(a.site[i])];
     const std::int32_t blocks = *std::max_element(in_lane.begin(), in_lane.end());

@@ -106,7 +106,7 @@ struct NeighbourList {
     // Not copied or moved: the columns point into the arena, placed against `this`.
     NeighbourList(const NeighbourList&) = delete;
     NeighbourList& operator=(const NeighbourList&) = delete;
-    // capacity: the most spheres a box of half-width `radius` can hold (CellGrid::max_in_box).
+    // capacity: the most spheres a search of radius `radius` can find (Surface::max_within).
     NeighbourList(std::size_t capacity, std::size_t spheres, double list_radius, double list_skin);
     std::size_t capacity() const { return index.size(); }
     std::array<Column*, kColumns> columns();

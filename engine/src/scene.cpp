@@ -84,10 +84,12 @@ void check_aim(std::string_view key, const std::array<double, 2>& aim, const Sur
     };
     require(std::isfinite(aim[0]) && std::isfinite(aim[1]), key, text,
             [] { return "finite coordinates"; });
+    if (sf.unbounded()) return;  // every point is on the unbounded lattice
+    const int rows = *sf.rows, columns = *sf.columns;
     const double pitch = sf.spacing * std::sqrt(3.0) / 2.0;
-    const double x0 = -(sf.rows / 2) * pitch, x1 = (sf.rows - 1 - sf.rows / 2) * pitch;
-    const double y0 = -(sf.columns / 2) * sf.spacing;
-    const double y1 = (sf.columns - 1 - sf.columns / 2) * sf.spacing + 0.5 * sf.spacing;
+    const double x0 = -(rows / 2) * pitch, x1 = (rows - 1 - rows / 2) * pitch;
+    const double y0 = -(columns / 2) * sf.spacing;
+    const double y1 = (columns - 1 - columns / 2) * sf.spacing + 0.5 * sf.spacing;
     const bool inside = aim[0] >= x0 && aim[0] <= x1 && aim[1] >= y0 && aim[1] <= y1;
     require(inside, key, text, [&] {
         return "a point on the surface patch, x in [" + with_unit(x0, "m") + ", " +
@@ -113,12 +115,13 @@ void validate_scratch(const Scene& scene) {
     require(sc.distance.has_value() != sc.duration.has_value(), "scratch.distance", "",
             "exactly one of scratch.distance and scratch.duration");
     if (sc.duration) positive("scratch.duration", *sc.duration, "s");
-    if (sc.distance) {
-        positive("scratch.distance", *sc.distance, "m");
+    if (sc.distance) positive("scratch.distance", *sc.distance, "m");
+    if (sc.distance && !scene.surface.unbounded()) {
         // the indenter's centre must stay on the patch (the edge guard stops a run whose
         // contacts reach the edge)
         const double pitch = scene.surface.spacing * std::sqrt(3.0) / 2.0;
-        const double room = (scene.surface.rows - 1 - scene.surface.rows / 2) * pitch - in.aim[0];
+        const int rows = *scene.surface.rows;
+        const double room = (rows - 1 - rows / 2) * pitch - in.aim[0];
         require(*sc.distance <= room, "scratch.distance", with_unit(*sc.distance, "m"),
                 "a scratch that stays on the patch: at most " + with_unit(room, "m") +
                     " from the aim point (more surface.rows for a longer one)");
@@ -177,12 +180,20 @@ void validate(const Scene& scene) {
                 return "a spacing >= 2 * surface.sphere_radius = " +
                        with_unit(2.0 * s.sphere_radius, "m") + " (closer spheres would overlap)";
             });
-    at_least("surface.rows", s.rows, 3);
-    at_least("surface.columns", s.columns, 3);
-    // Sphere indices are 32-bit (surface.hpp); a larger lattice would overflow them.
-    require(static_cast<std::int64_t>(s.rows) * s.columns <= std::numeric_limits<std::int32_t>::max(),
-            "surface.columns", [&] { return std::to_string(s.columns); },
-            [&] { return "rows * columns <= 2147483647 (surface.rows = " + std::to_string(s.rows) + ")"; });
+    // a finite patch has both, the unbounded lattice neither
+    require(s.rows.has_value() == s.columns.has_value(), s.rows ? "surface.columns" : "surface.rows",
+            [] { return std::string(); }, [&] {
+                return std::string("a value with ") + (s.rows ? "surface.rows" : "surface.columns") +
+                       " (both for a finite patch, neither for the unbounded lattice)";
+            });
+    if (s.rows) {
+        at_least("surface.rows", *s.rows, 3);
+        at_least("surface.columns", *s.columns, 3);
+        // Sphere indices are 32-bit (surface.hpp); a larger lattice would overflow them.
+        require(static_cast<std::int64_t>(*s.rows) * *s.columns <= std::numeric_limits<std::int32_t>::max(),
+                "surface.columns", [&] { return std::to_string(*s.columns); },
+                [&] { return "rows * columns <= 2147483647 (surface.rows = " + std::to_string(*s.rows) + ")"; });
+    }
     positive("surface.hardness", s.hardness, "Pa");
     positive("surface.youngs_modulus", s.youngs_modulus, "Pa");
     poisson("surface.poisson_ratio", s.poisson_ratio);

@@ -307,6 +307,16 @@ Conversion integer_of(Part Scene::*part, Int Part::*member) {
             member_getter(part, member)};
 }
 
+// An optional integer (surface.rows, surface.columns): no key, no value.
+template <class Part, class Int>
+Conversion integer_of(Part Scene::*part, std::optional<Int> Part::*member) {
+    return {"an integer",
+            [=](Scene& s, const toml::node& n, std::string_view key) {
+                (s.*part).*member = integer<Int>(n, key);
+            },
+            member_getter(part, member)};
+}
+
 template <class Part>
 Conversion boolean_of(Part Scene::*part, bool Part::*member) {
     return {"true or false",
@@ -456,8 +466,9 @@ const std::vector<Field>& fields() {
     static const std::vector<Field> all = {
         {"surface.sphere_radius", required, quantity_of(&S::surface, &SurfaceSpec::sphere_radius, D::length)},
         {"surface.spacing", required, quantity_of(&S::surface, &SurfaceSpec::spacing, D::length)},
-        {"surface.rows", required, integer_of(&S::surface, &SurfaceSpec::rows)},
-        {"surface.columns", required, integer_of(&S::surface, &SurfaceSpec::columns)},
+        // both or neither: without them the lattice is unbounded
+        {"surface.rows", optional, integer_of(&S::surface, &SurfaceSpec::rows)},
+        {"surface.columns", optional, integer_of(&S::surface, &SurfaceSpec::columns)},
         {"surface.hardness", required, quantity_of(&S::surface, &SurfaceSpec::hardness, D::pressure)},
         {"surface.youngs_modulus", required, quantity_of(&S::surface, &SurfaceSpec::youngs_modulus, D::pressure)},
         {"surface.poisson_ratio", required, quantity_of(&S::surface, &SurfaceSpec::poisson_ratio, D::dimensionless)},

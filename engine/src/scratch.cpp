@@ -47,7 +47,7 @@ struct Run {
     detail::ContactBuffers buffers;
     explicit Run(const Scene& scene)
         : surface(make_lattice_surface(scene.surface)),
-          buffers(static_cast<std::size_t>(surface.grid.max_in_box(
+          buffers(static_cast<std::size_t>(surface.max_within(
                       scene.projectile.radius + scene.surface.sphere_radius)),
                   surface.spheres.size()) {}
 };

@@ -1,12 +1,15 @@
-// Binary state image, version 2. Layout: magic "WEARSIM-STATE", u32 version, u32 byte-order
-// mark, the lattice and particle it belongs to (checked on load), RunState, the per-sphere
-// arrays in storage order (which the lattice determines), the pending contacts. Doubles are
+// Binary state image, version 3. Layout: magic "WEARSIM-STATE", u32 version, u32 byte-order
+// mark, the lattice and particle it belongs to (checked on load; rows = columns = 0 for the
+// unbounded lattice), RunState, on the unbounded lattice the site keys of the stored spheres,
+// the per-sphere arrays in storage order (site order on a patch), the pending contacts. Doubles are
 // stored as their bytes, so a loaded state continues bit for bit.
 #include "state.hpp"
 
 #include "files.hpp"
 
+#include <cstdlib>
 #include <cstring>
+#include <limits>
 #include <fstream>
 #include <iterator>
 #include <string>
@@ -16,7 +19,9 @@ namespace wearsim::detail {
 namespace {
 
 constexpr std::string_view kMagic = "WEARSIM-STATE";
-constexpr std::uint32_t kVersion = 2;  // 2: EnergyTerms::lever_work, pending wear work
+// 2: EnergyTerms::lever_work, pending wear work; 3: a patch stored in site order (was cell
+// order), the unbounded lattice
+constexpr std::uint32_t kVersion = 3;
 constexpr std::uint32_t kByteOrder = 0x01020304;
 
 class Writer {
@@ -122,6 +127,24 @@ Header read_header(Reader& r) {
     return h;
 }
 
+// The stored spheres of an unbounded lattice, stored again in their saved order (so that the
+// slots, and the pending contacts' indices, are the same).
+void load_sites(Reader& r, Surface& surface) {
+    Reader probe = r;
+    const auto n = probe.get<std::uint64_t>();
+    if (n > static_cast<std::uint64_t>(std::numeric_limits<std::int32_t>::max()))
+        Reader::fail("it lists more spheres than a surface can hold");
+    std::vector<std::int64_t> sites(static_cast<std::size_t>(n));
+    r.get_array(sites, sites.size());
+    for (const std::int64_t key : sites) {
+        const std::int64_t I = site_row(key), J = site_column(key);
+        if (std::abs(I) >= LatticeGeometry::kSiteLimit ||
+            std::abs(J) >= LatticeGeometry::kSiteLimit || surface.slot_of_site.count(key))
+            Reader::fail("a sphere's site is out of range or listed twice");
+        surface.add_site(I, J);
+    }
+}
+
 }  // namespace
 
 double saved_load(const std::vector<std::uint8_t>& bytes) {
@@ -138,8 +161,8 @@ SavedState save_state(const Scene& scene, const Surface& surface, const RunState
     w.put(kVersion);
     w.put(kByteOrder);
     const SurfaceSpec& ss = scene.surface;
-    w.put(static_cast<std::int32_t>(ss.rows));
-    w.put(static_cast<std::int32_t>(ss.columns));
+    w.put(static_cast<std::int32_t>(ss.rows.value_or(0)));
+    w.put(static_cast<std::int32_t>(ss.columns.value_or(0)));
     w.put(ss.spacing);
     w.put(ss.sphere_radius);
     w.put(scene.projectile.radius);
@@ -155,6 +178,7 @@ SavedState save_state(const Scene& scene, const Surface& surface, const RunState
     w.put(st.wear_normal_sum);
     w.put(st.wear_scratch_sum);
     w.put(st.applied_sum);
+    if (surface.unbounded()) w.put_array(surface.spheres.site, surface.spheres.size());
     for_each_dynamic_array(surface.spheres, [&](const auto& v) { w.put_array(v, v.size()); });
     const auto pending = static_cast<std::size_t>(st.pending);
     w.put_array(cb.sphere, pending);
@@ -169,7 +193,8 @@ void load_state(const SavedState& saved, const Scene& scene, Surface& surface, R
     Reader r(saved.bytes);
     const Header h = read_header(r);
     const SurfaceSpec& ss = scene.surface;
-    if (h.rows != ss.rows || h.columns != ss.columns || h.spacing != ss.spacing ||
+    if (h.rows != ss.rows.value_or(0) || h.columns != ss.columns.value_or(0) ||
+        h.spacing != ss.spacing ||
         h.sphere_radius != ss.sphere_radius || h.particle_radius != scene.projectile.radius)
         Reader::fail("it belongs to another lattice or indenter (" + std::to_string(h.rows) +
                      " x " + std::to_string(h.columns) + " spheres)");
@@ -186,6 +211,7 @@ void load_state(const SavedState& saved, const Scene& scene, Surface& surface, R
     st.wear_normal_sum = r.get<double>();
     st.wear_scratch_sum = r.get<double>();
     st.applied_sum = r.get<double>();
+    if (surface.unbounded()) load_sites(r, surface);
     for_each_dynamic_array(surface.spheres, [&](auto& v) { r.get_array(v, v.size()); });
     // the pending contacts: how many is the first array's length
     Reader probe = r;

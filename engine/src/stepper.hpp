@@ -298,6 +298,7 @@ public:
         std::swap(cb_.sphere, cb_.previous);
         cb_.sphere.clear();
         find_contacts(surface_, p.x.x(), p.x.y(), p.x.z(), k_.reach, cb_.sphere);
+        if (cb_.last_touch.size() < sp.size()) cb_.last_touch.resize(sp.size(), -1);  // unbounded
         StepSums sums;
         const auto nc = static_cast<std::int32_t>(cb_.sphere.size());
         sums.candidates = nc;  // (the grid search's tests are not counted)

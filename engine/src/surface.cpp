@@ -1,89 +1,110 @@
-// Surface lattice and its cell grid (data layout: wearsim/surface.hpp).
+// Surface lattice and its storage (data layout: surface.hpp).
 #include "surface.hpp"
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <numeric>
+
+#include "wearsim/error.hpp"
 
 #include "wearsim/kernels/wear.hpp"
 
 namespace wearsim {
 
-std::int32_t CellGrid::max_in_box(double half) const {
-    const std::int32_t most = most_per_cell;  // O(1): runs on large patches ask every time
-    // A box of width 2 half overlaps at most floor(2 half / cell) + 2 cells per axis.
-    const auto per_axis = static_cast<std::int64_t>(std::floor(2.0 * half / cell_size)) + 2;
-    const std::int64_t cells = std::min<std::int64_t>(per_axis, nx) * std::min<std::int64_t>(per_axis, ny);
-    return static_cast<std::int32_t>(std::min<std::int64_t>(cells * most, cell_start.back()));
+std::int32_t Surface::max_within(double radius) const {
+    // A disc of radius r crosses at most floor(2 r / pitch) + 1 rows, each with at most
+    // floor(2 r / d) + 1 of its sites inside (one more each for a distance test that rounds a
+    // sphere at r in); O(1), so runs on large patches can ask every time.
+    const LatticeGeometry& g = lattice;
+    std::int64_t rows = static_cast<std::int64_t>(std::floor(2.0 * radius / g.row_pitch)) + 2;
+    std::int64_t per_row = static_cast<std::int64_t>(std::floor(2.0 * radius / g.spacing)) + 2;
+    if (g.bounded) {
+        rows = std::min(rows, g.row_hi - g.row_lo + 1);
+        per_row = std::min(per_row, g.columns());
+    }
+    return static_cast<std::int32_t>(
+        std::min<std::int64_t>(rows * per_row, std::numeric_limits<std::int32_t>::max()));
+}
+
+namespace {
+// Appends the undisturbed sphere of site (I, J) (z = z0 = 0) to the arrays.
+void append_sphere(SurfaceArrays& a, const LatticeGeometry& g, std::int64_t I, std::int64_t J,
+                   bool on_edge) {
+    a.x.push_back(g.x(I));
+    a.y.push_back(g.y(I, J));
+    for (auto* v : {&a.z, &a.z0, &a.vz, &a.xi_x, &a.xi_y, &a.xi_z, &a.kt, &a.wear_normal,
+                    &a.wear_scratch})
+        v->push_back(0.0);
+    a.flow_vertical.push_back(0);
+    a.flow_lateral.push_back(0);
+    a.on_edge.push_back(on_edge ? 1 : 0);
+    a.site.push_back(site_key(I, J));
+}
+}  // namespace
+
+std::int32_t Surface::add_site(std::int64_t I, std::int64_t J) {
+    const auto slot = static_cast<std::int32_t>(spheres.size());
+    if (spheres.size() >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+        throw RunError("the unbounded surface would store more than 2^31 spheres");
+    append_sphere(spheres, lattice, I, J, false);
+    slot_of_site.emplace(site_key(I, J), slot);
+    return slot;
 }
 
 Surface make_lattice_surface(const SurfaceSpec& spec) {
-    const int nx = spec.rows, ny = spec.columns;
-    const double d = spec.spacing;
-    const double row_pitch = d * std::sqrt(3.0) / 2.0;
-    const std::size_t n = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
-
-    // Lattice positions in row-major order (docs/model.md section 1).
-    std::vector<double> lx(n), ly(n);
-    for (int i = 0; i < nx; ++i) {
-        const int ri = i - nx / 2;
-        const double shift = (ri % 2 != 0) ? d / 2.0 : 0.0;
-        for (int j = 0; j < ny; ++j) {
-            const std::size_t k = static_cast<std::size_t>(i) * ny + j;
-            lx[k] = ri * row_pitch;
-            ly[k] = (j - ny / 2) * d + shift;
-        }
-    }
-
     Surface s;
     s.sphere_radius = spec.sphere_radius;
-    s.area_per_sphere = kernels::lattice_area_per_sphere(d);
-    s.x_extent[0] = *std::min_element(lx.begin(), lx.end());
-    s.x_extent[1] = *std::max_element(lx.begin(), lx.end());
-    s.y_extent[0] = *std::min_element(ly.begin(), ly.end());
-    s.y_extent[1] = *std::max_element(ly.begin(), ly.end());
+    s.area_per_sphere = kernels::lattice_area_per_sphere(spec.spacing);
+    LatticeGeometry& g = s.lattice;
+    g.spacing = spec.spacing;
+    g.row_pitch = spec.spacing * std::sqrt(3.0) / 2.0;
+    if (!spec.rows || !spec.columns) return s;  // unbounded: nothing stored yet
 
-    // Grid: square cells of one spacing (about one sphere per cell), half a cell of margin.
-    CellGrid& g = s.grid;
-    g.cell_size = d;
-    g.x_min = s.x_extent[0] - 0.5 * d;
-    g.y_min = s.y_extent[0] - 0.5 * d;
-    g.nx = static_cast<int>(std::floor((s.x_extent[1] - g.x_min) / d)) + 1;
-    g.ny = static_cast<int>(std::floor((s.y_extent[1] - g.y_min) / d)) + 1;
-    std::vector<std::int32_t> cell_of(n);
-    g.cell_start.assign(static_cast<std::size_t>(g.nx) * g.ny + 1, 0);
-    for (std::size_t k = 0; k < n; ++k) {
-        const int cx = std::min(g.nx - 1, static_cast<int>((lx[k] - g.x_min) / d));
-        const int cy = std::min(g.ny - 1, static_cast<int>((ly[k] - g.y_min) / d));
-        cell_of[k] = cy * g.nx + cx;
-        ++g.cell_start[cell_of[k] + 1];
-    }
-    for (std::size_t c = 1; c < g.cell_start.size(); ++c) {
-        g.most_per_cell = std::max(g.most_per_cell, g.cell_start[c]);  // still counts here
-        g.cell_start[c] += g.cell_start[c - 1];
-    }
-
-    // Counting sort into cell order (stable: lattice order within a cell).
+    const int nx = *spec.rows, ny = *spec.columns;
+    g.bounded = true;
+    g.row_lo = -(nx / 2);
+    g.row_hi = nx - 1 - nx / 2;
+    g.column_lo = -(ny / 2);
+    g.column_hi = ny - 1 - ny / 2;
     SurfaceArrays& a = s.spheres;
-    a.x.resize(n); a.y.resize(n);
-    a.z.assign(n, 0.0); a.z0.assign(n, 0.0); a.vz.assign(n, 0.0);
-    a.xi_x.assign(n, 0.0); a.xi_y.assign(n, 0.0); a.xi_z.assign(n, 0.0); a.kt.assign(n, 0.0);
-    a.wear_normal.assign(n, 0.0); a.wear_scratch.assign(n, 0.0);
-    a.flow_vertical.assign(n, 0); a.flow_lateral.assign(n, 0);
-    a.on_edge.resize(n); a.lattice_index.resize(n); a.site.resize(n);
-    std::vector<std::int32_t> next(g.cell_start.begin(), g.cell_start.end() - 1);
-    for (std::size_t k = 0; k < n; ++k) {
-        const std::int32_t p = next[cell_of[k]]++;
-        const int i = static_cast<int>(k / ny), j = static_cast<int>(k % ny);
-        a.x[p] = lx[k];
-        a.y[p] = ly[k];
-        a.on_edge[p] = (i == 0 || i == nx - 1 || j == 0 || j == ny - 1) ? 1 : 0;
-        a.lattice_index[p] = static_cast<std::int32_t>(k);
-        a.site[p] = site_key(i - nx / 2, j - ny / 2);
+    const std::size_t n = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+    for (auto* v : {&a.x, &a.y, &a.z, &a.z0, &a.vz, &a.xi_x, &a.xi_y, &a.xi_z, &a.kt,
+                    &a.wear_normal, &a.wear_scratch})
+        v->reserve(n);
+    for (auto* v : {&a.flow_vertical, &a.flow_lateral, &a.on_edge}) v->reserve(n);
+    a.site.reserve(n);
+    // in site order, I major: slot (I - row_lo) ny + (J - column_lo), the lattice order
+    for (std::int64_t I = g.row_lo; I <= g.row_hi; ++I)
+        for (std::int64_t J = g.column_lo; J <= g.column_hi; ++J)
+            append_sphere(a, g, I, J,
+                          I == g.row_lo || I == g.row_hi || J == g.column_lo || J == g.column_hi);
+    s.x_extent[0] = g.x(g.row_lo);
+    s.x_extent[1] = g.x(g.row_hi);
+    s.y_extent[0] = s.y_extent[1] = a.y[0];
+    for (const double y : a.y) {
+        s.y_extent[0] = std::min(s.y_extent[0], y);
+        s.y_extent[1] = std::max(s.y_extent[1], y);
     }
     return s;
 }
 
+namespace {
+// The stored spheres in site order: the storage order of a finite patch; sorted for the
+// unbounded lattice, whose spheres are stored in the order the searches reached them.
+std::vector<std::int32_t> site_order(const Surface& surface) {
+    std::vector<std::int32_t> order(surface.spheres.size());
+    std::iota(order.begin(), order.end(), 0);
+    if (surface.unbounded())
+        std::sort(order.begin(), order.end(), [&](std::int32_t u, std::int32_t v) {
+            return surface.spheres.site[u] < surface.spheres.site[v];
+        });
+    return order;
+}
+}  // namespace
+
 double wear_volume(const Surface& surface) {
+    if (surface.unbounded()) return wear_volume(surface, site_order(surface));
     const auto& a = surface.spheres;
     double sum = 0.0;
     for (std::size_t i = 0; i < a.size(); ++i) sum += a.z0[i] - a.z[i];
@@ -103,6 +124,15 @@ double crater_depth(const Surface& surface) {
 
 void reset(Surface& surface) {
     SurfaceArrays& a = surface.spheres;
+    if (surface.unbounded()) {  // back to no sphere stored (the arrays keep their capacity)
+        for (auto* v : {&a.x, &a.y, &a.z, &a.z0, &a.vz, &a.xi_x, &a.xi_y, &a.xi_z, &a.kt,
+                        &a.wear_normal, &a.wear_scratch})
+            v->clear();
+        for (auto* v : {&a.flow_vertical, &a.flow_lateral, &a.on_edge}) v->clear();
+        a.site.clear();
+        surface.slot_of_site.clear();
+        return;
+    }
     a.z = a.z0;
     for (auto* v : {&a.vz, &a.xi_x, &a.xi_y, &a.xi_z, &a.kt, &a.wear_normal, &a.wear_scratch})
         std::fill(v->begin(), v->end(), 0.0);
@@ -125,6 +155,7 @@ double crater_depth(const Surface& surface, std::span<const std::int32_t> change
 }
 
 void reset(Surface& surface, std::span<const std::int32_t> changed) {
+    if (surface.unbounded()) return reset(surface);
     SurfaceArrays& a = surface.spheres;
     for (const std::int32_t i : changed) {
         a.z[i] = a.z0[i];
@@ -136,18 +167,12 @@ void reset(Surface& surface, std::span<const std::int32_t> changed) {
 
 SurfaceSnapshot snapshot(const Surface& surface) {
     const SurfaceArrays& a = surface.spheres;
-    const std::size_t n = a.size();
     SurfaceSnapshot s;
-    s.x.resize(n);
-    s.y.resize(n);
-    s.z.resize(n);
-    s.z0.resize(n);
-    for (std::size_t i = 0; i < n; ++i) {
-        const auto k = static_cast<std::size_t>(a.lattice_index[i]);
-        s.x[k] = a.x[i];
-        s.y[k] = a.y[i];
-        s.z[k] = a.z[i];
-        s.z0[k] = a.z0[i];
+    for (const std::int32_t i : site_order(surface)) {
+        s.x.push_back(a.x[i]);
+        s.y.push_back(a.y[i]);
+        s.z.push_back(a.z[i]);
+        s.z0.push_back(a.z0[i]);
     }
     return s;
 }

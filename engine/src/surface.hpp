@@ -1,10 +1,19 @@
-// Data layout of the surface: structure-of-arrays storage of the spheres, sorted by the cells
-// of a uniform 2-D grid, so that the spheres under the particle's footprint are a few
-// contiguous index ranges. Allocated once per run; nothing here allocates during a step.
+// Data layout of the surface: structure-of-arrays storage of the spheres, and the lattice
+// geometry that finds the spheres under the particle by arithmetic on their site indices.
+//
+// A finite patch (surface.rows x surface.columns) stores every sphere, in site order. The
+// unbounded lattice (no rows and columns) stores only the spheres a search has reached: an
+// undisturbed sphere's position follows from its site, so a search computes it and stores the
+// sphere (at z = z0 = 0) the first time it comes within the search radius. A hash map finds
+// the slot of a stored site. Either way a search visits the spheres in site order, with the
+// same position arithmetic, so the two give the same numbers wherever the crater stays inside
+// the patch (tests/test_grid.cpp, tests/test_step_loops.cpp).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <span>
+#include <unordered_map>
 #include <vector>
 
 #include "wearsim/results.hpp"
@@ -12,40 +21,46 @@
 
 namespace wearsim {
 
-// Uniform 2-D cell grid over the lattice (x, y never change; only z does, by wear).
-// Cell (cx, cy) holds the sphere indices [cell_start[c], cell_start[c+1]), c = cy*nx + cx.
-struct CellGrid {
-    double x_min = 0, y_min = 0;  // lower corner of cell (0, 0) [m]
-    double cell_size = 0;         // [m]
-    int nx = 0, ny = 0;           // cells along x and y
-    std::vector<std::int32_t> cell_start;
-    std::int32_t most_per_cell = 0;  // the fullest cell's count (set with cell_start)
+// The ordered key of lattice site (I, J): I major, J minor.
+constexpr std::int64_t site_key(std::int64_t I, std::int64_t J) {
+    return I * (std::int64_t{1} << 32) + (J + (std::int64_t{1} << 31));
+}
+constexpr std::int64_t site_row(std::int64_t key) { return key >> 32; }
+constexpr std::int64_t site_column(std::int64_t key) {
+    return (key & 0xFFFFFFFF) - (std::int64_t{1} << 31);
+}
+// The lane (0..7) of site (I, J): 3 I + J mod 8, so that the nearest neighbours of a site (J +-
+// 1 in its row, and the rows I +- 1) never share its lane and the lanes fill evenly.
+constexpr int site_lane(std::int64_t key) {
+    return static_cast<int>(((3 * site_row(key) + site_column(key)) % 8 + 8) % 8);
+}
 
-    // Calls f(begin, end) for the index range of each cell that overlaps the box
-    // [x0, x1] x [y0, y1]. Ranges of consecutive cells in a row are merged into one.
-    template <class F>
-    void for_each_range(double x0, double x1, double y0, double y1, F&& f) const {
-        const int cx0 = clamp_cell(x0, x_min, nx), cx1 = clamp_cell(x1, x_min, nx);
-        const int cy0 = clamp_cell(y0, y_min, ny), cy1 = clamp_cell(y1, y_min, ny);
-        for (int cy = cy0; cy <= cy1; ++cy) {
-            const std::int32_t b = cell_start[cy * nx + cx0];
-            const std::int32_t e = cell_start[cy * nx + cx1 + 1];
-            if (e > b) f(b, e);
-        }
+// The triangular lattice of docs/model.md section 1 in site indices: row I at
+// x = I d sqrt(3)/2, site J of it at y = J d + s, s = d/2 on odd I. A finite patch of nx rows of
+// ny spheres holds I in [-floor(nx/2), nx - 1 - floor(nx/2)], J likewise with ny.
+struct LatticeGeometry {
+    double spacing = 0;    // d [m]
+    double row_pitch = 0;  // d sqrt(3)/2 [m]
+    bool bounded = false;  // a finite patch
+    std::int64_t row_lo = 0, row_hi = -1, column_lo = 0, column_hi = -1;  // the patch's sites
+    // Unbounded: sites with |I|, |J| below this (site_key packs J in 32 bits), i.e. some
+    // 2^30 spacings from the origin, kilometres at any lattice the engine can run.
+    static constexpr std::int64_t kSiteLimit = std::int64_t{1} << 30;
+
+    double x(std::int64_t I) const { return static_cast<double>(I) * row_pitch; }
+    double shift(std::int64_t I) const { return I % 2 != 0 ? spacing / 2.0 : 0.0; }
+    double y(std::int64_t I, std::int64_t J) const {
+        return static_cast<double>(J) * spacing + shift(I);
     }
-    // Upper bound of the number of spheres any box of half-width `half` can return.
-    std::int32_t max_in_box(double half) const;
-
-private:
-    int clamp_cell(double v, double lo, int n) const {
-        const double c = (v - lo) / cell_size;
-        if (!(c > 0.0)) return 0;  // also NaN
-        return c >= n ? n - 1 : static_cast<int>(c);
+    std::int64_t columns() const { return column_hi - column_lo + 1; }
+    // The slot of site (I, J) of a finite patch: sites are stored in site order.
+    std::int32_t patch_slot(std::int64_t I, std::int64_t J) const {
+        return static_cast<std::int32_t>((I - row_lo) * columns() + (J - column_lo));
     }
 };
 
-// Surface spheres, structure of arrays, in grid-cell order. Each sphere has at most one
-// contact (the particle), so the per-contact tangential spring is stored per sphere.
+// Surface spheres, structure of arrays. Each sphere has at most one contact (the particle), so
+// the per-contact tangential spring is stored per sphere.
 struct SurfaceArrays {
     std::vector<double> x, y;           // centre, fixed [m]
     std::vector<double> z, z0;          // centre height now and at t = 0 [m]
@@ -56,11 +71,10 @@ struct SurfaceArrays {
     std::vector<double> wear_scratch;   // accumulated dz_x iL [m]
     std::vector<std::uint8_t> flow_vertical, flow_lateral;  // flags of the last evaluation
     std::vector<std::uint8_t> on_edge;  // sphere on the patch boundary (row or column 0 / last)
-    std::vector<std::int32_t> lattice_index;  // row-major lattice index i*ny + j
-    // The sphere's site of the infinite lattice, (I, J) = (i - floor(nx/2), j - floor(ny/2)),
-    // as one ordered key (site_key), and the lane of the fast loop's sums it always goes to
-    // (site_lane): both depend on the site only, not on the patch or on the neighbour list, so
-    // the fast loop adds the same contributions in the same order whatever list holds them.
+    // The sphere's site (I, J) as one ordered key (site_key), and through it the lane of the
+    // fast loop's sums it always goes to (site_lane): both depend on the site only, not on the
+    // patch, the storage order or the neighbour list, so the fast loop adds the same
+    // contributions in the same order whatever list holds them.
     std::vector<std::int64_t> site;
 
     std::size_t size() const { return x.size(); }
@@ -68,45 +82,93 @@ struct SurfaceArrays {
 
 struct Surface {
     SurfaceArrays spheres;
-    CellGrid grid;
+    LatticeGeometry lattice;
+    // Unbounded lattice: the slot of each stored site (site_key -> index into `spheres`).
+    std::unordered_map<std::int64_t, std::int32_t> slot_of_site;
     double sphere_radius = 0;     // r_s [m]
     double area_per_sphere = 0;   // a_s [m^2]
-    double x_extent[2]{}, y_extent[2]{};  // range of sphere centres [m]
+    double x_extent[2]{}, y_extent[2]{};  // range of sphere centres of a finite patch [m]
+
+    bool unbounded() const { return !lattice.bounded; }
+    // Upper bound of the number of spheres any search of radius `radius` can return.
+    std::int32_t max_within(double radius) const;
+    // Stores the undisturbed sphere of site (I, J) (unbounded lattice; not stored yet) and
+    // returns its slot.
+    std::int32_t add_site(std::int64_t I, std::int64_t J);
 };
 
-// The ordered key of lattice site (I, J): I major, J minor.
-constexpr std::int64_t site_key(std::int64_t I, std::int64_t J) {
-    return I * (std::int64_t{1} << 32) + (J + (std::int64_t{1} << 31));
-}
-// The lane (0..7) of site (I, J): 3 I + J mod 8, so that the nearest neighbours of a site (J +-
-// 1 in its row, and the rows I +- 1) never share its lane and the lanes fill evenly.
-constexpr int site_lane(std::int64_t key) {
-    const std::int64_t I = key >> 32, J = (key & 0xFFFFFFFF) - (std::int64_t{1} << 31);
-    return static_cast<int>(((3 * I + J) % 8 + 8) % 8);
-}
-
-// The triangular lattice of docs/model.md section 1: row i at x = (i - floor(nx/2)) d sqrt(3)/2,
-// sphere j at y = (j - floor(ny/2)) d + s, s = d/2 on odd (i - floor(nx/2)); z = 0.
+// The lattice of docs/model.md section 1: a finite patch of spec.rows x spec.columns spheres
+// (all stored, in site order), or without rows and columns the unbounded lattice (none stored
+// yet). z = z0 = 0.
 Surface make_lattice_surface(const SurfaceSpec& spec);
 
-// Appends to `out` (push_back) the index of every sphere whose centre is closer than `reach`
-// to the point (px, py, pz): the contacts of a particle there, with reach = R_p + r_s. Only the
-// cells under the footprint box are searched.
-template <class Out>
-void find_contacts(const Surface& surface, double px, double py, double pz, double reach,
-                   Out& out) {
-    const SurfaceArrays& a = surface.spheres;
-    const double reach2 = reach * reach;
-    surface.grid.for_each_range(px - reach, px + reach, py - reach, py + reach,
-                                [&](std::int32_t begin, std::int32_t end) {
-        for (std::int32_t i = begin; i < end; ++i) {
+// Calls f(slot) for every sphere whose centre is closer than `radius` to (px, py, pz), in site
+// order. On the unbounded lattice a sphere not yet stored stands at its undisturbed position
+// and is stored when it is found. No sphere is ever above z = 0 (wear only lowers them), which
+// bounds the rows and sites a search visits; the distance test itself is exact, in the same
+// arithmetic as the contact law's (dx^2 + dy^2 + dz^2 < radius^2).
+template <class F>
+void for_each_sphere_within(Surface& surface, double px, double py, double pz, double radius,
+                            F&& f) {
+    if (!(std::isfinite(px) && std::isfinite(py) && std::isfinite(pz))) return;
+    const LatticeGeometry& g = surface.lattice;
+    SurfaceArrays& a = surface.spheres;
+    const double r2 = radius * radius;
+    // the horizontal reach: a sphere at z <= 0 is at least max(pz, 0) below the particle
+    const double above = pz > 0.0 ? pz : 0.0;
+    const double h2 = r2 - above * above;
+    if (!(h2 > 0.0)) return;
+    const double h = std::sqrt(h2);
+    // Rows and sites are widened by one on each side: the visit is a superset of the spheres
+    // within the radius whatever the rounding of these bounds, and the test below decides.
+    double i0 = std::floor((px - h) / g.row_pitch) - 1.0, i1 = std::ceil((px + h) / g.row_pitch) + 1.0;
+    const double lo = g.bounded ? static_cast<double>(g.row_lo) : -double(LatticeGeometry::kSiteLimit);
+    const double hi = g.bounded ? static_cast<double>(g.row_hi) : double(LatticeGeometry::kSiteLimit);
+    i0 = std::max(i0, lo);
+    i1 = std::min(i1, hi);
+    if (!(i0 <= i1)) return;  // (before the casts: far off the patch, i0 may be any size)
+    for (auto I = static_cast<std::int64_t>(i0); I <= static_cast<std::int64_t>(i1); ++I) {
+        const double dxr = px - g.x(I);
+        const double rest = h2 - dxr * dxr;
+        const double half = rest > 0.0 ? std::sqrt(rest) : 0.0;
+        const double s = g.shift(I);
+        double j0 = std::floor((py - s - half) / g.spacing) - 1.0;
+        double j1 = std::ceil((py - s + half) / g.spacing) + 1.0;
+        const double clo = g.bounded ? static_cast<double>(g.column_lo) : -double(LatticeGeometry::kSiteLimit);
+        const double chi = g.bounded ? static_cast<double>(g.column_hi) : double(LatticeGeometry::kSiteLimit);
+        j0 = std::max(j0, clo);
+        j1 = std::min(j1, chi);
+        if (!(j0 <= j1)) continue;
+        for (auto J = static_cast<std::int64_t>(j0); J <= static_cast<std::int64_t>(j1); ++J) {
+            std::int32_t i;
+            if (g.bounded) {
+                i = g.patch_slot(I, J);
+            } else {
+                const auto it = surface.slot_of_site.find(site_key(I, J));
+                if (it == surface.slot_of_site.end()) {
+                    // undisturbed: x, y from the site, z = 0
+                    const double dx = px - g.x(I), dy = py - g.y(I, J), dz = pz - 0.0;
+                    if (dx * dx + dy * dy + dz * dz < r2) f(surface.add_site(I, J));
+                    continue;
+                }
+                i = it->second;
+            }
             const double dx = px - a.x[i], dy = py - a.y[i], dz = pz - a.z[i];
-            if (dx * dx + dy * dy + dz * dz < reach2) out.push_back(i);
+            if (dx * dx + dy * dy + dz * dz < r2) f(i);
         }
-    });
+    }
 }
 
-// Wear volume a_s sum_i (z0 - z_i) (Eq. 6).
+// Appends to `out` (push_back) the index of every sphere whose centre is closer than `reach`
+// to the point (px, py, pz), in site order: the contacts of a particle there, with
+// reach = R_p + r_s.
+template <class Out>
+void find_contacts(Surface& surface, double px, double py, double pz, double reach, Out& out) {
+    for_each_sphere_within(surface, px, py, pz, reach, [&](std::int32_t i) { out.push_back(i); });
+}
+
+// Wear volume a_s sum_i (z0 - z_i) (Eq. 6), summed in site order (so the same on a patch and
+// on the unbounded lattice, where the spheres not stored add exact zeros).
 double wear_volume(const Surface& surface);
 // The same over the spheres `changed`, summed in their order, when no other sphere has moved
 // (the others add exact zeros), in time independent of the patch size. In site order (as the
@@ -117,12 +179,14 @@ double wear_volume(const Surface& surface, std::span<const std::int32_t> changed
 double crater_depth(const Surface& surface);
 double crater_depth(const Surface& surface, std::span<const std::int32_t> changed);
 
-// Every per-sphere state back to t = 0 (x, y, z0, the grid and the edge flags do not change);
-// or only the spheres `changed`, when no other sphere has changed since the last reset.
+// Every per-sphere state back to t = 0 (x, y, z0 and the edge flags do not change; the
+// unbounded lattice forgets its stored spheres); or only the spheres `changed`, when no other
+// sphere has changed since the last reset (on the unbounded lattice: the same as reset()).
 void reset(Surface& surface);
 void reset(Surface& surface, std::span<const std::int32_t> changed);
 
-// The surface in lattice order (row-major), for output.
+// The surface for output: a finite patch in lattice order (row-major), the unbounded lattice's
+// stored spheres (those a search reached) in site order.
 SurfaceSnapshot snapshot(const Surface& surface);
 
 }  // namespace wearsim

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -34,7 +35,8 @@ struct ConvergeRung {
     int level = 0;
     double load = 0;     // scratch: the ladder's load [N]; impact: 0
     double dt = 0, sphere_radius = 0, spacing = 0;
-    int rows = 0, columns = 0, aims = 1;
+    std::optional<int> rows, columns;  // of the patch; empty on the unbounded lattice
+    int aims = 1;
     double wall_time = 0;       // impact: summed over the aims; scratch: indentation + scratch [s]
     std::int64_t steps = 0;     // impact: per impact, mean; scratch: the scratch's steps
     // impact: mean over the aims and its standard error; scratch: added during the scratch

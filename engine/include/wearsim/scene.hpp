@@ -18,8 +18,12 @@ namespace wearsim {
 struct SurfaceSpec {
     double sphere_radius = 0.25e-3;      // r_s [m]
     double spacing = 0.6e-3;             // d, nearest-neighbour spacing [m]; must be >= 2 r_s
-    int rows = 179;                      // rows along x (nx)
-    int columns = 28;                    // spheres per row, along y (ny)
+    // A finite patch of rows x columns spheres (the paper's is 179 x 28), or, with both empty,
+    // the unbounded lattice (docs/model.md section 1): no edge, only the spheres the particle
+    // reaches are stored.
+    std::optional<int> rows;             // rows along x (nx)
+    std::optional<int> columns;          // spheres per row, along y (ny)
+    bool unbounded() const { return !rows && !columns; }
     double hardness = 1.7e9;             // H [Pa]
     double youngs_modulus = 200e9;       // E_s [Pa]
     double poisson_ratio = 0.3;          // nu_s
