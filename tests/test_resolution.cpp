@@ -120,6 +120,31 @@ void expect_estimate_brackets_the_ladder(double angle_deg) {
         EXPECT_GE(measured, 0.5 * rungs[k].estimated_error) << "r_s " << rungs[k].rs;
         EXPECT_LE(measured, 1.1 * rungs[k].estimated_error) << "r_s " << rungs[k].rs;
     }
+    // surface.sphere_radius = "auto" at a tolerance of 10 %: the rule's lattice (about 10 um)
+    // on the unbounded lattice, the same 8 aims, is within 10 % of the ladder's limit, and its
+    // runs do not flag themselves under-resolved. (The limit is the ladder's own, from rungs
+    // down to 11 um. The rule aims at 0.9 of the tolerance, and is meant to be tight: the
+    // distance comes out close to that.)
+    wearsim::Scene s = wearsim::test::fig5_oblique(angle_deg);
+    s.surface.rows.reset();
+    s.surface.columns.reset();
+    s.surface.sphere_radius_auto = true;
+    s.run.resolution_tolerance = 0.1;
+    s.run.dt.reset();
+    s.run.surface_snapshot = false;
+    const wearsim::Scene lattice = wearsim::resolve_lattice(s);
+    double wv = 0;
+    wearsim::Workspace w;
+    for (int a = 0; a < 8; ++a) {
+        s.impact.aim = wearsim::aim_point(wearsim::kDefaultAimSeed, a, lattice.surface.spacing);
+        const wearsim::ImpactResult res = wearsim::run_impact(s, w);
+        EXPECT_FALSE(res.resolution.under_resolved) << res.resolution.estimated_error;
+        EXPECT_EQ(res.resolution.sphere_radius, lattice.surface.sphere_radius);
+        wv += res.wear_volume / 8;
+    }
+    std::printf("%4.0f deg  auto r_s %6.2f um  WV %.4e  distance to the limit %.3f\n", angle_deg,
+                lattice.surface.sphere_radius * 1e6, wv, (limit - wv) / limit);
+    EXPECT_LE(std::abs(limit - wv) / limit, 0.1);
 }
 
 TEST(ResolutionLadder, EstimateBracketsTheDistanceToTheLimitAt45Degrees) {

@@ -370,7 +370,7 @@ TEST(scene_file, UnknownKeyListsTheKnownOnes) {
     EXPECT_EQ(e.key(), "surface.colour");
     EXPECT_EQ(what(e),
               "surface.colour: expected a known scene key (keys of [surface]: sphere_radius, "
-              "spacing, rows, columns, hardness, youngs_modulus, poisson_ratio, friction, "
+              "spacing, spacing_ratio, rows, columns, hardness, youngs_modulus, poisson_ratio, friction, "
               "shear_hardness_ratio)");
 }
 
@@ -788,7 +788,8 @@ TEST(scene_echo, EveryKeyIsEchoedAndLoadsBackToTheSameScene) {
     const std::vector<std::string> echoed = keys_of(wearsim::scene_to_toml(s));
     for (const std::string& key : wearsim::scene_keys()) {
         const bool scratch_key = key.starts_with("indentation.") || key.starts_with("scratch.");
-        const bool unset = key == "projectile.poisson_ratio";  // the surface's (rigid particle)
+        const bool unset = key == "projectile.poisson_ratio" ||  // the surface's (rigid particle)
+                           key == "surface.spacing_ratio";  // only with sphere_radius = "auto"
         EXPECT_EQ(std::find(echoed.begin(), echoed.end(), key) != echoed.end(),
                   !scratch_key && !unset)
             << key;
@@ -834,7 +835,8 @@ record_every = 20
     for (const std::string& key : wearsim::scene_keys()) {
         const bool expected = !key.starts_with("impact.") && key != "scratch.distance" &&
                               key != "projectile.youngs_modulus" &&
-                              key != "projectile.poisson_ratio";
+                              key != "projectile.poisson_ratio" &&
+                              key != "surface.spacing_ratio";
         EXPECT_EQ(std::find(echoed.begin(), echoed.end(), key) != echoed.end(), expected) << key;
     }
 }
@@ -890,4 +892,55 @@ TEST(scene_file, RowsAndColumnsBothOrNeither) {
     e = parse_error(with_line("columns", ""));
     EXPECT_EQ(e.key(), "surface.columns");
     EXPECT_NE(what(e).find("neither for the unbounded lattice"), std::string::npos) << what(e);
+}
+
+// surface.sphere_radius = "auto": no spacing (spacing_ratio instead), the unbounded lattice,
+// impacts only, a lattice a run can afford; the echo keeps "auto" and the ratio.
+TEST(scene_file, AutomaticSphereRadius) {
+    const std::string open = [] {
+        std::istringstream in(kBase);
+        std::string out;
+        for (std::string line; std::getline(in, line);)
+            if (line.rfind("rows", 0) != 0 && line.rfind("columns", 0) != 0 &&
+                line.rfind("spacing", 0) != 0 && line.rfind("sphere_radius", 0) != 0)
+                out += line + "\n";
+        return out;
+    }();
+    const auto with_surface = [&](const std::string& lines) {
+        const std::size_t at = open.find("[surface]\n") + 10;
+        return open.substr(0, at) + lines + open.substr(at);
+    };
+    const Scene a = wearsim::parse_scene(with_surface("sphere_radius = \"auto\"\nspacing_ratio = 3\n"),
+                                         {{"run.resolution_tolerance", "0.1"}});
+    EXPECT_TRUE(a.surface.sphere_radius_auto);
+    EXPECT_EQ(a.surface.spacing_ratio, 3.0);
+    EXPECT_NO_THROW(wearsim::validate(a));
+    expect_round_trip(a);
+    const std::string echo = wearsim::scene_to_toml(a);
+    EXPECT_NE(echo.find("sphere_radius = \"auto\""), std::string::npos) << echo;
+    EXPECT_EQ(echo.find("spacing ="), std::string::npos) << echo;
+    // the rule's lattice: its flow overlap is the tolerance times the plastic penetration
+    const Scene r = wearsim::resolve_lattice(a);
+    EXPECT_FALSE(r.surface.sphere_radius_auto);
+    EXPECT_EQ(r.surface.spacing, 3.0 * r.surface.sphere_radius);
+    EXPECT_NEAR(wearsim::flow_overlap(r), 0.9 * 0.1 * wearsim::plastic_penetration(a),
+                1e-12 * wearsim::plastic_penetration(a));
+
+    auto e = parse_error(with_surface("sphere_radius = \"auto\"\nspacing = \"1 mm\"\n"));
+    EXPECT_EQ(e.key(), "surface.spacing");
+    EXPECT_NE(what(e).find("spacing_ratio"), std::string::npos) << what(e);
+    e = parse_error(with_surface("sphere_radius = \"10 um\"\nspacing = \"24 um\"\nspacing_ratio = 2.4\n"));
+    EXPECT_EQ(e.key(), "surface.spacing_ratio");
+    e = parse_error(with_surface("sphere_radius = \"10 um\"\n"));
+    EXPECT_EQ(e.key(), "surface.spacing");
+    EXPECT_NE(what(e).find("required key is missing"), std::string::npos) << what(e);
+    e = parse_error(with_surface("sphere_radius = \"auto\"\nspacing_ratio = 1.5\n"));
+    EXPECT_EQ(e.key(), "surface.spacing_ratio");
+    e = parse_error(with_surface("sphere_radius = \"auto\"\nrows = 30\ncolumns = 30\n"));
+    EXPECT_EQ(e.key(), "surface.rows");
+    EXPECT_NE(what(e).find("unbounded"), std::string::npos) << what(e);
+    // 0.02 % asks for r_s ~ 0.1 um: ~3e7 contacts per step, more than a run can afford
+    e = parse_error(with_surface("sphere_radius = \"auto\"\n"), {{"run.resolution_tolerance", "0.0002"}});
+    EXPECT_EQ(e.key(), "surface.sphere_radius");
+    EXPECT_NE(what(e).find("contacts per step"), std::string::npos) << what(e);
 }

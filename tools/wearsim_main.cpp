@@ -80,6 +80,10 @@ void print_summary(const fs::path& scene_file, const wearsim::Scene& scene, cons
         std::printf("  resolution            %.3g spheres across the contact, WV error <= %.3g %%%s\n",
                     r.resolution.spheres_across_contact, 100 * r.resolution.estimated_error,
                     r.resolution.under_resolved ? " (under-resolved)" : "");
+    std::printf("  lattice               r_s %.4g um, d %.4g um%s, %s\n",
+                r.resolution.sphere_radius * 1e6, r.resolution.spacing * 1e6,
+                scene.surface.sphere_radius_auto ? " (auto)" : "",
+                scene.surface.unbounded() ? "unbounded" : "finite patch");
     std::printf("  wall time             %.3g s\n", r.wall_time);
     std::printf("  results in %s (summary.json, history.csv, surface.csv)\n", out.string().c_str());
 }

@@ -202,6 +202,10 @@ class Setup:
         s, p, im, run = sc["surface"], sc["projectile"], sc["impact"], sc["run"]
         self.rs = float(s["sphere_radius"])
         self.d = float(s["spacing"])
+        if "rows" not in s or "columns" not in s:
+            sys.exit("compare.py: LAMMPS needs a finite patch; give the scene surface.rows and "
+                     "surface.columns (the unbounded lattice gives the same numbers as a patch "
+                     "that holds the crater)")
         self.rows = int(s["rows"])
         self.columns = int(s["columns"])
         self.H = float(s["hardness"])

@@ -210,8 +210,10 @@ const ConvergeLadder& ConvergeStudy::ladder(const std::string& name, double load
     throw RunError("no " + name + " ladder in this convergence study");
 }
 
-ConvergeStudy run_convergence(const Scene& scene, const ConvergeOptions& o) {
-    validate(scene);
+ConvergeStudy run_convergence(const Scene& input, const ConvergeOptions& o) {
+    validate(input);
+    // surface.sphere_radius = "auto": the ladders start from the lattice the rule chose
+    const Scene scene = resolve_lattice(input);
     if (o.dt_levels < 0 || o.dt_levels > 12)
         throw InputError("--dt-levels", std::to_string(o.dt_levels), "0 to 12 rungs");
     if (o.resolution_levels < 0 || o.resolution_levels > 16)

@@ -22,8 +22,9 @@ ImpactResult run_impact(const Scene& scene, HistoryObserver* history) {
     return run_impact(scene, workspace, history);
 }
 
-ImpactResult run_impact(const Scene& scene, Workspace& workspace, HistoryObserver* history) {
-    validate(scene);
+ImpactResult run_impact(const Scene& input, Workspace& workspace, HistoryObserver* history) {
+    validate(input);
+    const Scene scene = resolve_lattice(input);  // r_s and d of surface.sphere_radius = "auto"
     if (!workspace.storage_) workspace.storage_ = std::make_unique<Workspace::Storage>();
     return detail::with_laws(scene, [&](const auto& laws) {
         return detail::run_impact_with(scene, workspace.storage_->impact, laws, history);
@@ -38,7 +39,7 @@ std::string resolution_warning(const Scene& scene, const ImpactResult& result) {
     // lattice too (a coarse lattice sinks deeper elastically), so this is the coarsest lattice
     // worth trying, not a guarantee.
     const double scale = scene.run.resolution_tolerance / r.estimated_error;
-    const double rs = scene.surface.sphere_radius * scale, d = scene.surface.spacing * scale;
+    const double rs = r.sphere_radius * scale, d = r.spacing * scale;  // the run's lattice
     std::string m = "the surface lattice under-resolves this contact: the wear volume may be off by ";
     m += r.estimated_error >= 1.0 ? "100 % or more" : detail::format_g(100 * r.estimated_error, 2) + " %";
     m += " against its resolution limit (" + detail::format_g(r.spheres_across_contact, 2) +

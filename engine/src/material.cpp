@@ -116,6 +116,51 @@ double flow_overlap(const Scene& s) {
                          kernels::HertzNormal::from(cm.effective_modulus, cm.effective_radius));
 }
 
+double plastic_penetration(const Scene& s) {
+    const double vn = s.impact.speed * std::sin(s.impact.angle);
+    return vn * std::sqrt(particle_mass(s) / (2.0 * kPi * s.projectile.radius * s.surface.hardness));
+}
+
+// The rule of docs/accuracy.md, "Automatic resolution": the resolution estimate of a run is
+// delta_f / max_depth (engine/src/resolution.hpp), and max_depth >= h (the elastic sinking
+// only adds to the plastic penetration), so delta_f(r_s) = tol h keeps it within tol. The
+// estimate itself was 0.86-1.02 of the measured error near normal incidence (0.95-0.97 at 45
+// deg) on the calibration ladders, and an 8-aim mean carries a few % of aim noise, so the rule
+// aims at kAutoMargin = 0.9 of the tolerance: at 10 %, the 45 deg Fig. 5 ladder measured a
+// distance of 10.1 % of its limit without it (tests/test_resolution.cpp). delta_f
+// grows with r_s at fixed d / r_s (as r_s where R_p >> r_s, as r_s^(4/3) beyond), so r_s is
+// found by bisection on it, in log r_s: 200 halvings from [1e-9 R_p, R_p] pin it to the last
+// bit, deterministically.
+double auto_sphere_radius(const Scene& scene) {
+    constexpr double kAutoMargin = 0.9;
+    Scene s = scene;
+    const double target =
+        kAutoMargin * scene.run.resolution_tolerance * plastic_penetration(scene);
+    auto overlap_at = [&](double rs) {
+        s.surface.sphere_radius = rs;
+        s.surface.spacing = scene.surface.spacing_ratio * rs;
+        return flow_overlap(s);
+    };
+    double lo = 1e-9 * scene.projectile.radius, hi = scene.projectile.radius;
+    if (overlap_at(hi) <= target) return hi;
+    if (!(overlap_at(lo) < target)) return lo;
+    for (int k = 0; k < 200; ++k) {
+        const double mid = std::sqrt(lo * hi);
+        if (!(mid > lo && mid < hi)) break;
+        (overlap_at(mid) <= target ? lo : hi) = mid;
+    }
+    return lo;
+}
+
+Scene resolve_lattice(const Scene& scene) {
+    if (!scene.surface.sphere_radius_auto) return scene;
+    Scene s = scene;
+    s.surface.sphere_radius = auto_sphere_radius(scene);
+    s.surface.spacing = scene.surface.spacing_ratio * s.surface.sphere_radius;
+    s.surface.sphere_radius_auto = false;
+    return s;
+}
+
 // dt = "auto" (docs/accuracy.md, "dt = auto"): impact_time_step or scratch_time_step above.
 double auto_time_step(const Scene& s) {
     const ContactMaterial cm = contact_material(s);

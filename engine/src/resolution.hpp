@@ -37,6 +37,8 @@ inline constexpr const char* kResolutionRule =
 inline Resolution resolution_of(const Scene& scene, double patch_radius2, bool contacts,
                                 double crater_depth, double max_depth) {
     Resolution r;
+    r.sphere_radius = scene.surface.sphere_radius;
+    r.spacing = scene.surface.spacing;
     const double d = scene.surface.spacing;
     r.spheres_across_contact = contacts ? (2.0 * std::sqrt(patch_radius2) + d) / d : 0.0;
     r.crater_depth_over_rs = crater_depth / scene.surface.sphere_radius;

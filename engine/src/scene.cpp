@@ -171,6 +171,36 @@ std::vector<std::string> scene_warnings(const Scene& scene) {
     return w;
 }
 
+// surface.sphere_radius = "auto": where the rule applies, and what it asks for.
+void validate_auto_lattice(const Scene& scene) {
+    const SurfaceSpec& s = scene.surface;
+    finite("surface.spacing_ratio", s.spacing_ratio, "");
+    require(s.spacing_ratio >= 2.0, "surface.spacing_ratio", [&] { return number(s.spacing_ratio); },
+            [] { return "a ratio d / r_s >= 2 (closer spheres would overlap); the paper's is 2.4"; });
+    require(!scene.is_scratch(), "surface.sphere_radius", [] { return std::string("auto"); }, [] {
+        return std::string("a length in a scratch scene (the automatic lattice is calibrated on "
+                           "impacts: docs/accuracy.md, Automatic resolution)");
+    });
+    require(s.unbounded(), s.rows ? "surface.rows" : "surface.columns",
+            [&] { return std::to_string(s.rows.value_or(*s.columns)); }, [] {
+                return std::string("no surface.rows or surface.columns with sphere_radius = "
+                                   "\"auto\" (the automatic lattice is the unbounded one)");
+            });
+    // What the rule asks for, in contacts per step: the plastic contact's area 2 pi R_p h over
+    // a_s. Refused above 2e6 (some 10 s per step-million; hours per impact).
+    const Scene r = resolve_lattice(scene);
+    const double contacts = 2.0 * std::numbers::pi * scene.projectile.radius *
+                            plastic_penetration(scene) /
+                            (std::sqrt(3.0) / 2.0 * r.surface.spacing * r.surface.spacing);
+    require(contacts <= 2e6, "surface.sphere_radius", [] { return std::string("auto"); }, [&] {
+        return "a lattice a run can afford: run.resolution_tolerance = " +
+               number(scene.run.resolution_tolerance) + " asks for r_s = " +
+               with_unit(r.surface.sphere_radius, "m") + ", about " + detail::format_g(contacts, 2) +
+               " contacts per step (more than 2e6); raise run.resolution_tolerance or give "
+               "surface.sphere_radius and surface.spacing";
+    });
+}
+
 void validate(const Scene& scene) {
     const SurfaceSpec& s = scene.surface;
     positive("surface.sphere_radius", s.sphere_radius, "m");
@@ -240,6 +270,7 @@ void validate(const Scene& scene) {
             [] { return "a relative error in (0, 1] (results estimated above it are flagged "
                         "under-resolved)"; });
     if (scene.is_scratch()) validate_scratch(scene);
+    if (s.sphere_radius_auto) validate_auto_lattice(scene);  // (needs the rest valid)
 }
 
 }  // namespace wearsim

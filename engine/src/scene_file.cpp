@@ -346,6 +346,35 @@ Conversion modulus_or_rigid() {
             }};
 }
 
+// surface.sphere_radius: a length, or "auto" (auto_sphere_radius()); surface.spacing is then
+// left out (surface.spacing_ratio sets it), and echoed only with a given radius.
+Conversion radius_or_auto() {
+    return {describe(Dimension::length) + ", or \"auto\"",
+            [](Scene& s, const toml::node& n, std::string_view key) {
+                s.surface.sphere_radius_auto = is_word(n, "auto");
+                if (!s.surface.sphere_radius_auto)
+                    s.surface.sphere_radius = quantity(n, Dimension::length, key, "auto");
+            },
+            [](const Scene& s, toml::table& t, const std::string& name) {
+                if (s.surface.sphere_radius_auto)
+                    put(t, name, std::string_view("auto"));
+                else
+                    put(t, name, s.surface.sphere_radius);
+            }};
+}
+// surface.spacing (a given radius) and surface.spacing_ratio (an automatic one): the echo
+// has the one that applies.
+Conversion spacing_of(double SurfaceSpec::*member, bool with_auto) {
+    return {describe(member == &SurfaceSpec::spacing ? Dimension::length : Dimension::dimensionless),
+            [=](Scene& s, const toml::node& n, std::string_view key) {
+                s.surface.*member = quantity(n, member == &SurfaceSpec::spacing
+                                                    ? Dimension::length : Dimension::dimensionless, key);
+            },
+            [=](const Scene& s, toml::table& t, const std::string& name) {
+                if (s.surface.sphere_radius_auto == with_auto) put(t, name, s.surface.*member);
+            }};
+}
+
 // run.dt: a time, or "auto" (auto_time_step()).
 Conversion time_or_auto() {
     return {describe(Dimension::time) + ", or \"auto\"",
@@ -464,8 +493,10 @@ const std::vector<Field>& fields() {
     using D = Dimension;
     using S = Scene;
     static const std::vector<Field> all = {
-        {"surface.sphere_radius", required, quantity_of(&S::surface, &SurfaceSpec::sphere_radius, D::length)},
-        {"surface.spacing", required, quantity_of(&S::surface, &SurfaceSpec::spacing, D::length)},
+        {"surface.sphere_radius", required, radius_or_auto()},
+        // required with a given radius, none with "auto" (to_scene checks)
+        {"surface.spacing", optional, spacing_of(&SurfaceSpec::spacing, false)},
+        {"surface.spacing_ratio", optional, spacing_of(&SurfaceSpec::spacing_ratio, true)},
         // both or neither: without them the lattice is unbounded
         {"surface.rows", optional, integer_of(&S::surface, &SurfaceSpec::rows)},
         {"surface.columns", optional, integer_of(&S::surface, &SurfaceSpec::columns)},
@@ -652,6 +683,21 @@ Scene to_scene(const toml::table& root) {
             throw InputError(std::string(f.key), "",
                              "a value (required key is missing): " + f.conversion.what);
     }
+    // surface.spacing with a given radius, surface.spacing_ratio (or its default) with "auto"
+    const auto* surface = root.get_as<toml::table>("surface");
+    const bool spacing = surface && surface->contains("spacing");
+    const bool ratio = surface && surface->contains("spacing_ratio");
+    if (scene.surface.sphere_radius_auto && spacing)
+        throw InputError("surface.spacing", render(*surface->get("spacing")),
+                         "no value with surface.sphere_radius = \"auto\" (d is "
+                         "surface.spacing_ratio times the automatic r_s; default 2.4)");
+    if (!scene.surface.sphere_radius_auto && !spacing)
+        throw InputError("surface.spacing", "",
+                         "a value (required key is missing): " + find_field("surface.spacing")->conversion.what);
+    if (!scene.surface.sphere_radius_auto && ratio)
+        throw InputError("surface.spacing_ratio", render(*surface->get("spacing_ratio")),
+                         "no value with a given surface.sphere_radius (give surface.spacing, or "
+                         "sphere_radius = \"auto\")");
     if (scratch_scene && scene.scratch->loads.empty())
         throw InputError("scratch.loads", "",
                          "a value (required key is missing): " + find_field("scratch.loads")->conversion.what);

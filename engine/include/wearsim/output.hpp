@@ -53,6 +53,8 @@ void visit_resolution(const Resolution& r, F&& f) {
     f("crater_depth_over_rs", r.crater_depth_over_rs);
     f("estimated_error", r.estimated_error);
     f("under_resolved", std::int64_t{r.under_resolved});
+    f("sphere_radius", r.sphere_radius);
+    f("spacing", r.spacing);
 }
 
 // The terms of EnergyTerms in summary.json order, the total last: f(name, value).

@@ -74,6 +74,8 @@ struct Resolution {
     double estimated_error = 0;
     std::string_view estimated_error_method;  // how, in one line (or why there is no estimate)
     bool under_resolved = false;  // estimated_error > scene.run.resolution_tolerance
+    // The lattice of the run: the scene's, or the one surface.sphere_radius = "auto" chose.
+    double sphere_radius = 0, spacing = 0;  // r_s, d [m]
 };
 
 struct ImpactResult {

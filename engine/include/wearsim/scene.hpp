@@ -18,6 +18,11 @@ namespace wearsim {
 struct SurfaceSpec {
     double sphere_radius = 0.25e-3;      // r_s [m]
     double spacing = 0.6e-3;             // d, nearest-neighbour spacing [m]; must be >= 2 r_s
+    // surface.sphere_radius = "auto": r_s from the scene (auto_sphere_radius) and
+    // d = spacing_ratio r_s; sphere_radius and spacing above are then set per run
+    // (resolve_lattice) and ignored here. Impacts on the unbounded lattice only.
+    bool sphere_radius_auto = false;
+    double spacing_ratio = 2.4;          // d / r_s of the automatic lattice
     // A finite patch of rows x columns spheres (the paper's is 179 x 28), or, with both empty,
     // the unbounded lattice (docs/model.md section 1): no edge, only the spheres the particle
     // reaches are stored.
@@ -130,6 +135,21 @@ double particle_mass(const Scene& scene);
 // delta_f = (a_s H / (4/3 E* sqrt(R*)))^(2/3): the Hertz overlap at which one contact carries
 // the flow force a_s H of a sphere of the flat surface (the scale of dt = "auto").
 double flow_overlap(const Scene& scene);
+
+// The plastic penetration of an impact in the resolution limit, h = V sin(theta)
+// sqrt(m / (2 pi R_p H)): the depth at which the normal kinetic energy is spent on the flow
+// force H pi a^2 = 2 pi R_p H z of a fully plastic contact (a^2 = 2 R_p z) [m].
+double plastic_penetration(const Scene& scene);
+
+// surface.sphere_radius = "auto" (docs/accuracy.md, "Automatic resolution"): the largest r_s,
+// at d = spacing_ratio r_s, whose flow overlap delta_f is at most
+// 0.9 run.resolution_tolerance * plastic_penetration (the resolution rule's estimate at that
+// depth, with a margin), capped at R_p.
+double auto_sphere_radius(const Scene& scene);
+
+// The scene with its lattice made explicit: sphere_radius and spacing from auto_sphere_radius
+// when sphere_radius_auto, else the scene unchanged.
+Scene resolve_lattice(const Scene& scene);
 
 // The time step used when scene.run.dt is empty ("auto"). See the definition for the rule.
 double auto_time_step(const Scene& scene);
