@@ -4,13 +4,18 @@ r_s / sqrt(2) per rung), each rung a `wearsim sweep` point averaged over the sam
 the limit of each ladder by Richardson extrapolation of its three finest rungs, and the
 resolution rule of every rung (summary.json "resolution": estimated_error = delta_f / max_depth)
 against the measured distance to that limit. Prints the tables of docs/accuracy.md,
-"Resolution".
+"Resolution", and the check of surface.sphere_radius = "auto" against each ladder's limit
+(docs/accuracy.md, "Automatic resolution": the same scene with the automatic lattice on the
+unbounded surface, at each of --auto-tolerances, the same aims).
 
     python3 tools/resolution_study.py [--wearsim build/bin/wearsim] [--out out/resolution]
                                       [--rungs 11] [--aims 8] [--no-fig4]
+                                      [--auto-tolerances 0.1,0.05]
 
-About 2.5 minutes on 2 cores (Fig. 4, to r_s = 15.6 um, is half of it; --no-fig4 leaves it
-out). Needs only the wearsim binary and python3.
+The ladders take about 2.5 minutes on 2 cores (Fig. 4, to r_s = 15.6 um, is half of them;
+--no-fig4 leaves it out); the auto check at 10 % and 5 % adds about 10 minutes (the 5 % runs at
+15 and 30 deg, r_s 1.7-3.2 um, most of it; --auto-tolerances '' leaves it out). Needs only the
+wearsim binary and python3.
 """
 import argparse
 import collections
@@ -39,6 +44,37 @@ def write_ladder(path, half_x, half_y, rungs):
 def sweep(wearsim, scene, cases, out, vary=None, aims=0):
     cmd = [wearsim, "sweep", os.path.join(REPO, "scenes", scene), "--cases", cases,
            "--set", 'run.dt="auto"', "--out", out]
+    if vary:
+        cmd += ["--vary", vary]
+    if aims:
+        cmd += ["--aims", str(aims)]
+    print("$", " ".join(cmd), flush=True)
+    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+    rows = [line for line in open(os.path.join(out, "points.csv")) if not line.startswith("#")]
+    return list(csv.DictReader(rows))
+
+
+def auto_scene(out, scene):
+    """The scene file with sphere_radius = "auto" on the unbounded lattice (its spacing, rows
+    and columns left out), in `out`."""
+    path = os.path.join(out, "auto_" + scene)
+    with open(os.path.join(REPO, "scenes", scene)) as f, open(path, "w") as g:
+        for line in f:
+            key = line.split("=")[0].strip()
+            if key in ("spacing", "rows", "columns"):
+                continue
+            if key == "sphere_radius":
+                line = 'sphere_radius = "auto"\n'
+            g.write(line)
+    return path
+
+
+def auto_sweep(wearsim, scene, tolerances, out, vary=None, aims=0):
+    """The automatic lattice at each tolerance: one sweep, the tolerance as a case column."""
+    cases = os.path.join(out + ".cases.csv")
+    with open(cases, "w") as f:
+        f.write("run.resolution_tolerance\n" + "".join("%r\n" % t for t in tolerances))
+    cmd = [wearsim, "sweep", scene, "--cases", cases, "--set", 'run.dt="auto"', "--out", out]
     if vary:
         cmd += ["--vary", vary]
     if aims:
@@ -81,7 +117,10 @@ def main():
     ap.add_argument("--rungs", type=int, default=11)
     ap.add_argument("--aims", type=int, default=8)
     ap.add_argument("--no-fig4", action="store_true")
+    ap.add_argument("--auto-tolerances", default="0.1,0.05",
+                    help="run.resolution_tolerance values of the auto check ('' for none)")
     a = ap.parse_args()
+    tolerances = [float(t) for t in a.auto_tolerances.split(",") if t]
     os.makedirs(a.out, exist_ok=True)
     fig5_cases = os.path.join(a.out, "fig5_ladder.csv")
     write_ladder(fig5_cases, 5e-3, 2.5e-3, a.rungs)
@@ -98,6 +137,23 @@ def main():
                                     os.path.join(a.out, "fig5_hardness"),
                                     "surface.hardness=2,13 GPa", a.aims),
                               "Fig. 5 45 deg", ["surface.hardness"]))
+    autos = collections.OrderedDict()  # ladder name -> points of the auto sweep
+    if tolerances:
+        f5 = auto_scene(a.out, "paper_fig5_oblique.toml")
+        for vary, label, keys, sub in (
+                ("impact.angle=15,30,45,60,90 deg", "Fig. 5", ["impact.angle"], "auto_fig5_angles"),
+                ("impact.speed=15,70 m/s", "Fig. 5 45 deg", ["impact.speed"], "auto_fig5_speeds"),
+                ("surface.hardness=2,13 GPa", "Fig. 5 45 deg", ["surface.hardness"], "auto_fig5_hardness")):
+            pts = auto_sweep(a.wearsim, f5, tolerances, os.path.join(a.out, sub), vary, a.aims)
+            for p in pts:
+                p["surface.sphere_radius"] = p.get("resolution.sphere_radius.mean", "nan")
+            autos.update(ladders_of(pts, label, keys))
+        if not a.no_fig4:
+            pts = auto_sweep(a.wearsim, auto_scene(a.out, "paper_fig4_normal.toml"), tolerances,
+                             os.path.join(a.out, "auto_fig4"))
+            for p in pts:
+                p["surface.sphere_radius"] = p.get("resolution.sphere_radius.mean", "nan")
+            autos.update(ladders_of(pts, "Fig. 4", []))
     if not a.no_fig4:
         fig4_cases = os.path.join(a.out, "fig4_ladder.csv")
         write_ladder(fig4_cases, 6e-3, 6e-3, min(a.rungs, 9))
@@ -137,6 +193,17 @@ def main():
                 float(p["wear_volume_normal.mean"]) / w if w > 0 else float("nan"),
                 float(p["cor.mean"]), float(p["deviation_angle_deg.mean"]),
                 float(p["resolution.estimated_error.mean"]), (limit - w) / limit))
+    if autos:
+        print("\n| ladder | tolerance | auto r_s [um] | WV [mm^3] | distance to the ladder's limit | estimated error |")
+        print("|---|---|---|---|---|---|")
+        for name, ps in ladders.items():
+            limit, _ = richardson([float(p["wear_volume.mean"]) for p in ps])
+            for p in sorted(autos.get(name, []), key=lambda p: -float(p["run.resolution_tolerance"])):
+                w = float(p["wear_volume.mean"])
+                print("| %s | %.3g | %.3g | %.4g | %.3f | %.3f |" % (
+                    name, float(p["run.resolution_tolerance"]),
+                    float(p["resolution.sphere_radius.mean"]) * 1e6, w * 1e9,
+                    (limit - w) / limit, float(p["resolution.estimated_error.mean"])))
     return 0
 
 
