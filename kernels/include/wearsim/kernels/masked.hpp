@@ -11,6 +11,7 @@
 #pragma once
 
 #include <cstdint>
+#include <type_traits>
 
 #include "wearsim/kernels/batch.hpp"
 #include "wearsim/kernels/simd.hpp"
@@ -186,18 +187,44 @@ inline ContactSums masked_contact_forces(const CandidateBatch& b, std::int32_t n
         b.fy, b.fz, normal, tangential, p, px, py, pz, dt);
 }
 
+// Whether a flow loop also sums the load-bearing areas (chosen at compile time, once per run):
+// indentation and scratch report them, impacts do not and leave them out (a division per
+// candidate).
+struct WithAreas {
+    static constexpr bool value = true;
+};
+struct NoAreas {
+    static constexpr bool value = false;
+};
+
 // A flow rule (wear.hpp: PaperFlow, Eqs. 4-9, or ReturnMapFlow) for the candidates of a step:
 // as flow_increments (batch.hpp) where contact[k] = 1, and dz = 0, flags unchanged off contact;
 // the spheres' accumulated wear is updated, the flowing contacts counted and the moves summed
-// in the same loop.
+// in the same loop, and with WithAreas the areas a_i (Eq. A.1) of the contacts too, as the
+// reference loop sums them (engine/src/stepper.hpp, step 5).
 struct FlowSums {
     std::int64_t vertical = 0, lateral = 0;  // contacts with iV, iL
     double dz_normal = 0, dz_scratch = 0;    // sums of dz iV, dz_x iL [m]
     double work = 0;                         // sum of F_z,i (dz iV + dz_x iL) [J]
 };
+// ... and with WithAreas [m^2]: A_V,LB = sum a_i iV (Eq. 19), A_L,LB = sum a_i iL (Eq. 20) and
+// A_z = sum a_i over the contacts. (A type of its own, so that NoAreas is the loop it was.)
+struct FlowAreaSums : FlowSums {
+    double area_vertical = 0, area_lateral = 0, area_contact = 0;
+};
+template <class Areas>
+using FlowSumsOf = std::conditional_t<Areas::value, FlowAreaSums, FlowSums>;
 namespace detail {
-template <bool Lateral, class Flow, class Normal>
-inline FlowSums masked_flow_loop(std::int32_t n, const double* WEARSIM_RESTRICT x,
+// The area lane sums of a flow loop, nothing with NoAreas.
+template <class V, bool>
+struct AreaLaneSums {
+    LaneSum<V> vertical, lateral, contact;
+};
+template <class V>
+struct AreaLaneSums<V, false> {};
+
+template <bool Lateral, class Areas, class Flow, class Normal>
+inline FlowSumsOf<Areas> masked_flow_loop(std::int32_t n, const double* WEARSIM_RESTRICT x,
                                  const double* WEARSIM_RESTRICT y,
                                  const double* WEARSIM_RESTRICT contact,
                                  const double* WEARSIM_RESTRICT fx,
@@ -216,6 +243,7 @@ inline FlowSums masked_flow_loop(std::int32_t n, const double* WEARSIM_RESTRICT 
     const V zero = splat<V>(0.0), one = splat<V>(1.0);
     std::int64_t vertical = 0, lateral = 0;
     LaneSum<V> s_n, s_s, s_work;
+    [[maybe_unused]] AreaLaneSums<V, Areas::value> s_a;
     for (std::int32_t b = 0; b < n; b += kWidth) {
         for (int h = 0; h < LaneSum<V>::kParts; ++h) {
             const std::int32_t k = b + h * W;
@@ -237,11 +265,27 @@ inline FlowSums masked_flow_loop(std::int32_t n, const double* WEARSIM_RESTRICT 
             s_work.add(h, select(in, w.work, zero));  // F_z,i dz (Eqs. 21, 22)
             vertical += count(mask_and(in, w.vertical));
             lateral += count(mask_and(in, w.lateral));
+            if constexpr (Areas::value) {
+                // a_i = a_s r / gap (Eq. A.1), the reference loop's arithmetic; a lane out of
+                // contact divides by its throw-away gap and is replaced by 0
+                const V area = select(in, effective_area(s.area_per_sphere, s.reach,
+                                                         load<V>(gap + k)), zero);
+                s_a.contact.add(h, area);
+                s_a.vertical.add(h, select(mask_and(in, w.vertical), area, zero));
+                s_a.lateral.add(h, select(mask_and(in, w.lateral), area, zero));
+            }
         }
     }
     const D8 none = splat<D8>(0.0);
-    const D8 t = tree_sums(s_n.whole(), s_s.whole(), s_work.whole(), none, none, none, none, none);
-    return {vertical, lateral, t[0], t[1], t[2]};
+    if constexpr (Areas::value) {
+        const D8 t = tree_sums(s_n.whole(), s_s.whole(), s_work.whole(), s_a.vertical.whole(),
+                               s_a.lateral.whole(), s_a.contact.whole(), none, none);
+        return {{vertical, lateral, t[0], t[1], t[2]}, t[3], t[4], t[5]};
+    } else {
+        const D8 t =
+            tree_sums(s_n.whole(), s_s.whole(), s_work.whole(), none, none, none, none, none);
+        return {vertical, lateral, t[0], t[1], t[2]};
+    }
 }
 }  // namespace detail
 
@@ -256,14 +300,14 @@ struct CandidateWear {
     double *wear_normal, *wear_scratch;  // in/out: the spheres' accumulated dz iV, dz_x iL
 };
 
-// The particle centre is at (px, py) (for rules that need x_p - x_i).
-template <bool Lateral, class Flow, class Normal>
-inline FlowSums masked_flow(const CandidateWear& b, std::int32_t n, const WearStep& s,
+// The particle centre is at (px, py) (for rules that need x_p - x_i). Areas: WithAreas or
+// NoAreas (the default).
+template <bool Lateral, class Areas = NoAreas, class Flow, class Normal>
+inline FlowSumsOf<Areas> masked_flow(const CandidateWear& b, std::int32_t n, const WearStep& s,
                             const Flow& flow, const Normal& normal, double px, double py) {
-    return detail::masked_flow_loop<Lateral>(n, b.x, b.y, b.contact, b.fx, b.fy, b.fz, b.gap,
-                                             b.dz_normal, b.dz_scratch, b.vertical, b.lateral,
-                                             b.wear_normal, b.wear_scratch, s, flow, normal, px,
-                                             py);
+    return detail::masked_flow_loop<Lateral, Areas>(
+        n, b.x, b.y, b.contact, b.fx, b.fy, b.fz, b.gap, b.dz_normal, b.dz_scratch, b.vertical,
+        b.lateral, b.wear_normal, b.wear_scratch, s, flow, normal, px, py);
 }
 
 }  // namespace wearsim::kernels

@@ -26,8 +26,9 @@ inline V indentation_depth(double r, V gap) {
 }
 
 // Eq. A.1: effective area a_i = a_s r / (r - h_i). As a sphere sinks under the curved particle
-// it carries more of the projected contact area than a_s.
-inline double effective_area(double area_per_sphere, double r, double gap) {
+// it carries more of the projected contact area than a_s. V: double or a vector value.
+template <class V>
+inline V effective_area(double area_per_sphere, double r, V gap) {
     return area_per_sphere * r / gap;
 }
 
