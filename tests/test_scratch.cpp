@@ -2,7 +2,9 @@
 // sections 4, 5; paper Secs. 3.1, 4.3; LAMMPS anchor scene C).
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -15,6 +17,8 @@
 #include "wearsim/scratch.hpp"
 
 namespace {
+
+std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
 
 // Scene C of the LAMMPS anchor: the paper's indenter and surface, scratch at 0.2 m/s.
 wearsim::Scene scene_c(double distance) {
@@ -53,11 +57,15 @@ std::map<std::string, double> anchor() {
 }
 
 // The anchor's run: 40 mm, fit over 10-40 mm. Tolerance 3 % (the issue's); the flow onset
-// differs most, since the anchor samples it every 50 steps (100 nm of indentation).
-TEST(ScratchAnchor, SceneCAgreesWithLammps) {
+// differs most, since the anchor samples it every 50 steps (100 nm of indentation). In both
+// step loops (the fast one is the default).
+class ScratchAnchor : public ::testing::TestWithParam<wearsim::StepLoop> {};
+
+TEST_P(ScratchAnchor, SceneCAgreesWithLammps) {
     const auto a = anchor();
     ASSERT_EQ(a.size(), 8u);
     wearsim::Scene s = scene_c(40e-3);
+    s.execution.step_loop = GetParam();
     s.scratch->fit_window = std::array<double, 2>{10e-3, 40e-3};
     const wearsim::IndentationResult in = wearsim::run_indentation(s, s.scratch->loads);
     const wearsim::ScratchResult r = wearsim::run_scratch(s, in.states.at(0));
@@ -80,6 +88,14 @@ TEST(ScratchAnchor, SceneCAgreesWithLammps) {
     EXPECT_LT(r.energy_balance_error, 0.01);
     EXPECT_LT(in.energy_balance_error, 0.01);
 }
+
+std::string loop_name(const ::testing::TestParamInfo<wearsim::StepLoop>& info) {
+    return info.param == wearsim::StepLoop::reference ? "reference" : "neighbour_list";
+}
+INSTANTIATE_TEST_SUITE_P(BothLoops, ScratchAnchor,
+                         ::testing::Values(wearsim::StepLoop::neighbour_list,
+                                           wearsim::StepLoop::reference),
+                         loop_name);
 
 // Below the flow onset the indentation is elastic: no sphere has moved, so unloading (Eq. 4
 // gives dz = 0 for an indenter moving up) leaves no wear.
@@ -215,9 +231,14 @@ TEST(ScratchStudy, OneThreadEqualsTwo) {
     }
 }
 
-// Save, load and continue is bit-identical to not stopping.
-TEST(SavedState, ContinuingAnIndentationIsBitIdentical) {
-    const wearsim::Scene s = scene_c(1e-3);
+// Save, load and continue is bit-identical to not stopping, in either step loop: the fast
+// loop's list is built anew around the loaded state, so this also checks that its sums do not
+// depend on the list (slots by lattice site, engine/src/neighbour_list.hpp).
+class SavedState : public ::testing::TestWithParam<wearsim::StepLoop> {};
+
+TEST_P(SavedState, ContinuingAnIndentationIsBitIdentical) {
+    wearsim::Scene s = scene_c(1e-3);
+    s.execution.step_loop = GetParam();
     const auto straight = wearsim::run_indentation(s, {2000, 4000});
     ASSERT_EQ(straight.states.size(), 2u);
     const auto file = std::filesystem::temp_directory_path() / "wearsim_test_2kN.state";
@@ -231,10 +252,25 @@ TEST(SavedState, ContinuingAnIndentationIsBitIdentical) {
     EXPECT_EQ(resumed.states[0].load, 4000.0);
     EXPECT_EQ(resumed.states[0].bytes, straight.states[1].bytes);
     EXPECT_EQ(resumed.steps, straight.steps);
+    EXPECT_EQ(bits(resumed.final_load), bits(straight.final_load));
+    EXPECT_EQ(bits(resumed.final_depth), bits(straight.final_depth));
+    EXPECT_EQ(bits(resumed.wear_volume), bits(straight.wear_volume));
+    // the last sample of the curves (the others are recorded every record_every steps of
+    // each run, so at other steps), with the load-bearing areas
+    ASSERT_FALSE(resumed.curve.empty());
+    const auto &a = resumed.curve.back(), &b = straight.curve.back();
+    ASSERT_EQ(a.step, b.step);
+    EXPECT_EQ(bits(a.force_z), bits(b.force_z));
+    EXPECT_EQ(bits(a.area_indented), bits(b.area_indented));
+    EXPECT_EQ(bits(a.contact_area), bits(b.contact_area));
+    EXPECT_EQ(bits(a.wear_volume), bits(b.wear_volume));
+    EXPECT_EQ(bits(resumed.area_indented), bits(straight.area_indented));
+    EXPECT_GT(resumed.area_indented, 0.0);
 }
 
-TEST(SavedState, ScratchFromAReadBackStateIsBitIdentical) {
-    const wearsim::Scene s = scene_c(1e-3);
+TEST_P(SavedState, ScratchFromAReadBackStateIsBitIdentical) {
+    wearsim::Scene s = scene_c(1e-3);
+    s.execution.step_loop = GetParam();
     const auto in = wearsim::run_indentation(s, {3000});
     const auto file = std::filesystem::temp_directory_path() / "wearsim_test_3kN.state";
     wearsim::write_state(file, in.states[0]);
@@ -248,8 +284,9 @@ TEST(SavedState, ScratchFromAReadBackStateIsBitIdentical) {
     }
 }
 
-TEST(SavedState, ADamagedOrForeignStateIsRefused) {
-    const wearsim::Scene s = scene_c(1e-3);
+TEST_P(SavedState, ADamagedOrForeignStateIsRefused) {
+    wearsim::Scene s = scene_c(1e-3);
+    s.execution.step_loop = GetParam();
     auto in = wearsim::run_indentation(s, {1500});
     wearsim::SavedState cut = in.states[0];
     cut.bytes.resize(cut.bytes.size() / 2);
@@ -261,6 +298,183 @@ TEST(SavedState, ADamagedOrForeignStateIsRefused) {
         FAIL() << "expected RunError";
     } catch (const wearsim::RunError& e) {
         EXPECT_NE(std::string(e.what()).find("another lattice"), std::string::npos);
+    }
+    // a state of format version 2 (before both loops could continue one): a clear refusal
+    wearsim::SavedState old = in.states[0];
+    const std::size_t at = std::strlen("WEARSIM-STATE");
+    const std::uint32_t v2 = 2;
+    std::memcpy(old.bytes.data() + at, &v2, sizeof v2);
+    try {
+        wearsim::run_scratch(s, old);
+        FAIL() << "expected RunError";
+    } catch (const wearsim::RunError& e) {
+        EXPECT_NE(std::string(e.what()).find("format version 2, written by an older wearsim"),
+                  std::string::npos)
+            << e.what();
+    }
+}
+
+INSTANTIATE_TEST_SUITE_P(BothLoops, SavedState,
+                         ::testing::Values(wearsim::StepLoop::neighbour_list,
+                                           wearsim::StepLoop::reference),
+                         loop_name);
+
+// ---- the two step loops -------------------------------------------------------------------
+//
+// Indentation and scratch in the fast loop (run.step_loop = "neighbour_list", the default)
+// against the reference loop ("reference"), as tests/test_step_loops.cpp does for impacts. Per
+// contact both compute the same numbers (the same functions, kernels/batch.hpp and wear.hpp);
+// the sums over the contacts (force, energies, the load-bearing areas) are formed in 8 lanes in
+// the fast loop and in contact order in the reference, and the fast loop leaves out the spin
+// terms, which are zeros for the indenter that never rotates. So the runs differ by rounding,
+// which the indenter's free vertical motion carries along over 10^4-10^5 steps. Measured on the
+// four cases below, the largest relative difference of any quantity checked (with the scales
+// below) is 3.2e-12 at 5 kN and 4.7e-12 off axis (the normal force), 2.5e-11 at 21 kN (the
+// wear volume) and 9.9e-11 without friction (the wear rate, a slope fitted to a small WV(x));
+// every count of contacts and of flowing contacts at every sample is equal, and the
+// indentation reaches its load at the same step. A flow decision that flipped would move one
+// sphere by |V_z| dt or dz_x and WV by a_s dz, 2e-8 of WV or more in these runs, and a missed
+// contact changes the force at the 1e-2 level: the bound 1e-9, the impacts', lies between.
+constexpr double kLoopAgreement = 1e-9;
+
+// The largest relative difference seen, and where.
+struct Worst {
+    double value = 0;
+    std::string where;
+    void check(const std::string& name, double fast, double ref, double scale) {
+        const double r = std::abs(fast - ref) / (std::abs(ref) + scale);
+        if (r > value) value = r, where = name;
+        EXPECT_LE(r, kLoopAgreement) << name << ": fast " << fast << ", reference " << ref;
+    }
+};
+
+void expect_loops_agree(const std::string& label, wearsim::Scene s) {
+    s.execution.step_loop = wearsim::StepLoop::reference;
+    const auto ref_in = wearsim::run_indentation(s, s.scratch->loads);
+    const auto ref = wearsim::run_scratch(s, ref_in.states.at(0));
+    s.execution.step_loop = wearsim::StepLoop::neighbour_list;
+    const auto fast_in = wearsim::run_indentation(s, s.scratch->loads);
+    const auto fast = wearsim::run_scratch(s, fast_in.states.at(0));
+    ASSERT_GT(ref.wear_volume_added, 0.0) << "a scratch without wear would test little";
+
+    // Scales for terms that can be ~0: the load for forces, the area a_s of one sphere, the
+    // run's energy (total and external work), the wear volume so far.
+    const double load = s.scratch->loads.at(0);
+    const double a_s = std::sqrt(3.0) / 2.0 * s.surface.spacing * s.surface.spacing;
+    Worst w;
+    EXPECT_EQ(fast_in.steps, ref_in.steps);
+    w.check("flow_onset_load", fast_in.flow_onset_load, ref_in.flow_onset_load, load);
+    w.check("final_load", fast_in.final_load, ref_in.final_load, load);
+    w.check("final_depth", fast_in.final_depth, ref_in.final_depth, 0.0);
+    w.check("indentation wear_volume", fast_in.wear_volume, ref_in.wear_volume, 0.0);
+    w.check("area_indented", fast_in.area_indented, ref_in.area_indented, a_s);
+    ASSERT_EQ(fast_in.curve.size(), ref_in.curve.size());
+    for (std::size_t k = 0; k < ref_in.curve.size(); ++k) {
+        const auto &a = fast_in.curve[k], &b = ref_in.curve[k];
+        ASSERT_EQ(a.step, b.step);
+        w.check("indentation depth", a.depth, b.depth, s.surface.sphere_radius);
+        w.check("indentation force_z", a.force_z, b.force_z, load);
+        w.check("indentation area_indented", a.area_indented, b.area_indented, a_s);
+        w.check("indentation contact_area", a.contact_area, b.contact_area, a_s);
+        w.check("indentation wear_volume", a.wear_volume, b.wear_volume, ref_in.wear_volume);
+        EXPECT_EQ(a.contacts, b.contacts) << "step " << a.step;
+        EXPECT_EQ(a.flowing_vertical, b.flowing_vertical) << "step " << a.step;
+    }
+    ASSERT_EQ(fast.samples.size(), ref.samples.size());
+    for (std::size_t k = 0; k < ref.samples.size(); ++k) {
+        const auto &a = fast.samples[k], &b = ref.samples[k];
+        ASSERT_EQ(a.step, b.step);
+        const double energy = b.energy.total() + std::abs(b.energy.external_work);
+        w.check("distance", a.distance, b.distance, 0.0);
+        w.check("depth", a.depth, b.depth, 0.0);
+        w.check("force_x", a.force_x, b.force_x, load);
+        w.check("force_z", a.force_z, b.force_z, load);
+        w.check("area_vertical", a.area_vertical, b.area_vertical, a_s);
+        w.check("area_lateral", a.area_lateral, b.area_lateral, a_s);
+        w.check("area_contact", a.area_contact, b.area_contact, a_s);
+        w.check("wear_volume", a.wear_volume, b.wear_volume, 0.0);
+        w.check("energy.kinetic", a.energy.kinetic_translational,
+                b.energy.kinetic_translational, energy);
+        w.check("energy.strain_normal", a.energy.strain_normal, b.energy.strain_normal, energy);
+        w.check("energy.strain_tangential", a.energy.strain_tangential,
+                b.energy.strain_tangential, energy);
+        w.check("energy.friction", a.energy.friction, b.energy.friction, energy);
+        w.check("energy.wear", a.energy.wear, b.energy.wear, energy);
+        w.check("energy.external_work", a.energy.external_work, b.energy.external_work, energy);
+        w.check("energy.stiffness_work", a.energy.stiffness_work, b.energy.stiffness_work,
+                energy);
+        EXPECT_EQ(a.contacts, b.contacts) << "step " << a.step;
+        EXPECT_EQ(a.flowing_vertical, b.flowing_vertical) << "step " << a.step;
+        EXPECT_EQ(a.flowing_lateral, b.flowing_lateral) << "step " << a.step;
+    }
+    w.check("wear_rate", fast.wear_rate, ref.wear_rate, 0.0);
+    w.check("wear_volume_added", fast.wear_volume_added, ref.wear_volume_added, 0.0);
+    w.check("steady_depth", fast.steady_depth, ref.steady_depth, 0.0);
+    w.check("mean_lateral_force", fast.mean_lateral_force, ref.mean_lateral_force, load);
+    w.check("scratch area_vertical", fast.area_vertical, ref.area_vertical, a_s);
+    w.check("scratch area_lateral", fast.area_lateral, ref.area_lateral, a_s);
+    w.check("contact_area", fast.contact_area, ref.contact_area, a_s);
+    w.check("energy_balance_error", fast.energy_balance_error, ref.energy_balance_error, 1e-3);
+    std::printf("%-24s WV/x fast %.17g reference %.17g; worst %.1e (%s); %.3f s against %.3f s\n",
+                label.c_str(), fast.wear_rate, ref.wear_rate, w.value, w.where.c_str(),
+                fast_in.wall_time + fast.wall_time, ref_in.wall_time + ref.wall_time);
+}
+
+TEST(ScratchStepLoops, FastLoopAgreesWithTheReferenceAt5kN) {
+    expect_loops_agree("5 kN, 10 mm", scene_c(10e-3));
+}
+
+// No friction: the loops without a tangential law (kernels/contact.hpp NoTangential); the
+// scratch then wears little (F_x comes from the normal forces only).
+TEST(ScratchStepLoops, FastLoopAgreesWithTheReferenceWithoutFriction) {
+    wearsim::Scene s = scene_c(10e-3);
+    s.surface.friction = 0.0;
+    expect_loops_agree("5 kN frictionless, 10 mm", s);
+}
+
+// 21 kN (Fig. 9): most contacts flow laterally (A_L,LB ~ 15 mm^2), the indenter sinks 400 um.
+TEST(ScratchStepLoops, FastLoopAgreesWithTheReferenceAt21kN) {
+    wearsim::Scene s = scene_c(6e-3);
+    s.scratch->loads = {21000};
+    s.indentation->aim = {-20e-3, 0.0};
+    s.scratch->record_every = 200;
+    expect_loops_agree("21 kN, 6 mm", s);
+}
+
+// Off the lattice's symmetry lines: the contacts are not mirror pairs.
+TEST(ScratchStepLoops, FastLoopAgreesWithTheReferenceOffAxis) {
+    wearsim::Scene s = scene_c(10e-3);
+    s.scratch->loads = {2000};
+    s.indentation->aim = {0.17e-3, -0.09e-3};
+    expect_loops_agree("2 kN off axis, 10 mm", s);
+}
+
+// A state saved by one loop goes on in the other (format 3 holds what both need: the pending
+// moves per sphere and their sums), agreeing with the other loop's own run as the loops agree.
+TEST(ScratchStepLoops, EitherLoopGoesOnFromTheOthersState) {
+    using wearsim::StepLoop;
+    wearsim::Scene s = scene_c(2e-3);
+    for (const StepLoop saver : {StepLoop::reference, StepLoop::neighbour_list}) {
+        const StepLoop other =
+            saver == StepLoop::reference ? StepLoop::neighbour_list : StepLoop::reference;
+        s.execution.step_loop = saver;
+        const auto saved = wearsim::run_indentation(s, {2000, 4000});
+        s.execution.step_loop = other;
+        const auto own = wearsim::run_indentation(s, {2000, 4000});
+        const auto resumed = wearsim::run_indentation(s, {2000, 4000}, &saved.states[0]);
+        EXPECT_EQ(resumed.steps, own.steps);
+        EXPECT_NEAR(resumed.final_load, own.final_load, kLoopAgreement * own.final_load);
+        EXPECT_NEAR(resumed.final_depth, own.final_depth, kLoopAgreement * own.final_depth);
+        EXPECT_NEAR(resumed.wear_volume, own.wear_volume, kLoopAgreement * own.wear_volume);
+        const auto a = wearsim::run_scratch(s, saved.states[1]);
+        const auto b = wearsim::run_scratch(s, own.states[1]);
+        ASSERT_GT(b.wear_volume_added, 0.0);
+        EXPECT_NEAR(a.wear_volume_added, b.wear_volume_added, kLoopAgreement * b.wear_volume_added);
+        EXPECT_NEAR(a.steady_depth, b.steady_depth, kLoopAgreement * b.steady_depth);
+        EXPECT_NEAR(a.mean_lateral_force, b.mean_lateral_force,
+                    kLoopAgreement * b.mean_lateral_force);
+        EXPECT_NEAR(a.samples.back().energy.wear, b.samples.back().energy.wear,
+                    kLoopAgreement * b.samples.back().energy.total());
     }
 }
 

@@ -6,6 +6,9 @@
 //   with_laws(scene, f)           f(ContactLaws<Normal, Tangential, Flow>{...})  the physics
 //   with_impact_loop(scene, laws, fast, reference)
 //                                 fast(Energy, Spin) or reference()            the execution
+//   with_scratch_loop(scene, fast, reference)
+//                                 fast(Energy, Spin, Areas) or reference()     (indentation,
+//                                                                               scratch)
 #pragma once
 
 #include <cmath>
@@ -106,6 +109,18 @@ decltype(auto) with_impact_loop(const Scene& scene, const Laws&, Fast&& fast,
     if constexpr (decltype(Laws::tangential)::has_force)
         if (spin_stays_zero(scene)) return with_energy(kernels::NoSpin{});
     return with_energy(kernels::WithSpin{});
+}
+
+// The step loop of an indentation or a scratch (engine/src/scratch.cpp): fast(Energy, Spin,
+// Areas) runs the neighbour-list loop, reference() the reference loop (run.step_loop). The
+// fast loop keeps the energy (a scratch's stability guard is its balance: scratch scenes
+// require run.energy_balance), leaves out the spin (the indenter never rotates: w = 0, so the
+// spin's terms are exact zeros, and its torque, which the reference loop sums, is taken by
+// the constraint and never used), and sums the load-bearing areas the results report.
+template <class Fast, class Reference>
+decltype(auto) with_scratch_loop(const Scene& scene, Fast&& fast, Reference&& reference) {
+    if (scene.execution.step_loop == StepLoop::reference) return reference();
+    return fast(kernels::KeepEnergy{}, kernels::NoSpin{}, kernels::WithAreas{});
 }
 
 }  // namespace wearsim::detail

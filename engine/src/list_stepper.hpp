@@ -1,11 +1,12 @@
-// The fast step loop (run.step_loop = "neighbour_list", the default for impacts): the step of
-// engine/src/stepper.hpp, same order of operations and same arithmetic, on the working set of
-// a neighbour list (engine/src/neighbour_list.hpp) with the masked kernels of
-// kernels/masked.hpp instead of a grid search, a gather and a scatter per step. Per contact it
-// computes the same numbers as the reference loop (the same functions); its sums over the
-// contacts are formed in kernels::kWidth = 8 lanes (kernels/masked.hpp), so whole runs agree
-// with the reference to rounding (tests/test_step_loops.cpp bounds it), and are the same on
-// every machine and instruction set.
+// The fast step loop (run.step_loop = "neighbour_list", the default for impacts, indentation
+// and scratch): the step of engine/src/stepper.hpp, same order of operations and same
+// arithmetic, on the working set of a neighbour list (engine/src/neighbour_list.hpp) with the
+// masked kernels of kernels/masked.hpp instead of a grid search, a gather and a scatter per
+// step. Per contact it computes the same numbers as the reference loop (the same functions);
+// its sums over the contacts are formed in kernels::kWidth = 8 lanes (kernels/masked.hpp), so
+// whole runs agree with the reference to rounding (tests/test_step_loops.cpp and, for
+// indentation and scratch, tests/test_scratch.cpp bound it), and are the same on every machine
+// and instruction set.
 //
 // Templated, like Stepper, on the scene's laws (ContactLaws), and on what a scene does not
 // need, left out at compile time (engine/src/dispatch.hpp chooses, once per run):
@@ -14,10 +15,14 @@
 //    false);
 //  - Spin = NoSpin: no torque, lever work or spin velocity where the spin stays zero by symmetry
 //    (a normal impact on a lattice sphere, run.rotation = "auto");
-//  - no load-bearing area sums (scratches use them, and run in the reference loop);
+//  - Areas = NoAreas: no load-bearing area sums (impacts; indentation and scratch report them:
+//    WithAreas, kernels/masked.hpp);
 //  - the lateral part of the flow rule (Eqs. 5, 8) is skipped in a step where the particle has
 //    no horizontal velocity at all (it gives exactly zero there).
 #pragma once
+
+#include <algorithm>
+#include <vector>
 
 #include "neighbour_list.hpp"
 #include "stepper.hpp"
@@ -30,7 +35,7 @@ namespace wearsim::detail {
 // 0.3-1 um), a few hundred; a larger skin only adds candidates that are never in contact.
 constexpr double kSkinPerSphereRadius = 0.25;
 
-template <class Laws, class Energy, class Spin>
+template <class Laws, class Energy, class Spin, class Areas = kernels::NoAreas>
 class ListStepper {
 public:
     ListStepper(const Scene& scene, Surface& surface, const Laws& laws, RunState& state,
@@ -88,14 +93,19 @@ public:
             wear_step(p.v, dt, k_.reach, a_s, k_.hardness, k_.shear_hardness);
         // With no horizontal velocity F_x,i = 0 and Eq. 8 never fires: the lateral part of the
         // rule gives exactly zero and is left out.
-        const kernels::FlowSums flowing =
+        const kernels::FlowSumsOf<Areas> flowing =
             ws.ex != 0.0 || ws.ey != 0.0  // V_h > 0
-                ? kernels::masked_flow<true>(candidate_wear(), np, ws, laws_.flow, laws_.normal,
-                                             p.x.x(), p.x.y())
-                : kernels::masked_flow<false>(candidate_wear(), np, ws, laws_.flow,
-                                              laws_.normal, p.x.x(), p.x.y());
+                ? kernels::masked_flow<true, Areas>(candidate_wear(), np, ws, laws_.flow,
+                                                    laws_.normal, p.x.x(), p.x.y())
+                : kernels::masked_flow<false, Areas>(candidate_wear(), np, ws, laws_.flow,
+                                                     laws_.normal, p.x.x(), p.x.y());
         sums.flowing_vertical = static_cast<int>(flowing.vertical);
         sums.flowing_lateral = static_cast<int>(flowing.lateral);
+        if constexpr (Areas::value) {  // (0 in StepSums with NoAreas)
+            sums.area_vertical = flowing.area_vertical;
+            sums.area_lateral = flowing.area_lateral;
+            sums.area_contact = flowing.area_contact;
+        }
         state_.wear_normal_sum += flowing.dz_normal;
         state_.wear_scratch_sum += flowing.dz_scratch;
         // applied (and counted) in step 1 of the next step
@@ -109,9 +119,52 @@ public:
     double balance_error() const { return detail::balance_error(state_); }
 
     // Writes the working set back: the surface arrays are then complete (call before reading
-    // them, e.g. for the wear volume).
+    // them, e.g. for the wear volume or a saved state; the run may go on).
     void finish() { list_.write_back(surface_); }
     std::int64_t list_builds() const { return list_.builds; }
+
+    // The wear still to apply (stepper.hpp PendingWear): the last step's contacts in site
+    // order (a slot's rank in its lane depends on the list, its site does not), their moves,
+    // and the sums step 1 adds.
+    PendingWear pending_wear() const {
+        const NeighbourList& L = list_;
+        std::vector<std::int32_t> slots;
+        for (std::int32_t k = 0; k < L.np; ++k)
+            if (L.contact[k] != 0.0) slots.push_back(k);  // dz = 0 off contact
+        const std::vector<std::int64_t>& site = surface_.spheres.site;
+        std::sort(slots.begin(), slots.end(), [&](std::int32_t u, std::int32_t v) {
+            return site[L.index[u]] < site[L.index[v]];
+        });
+        PendingWear w;
+        for (const std::int32_t k : slots) {
+            w.sphere.push_back(L.index[k]);
+            w.dz_normal.push_back(L.dz_normal[k]);
+            w.dz_scratch.push_back(L.dz_scratch[k]);
+        }
+        w.normal = pending_.normal;
+        w.scratch = pending_.scratch;
+        w.work_sum = pending_.work;
+        return w;
+    }
+    // Goes on from a saved state's pending wear (either loop's): a list around the particle,
+    // which holds every sphere of the last step's contacts, with their moves in its per-step
+    // columns, as the step that saved it left them. The slots depend on the sites only, so the
+    // run goes on bit for bit as if it had not stopped (tests/test_scratch.cpp).
+    void resume(const PendingWear& w) {
+        NeighbourList& L = list_;
+        L.build(surface_, state_.particle.x);
+        for (std::size_t e = 0; e < w.sphere.size(); ++e) {
+            std::int32_t k = 0;
+            while (k < L.np && L.index[k] != w.sphere[e]) ++k;
+            if (k == L.np)
+                throw RunError("saved state: a sphere with wear still to apply is not under the "
+                               "indenter; the file is damaged or was written by another run");
+            L.dz_normal[k] = w.dz_normal[e];
+            L.dz_scratch[k] = w.dz_scratch[e];
+            L.contact[k] = 1.0;  // as the step left it (so pending_wear() gives w back)
+        }
+        pending_ = {w.normal, w.scratch, w.work_sum};
+    }
 
 private:
     kernels::CandidateBatch candidates() {

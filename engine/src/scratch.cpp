@@ -1,5 +1,6 @@
 // Indentation and scratch protocols (docs/model.md sections 4 and 5; paper Secs. 3, 3.1, 4.3).
-// Both use the one step loop of engine/src/stepper.hpp with their own Motion: indentation
+// Both run the step loop of run.step_loop (the fast loop of engine/src/list_stepper.hpp by
+// default, or the reference loop of engine/src/stepper.hpp) with their own Motion: indentation
 // prescribes the whole velocity (LAMMPS fix move linear), the scratch prescribes x, fixes y and
 // leaves z free under the constant load (fix move variable + fix addforce). The indenter never
 // rotates.
@@ -13,10 +14,12 @@
 #include <cstdio>
 #include <cmath>
 #include <numeric>
+#include <optional>
 #include <sstream>
 
 #include "state.hpp"
 #include "dispatch.hpp"
+#include "list_stepper.hpp"
 #include "stepper.hpp"
 #include "text.hpp"
 #include "wearsim/error.hpp"
@@ -40,17 +43,51 @@ std::string newtons(double f) {
     return buf;
 }
 
-// A fresh surface, buffers and state for one run of a scratch scene.
+// A fresh surface and state for one run of a scratch scene, and the buffers of its step loop.
 struct Run {
     Surface surface;
     detail::RunState state;
-    detail::ContactBuffers buffers;
-    explicit Run(const Scene& scene)
-        : surface(make_lattice_surface(scene.surface)),
-          buffers(static_cast<std::size_t>(surface.grid.max_in_box(
-                      scene.projectile.radius + scene.surface.sphere_radius)),
-                  surface.spheres.size()) {}
+    std::optional<detail::ContactBuffers> buffers;  // of the reference loop
+    std::optional<detail::NeighbourList> list;      // of the fast loop
+    explicit Run(const Scene& scene) : surface(make_lattice_surface(scene.surface)) {}
 };
+
+// Calls body(stepper) with the step loop of run.step_loop (dispatch.hpp with_scratch_loop) on
+// the run's surface and state, going on from `pending` (the wear a loaded state still has to
+// apply) when given.
+template <class Body>
+auto with_stepper(const Scene& scene, Run& run, const detail::PendingWear* pending,
+                  Body&& body) {
+    const double reach = scene.projectile.radius + scene.surface.sphere_radius;
+    const std::size_t spheres = run.surface.spheres.size();
+    return detail::with_laws(scene, [&](const auto& laws) {
+        using Laws = std::decay_t<decltype(laws)>;
+        const auto fast = [&](auto energy, auto spin, auto areas) {
+            const double skin = detail::kSkinPerSphereRadius * scene.surface.sphere_radius;
+            run.list.emplace(static_cast<std::size_t>(run.surface.grid.max_in_box(reach + skin)),
+                             spheres, reach + skin, skin);
+            detail::ListStepper<Laws, decltype(energy), decltype(spin), decltype(areas)> stepper(
+                scene, run.surface, laws, run.state, *run.list);
+            if (pending) stepper.resume(*pending);
+            return body(stepper);
+        };
+        const auto reference = [&] {
+            run.buffers.emplace(static_cast<std::size_t>(run.surface.grid.max_in_box(reach)),
+                                spheres);
+            detail::Stepper<Laws> stepper(scene, run.surface, laws, run.state, *run.buffers);
+            if (pending) stepper.resume(*pending);
+            return body(stepper);
+        };
+        return detail::with_scratch_loop(scene, fast, reference);
+    });
+}
+
+// The run's state now, with the wear the stepper still has to apply.
+template <class Stepper>
+SavedState save(const Scene& scene, Run& run, Stepper& stepper, double load) {
+    stepper.finish();  // the surface arrays complete (the run goes on)
+    return detail::save_state(scene, run.surface, run.state, stepper.pending_wear(), load);
+}
 
 // Least-squares line y = a x + b with its r^2 (r^2 = 1 for a perfect or flat exact fit).
 struct Line {
@@ -103,8 +140,9 @@ IndentationResult run_indentation(const Scene& scene, const std::vector<double>&
     Run run(scene);
     detail::RunState& st = run.state;
     detail::Particle& p = st.particle;
+    detail::PendingWear pending;
     if (from) {
-        detail::load_state(*from, scene, run.surface, st, run.buffers);
+        detail::load_state(*from, scene, run.surface, st, pending);
     } else {
         p.radius = scene.projectile.radius;
         p.mass = particle_mass(scene);
@@ -116,9 +154,7 @@ IndentationResult run_indentation(const Scene& scene, const std::vector<double>&
     p.v = Vec3(0.0, 0.0, -spec.speed);
     p.w.setZero();
 
-    return detail::with_laws(scene, [&](const auto& laws) {
-        detail::Stepper<std::decay_t<decltype(laws)>> stepper(scene, run.surface, laws, st,
-                                                               run.buffers);
+    return with_stepper(scene, run, from ? &pending : nullptr, [&](auto& stepper) {
         detail::PrescribedVelocity motion;
         IndentationResult res;
         res.dt = dt;
@@ -141,8 +177,7 @@ IndentationResult run_indentation(const Scene& scene, const std::vector<double>&
             }
             for (std::size_t k = 0; k < loads.size(); ++k) {
                 if (!saved[k] && fz >= loads[k]) {
-                    res.states.push_back(
-                        detail::save_state(scene, run.surface, st, run.buffers, loads[k]));
+                    res.states.push_back(save(scene, run, stepper, loads[k]));
                     saved[k] = true;
                 }
             }
@@ -171,6 +206,7 @@ IndentationResult run_indentation(const Scene& scene, const std::vector<double>&
         res.states = std::move(ordered);
         res.final_load = p.f.z();
         res.final_depth = reach - p.x.z();
+        stepper.finish();
         res.wear_volume = wear_volume(run.surface);
         res.steps = st.step;
         res.wall_time = seconds_since(t0);
@@ -204,7 +240,8 @@ ScratchResult run_scratch(const Scene& scene, const SavedState& start) {
     Run run(scene);
     detail::RunState& st = run.state;
     detail::Particle& p = st.particle;
-    detail::load_state(start, scene, run.surface, st, run.buffers);
+    detail::PendingWear pending;
+    detail::load_state(start, scene, run.surface, st, pending);
     const double x_start = p.x.x();
     const double wear_start = wear_volume(run.surface);
     // The scratch phase's own balance: it starts from the state's kinetic and strain energy.
@@ -218,9 +255,7 @@ ScratchResult run_scratch(const Scene& scene, const SavedState& start) {
     const double duration = spec.distance ? *spec.distance / spec.speed : *spec.duration;
     const auto steps = static_cast<std::int64_t>(std::llround(duration / dt));
 
-    return detail::with_laws(scene, [&](const auto& laws) {
-        detail::Stepper<std::decay_t<decltype(laws)>> stepper(scene, run.surface, laws, st,
-                                                               run.buffers);
+    return with_stepper(scene, run, &pending, [&](auto& stepper) {
         detail::ScratchMotion motion;
         motion.load = p.f.z();  // the contact force at the step the load was first reached
         ScratchResult res;
@@ -266,6 +301,7 @@ ScratchResult run_scratch(const Scene& scene, const SavedState& start) {
             }
         }
         res.steps = steps;
+        stepper.finish();
         res.wear_volume_added = wear_volume(run.surface) - wear_start;
 
         // steady wear rate: WV(x) fitted over the window

@@ -1,7 +1,10 @@
-// Binary state image, version 2. Layout: magic "WEARSIM-STATE", u32 version, u32 byte-order
+// Binary state image, version 3. Layout: magic "WEARSIM-STATE", u32 version, u32 byte-order
 // mark, the lattice and particle it belongs to (checked on load), RunState, the per-sphere
-// arrays in storage order (which the lattice determines), the pending contacts. Doubles are
-// stored as their bytes, so a loaded state continues bit for bit.
+// arrays in storage order (which the lattice determines), the pending wear (stepper.hpp
+// PendingWear: the last step's contacts with their moves, the reference loop's work per
+// contact or none, the sums). Doubles are stored as their bytes, so a loaded state continues
+// bit for bit in the loop that saved it; in the other loop it agrees to rounding (the order
+// of the sums, tests/test_scratch.cpp).
 #include "state.hpp"
 
 #include "files.hpp"
@@ -16,7 +19,9 @@ namespace wearsim::detail {
 namespace {
 
 constexpr std::string_view kMagic = "WEARSIM-STATE";
-constexpr std::uint32_t kVersion = 2;  // 2: EnergyTerms::lever_work, pending wear work
+// 2: EnergyTerms::lever_work, pending wear work; 3: the pending wear of either step loop
+// (PendingWear: its sums, the work per contact optional)
+constexpr std::uint32_t kVersion = 3;
 constexpr std::uint32_t kByteOrder = 0x01020304;
 
 class Writer {
@@ -54,6 +59,11 @@ public:
         if (n != expected) fail("an array has " + std::to_string(n) + " entries, expected " +
                                 std::to_string(expected));
         take(v.data(), n * sizeof(T));
+    }
+    // The length of the array that comes next, without reading past it.
+    std::size_t peek_length() const {
+        Reader probe = *this;
+        return static_cast<std::size_t>(probe.get<std::uint64_t>());
     }
     Vec3 get_vec3() {
         const double x = get<double>(), y = get<double>(), z = get<double>();
@@ -108,9 +118,15 @@ struct Header {
 Header read_header(Reader& r) {
     for (char c : kMagic)
         if (r.get<char>() != c) Reader::fail("it is not a wearsim state file");
-    if (const auto v = r.get<std::uint32_t>(); v != kVersion)
+    if (const auto v = r.get<std::uint32_t>(); v != kVersion) {
+        if (v < kVersion)  // a state of an older engine: its pending wear is the reference
+                           // loop's only
+            throw RunError("saved state: format version " + std::to_string(v) +
+                           ", written by an older wearsim; this engine reads version " +
+                           std::to_string(kVersion) + " only: run the indentation again");
         Reader::fail("version " + std::to_string(v) + ", this engine reads version " +
                      std::to_string(kVersion));
+    }
     if (r.get<std::uint32_t>() != kByteOrder) Reader::fail("it was written with another byte order");
     Header h;
     h.rows = r.get<std::int32_t>();
@@ -130,7 +146,7 @@ double saved_load(const std::vector<std::uint8_t>& bytes) {
 }
 
 SavedState save_state(const Scene& scene, const Surface& surface, const RunState& st,
-                      const ContactBuffers& cb, double load) {
+                      const PendingWear& pending, double load) {
     SavedState saved;
     saved.load = load;
     Writer w(saved.bytes);
@@ -156,16 +172,19 @@ SavedState save_state(const Scene& scene, const Surface& surface, const RunState
     w.put(st.wear_scratch_sum);
     w.put(st.applied_sum);
     for_each_dynamic_array(surface.spheres, [&](const auto& v) { w.put_array(v, v.size()); });
-    const auto pending = static_cast<std::size_t>(st.pending);
-    w.put_array(cb.sphere, pending);
-    w.put_array(cb.dz_normal, pending);
-    w.put_array(cb.dz_scratch, pending);
-    w.put_array(cb.dz_work, pending);
+    const std::size_t n = pending.sphere.size();
+    w.put_array(pending.sphere, n);
+    w.put_array(pending.dz_normal, n);
+    w.put_array(pending.dz_scratch, n);
+    w.put_array(pending.work, pending.work.size());  // n, or 0 from the fast loop
+    w.put(pending.normal);
+    w.put(pending.scratch);
+    w.put(pending.work_sum);
     return saved;
 }
 
 void load_state(const SavedState& saved, const Scene& scene, Surface& surface, RunState& st,
-                ContactBuffers& cb) {
+                PendingWear& pending) {
     Reader r(saved.bytes);
     const Header h = read_header(r);
     const SurfaceSpec& ss = scene.surface;
@@ -187,19 +206,29 @@ void load_state(const SavedState& saved, const Scene& scene, Surface& surface, R
     st.wear_scratch_sum = r.get<double>();
     st.applied_sum = r.get<double>();
     for_each_dynamic_array(surface.spheres, [&](auto& v) { r.get_array(v, v.size()); });
-    // the pending contacts: how many is the first array's length
-    Reader probe = r;
-    const auto pending = static_cast<std::size_t>(probe.get<std::uint64_t>());
-    if (pending > cb.capacity()) Reader::fail("it holds more contacts than the indenter can have");
-    cb.sphere.resize(pending);
-    r.get_array(cb.sphere, pending);
-    r.get_array(cb.dz_normal, pending);
-    r.get_array(cb.dz_scratch, pending);
-    r.get_array(cb.dz_work, pending);
-    for (const std::int32_t i : cb.sphere)
+    // the pending wear: how many contacts is the first array's length (each a sphere of its
+    // own; the step loop's resume checks that its buffers can hold them)
+    const std::size_t n = r.peek_length();
+    if (n > surface.spheres.size()) Reader::fail("it holds more contacts than there are spheres");
+    pending = PendingWear{};
+    for (auto* v : {&pending.dz_normal, &pending.dz_scratch}) v->resize(n);
+    pending.sphere.resize(n);
+    r.get_array(pending.sphere, n);
+    r.get_array(pending.dz_normal, n);
+    r.get_array(pending.dz_scratch, n);
+    const std::size_t works = r.peek_length();
+    if (works != 0 && works != n)
+        Reader::fail("it has " + std::to_string(works) + " works of " + std::to_string(n) +
+                     " pending moves");
+    pending.work.resize(works);
+    r.get_array(pending.work, works);
+    pending.normal = r.get<double>();
+    pending.scratch = r.get<double>();
+    pending.work_sum = r.get<double>();
+    for (const std::int32_t i : pending.sphere)
         if (i < 0 || static_cast<std::size_t>(i) >= surface.spheres.size())
             Reader::fail("a contact names a sphere that does not exist");
-    st.pending = static_cast<std::int64_t>(pending);
+    st.pending = 0;  // the step loop's resume(pending) sets it
     if (!r.at_end()) Reader::fail("it has bytes after the end");
 }
 

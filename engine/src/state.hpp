@@ -6,17 +6,18 @@
 
 namespace wearsim::detail {
 
-// Serialises everything needed to continue: the surface arrays, the particle, the step
-// counter, the energy bookkeeping and the wear still to be applied.
+// Serialises everything needed to continue: the surface arrays (complete: a fast loop's
+// finish() first), the particle, the step counter, the energy bookkeeping and the wear still to
+// be applied (the step loop's pending_wear()).
 SavedState save_state(const Scene& scene, const Surface& surface, const RunState& state,
-                      const ContactBuffers& buffers, double load);
+                      const PendingWear& pending, double load);
 
 // The load a state image was saved at (RunError if the image's header is not readable).
 double saved_load(const std::vector<std::uint8_t>& bytes);
 
 // Restores into a surface built from `scene` (same lattice and particle radius, else
-// InputError) and buffers sized for it.
+// RunError) and gives the wear still to apply, which either step loop's resume() takes.
 void load_state(const SavedState& saved, const Scene& scene, Surface& surface, RunState& state,
-                ContactBuffers& buffers);
+                PendingWear& pending);
 
 }  // namespace wearsim::detail

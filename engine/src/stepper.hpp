@@ -1,4 +1,6 @@
-// The one step loop of every protocol (impact, indentation, scratch): internal to the engine.
+// The reference step loop of every protocol (impact, indentation, scratch; run.step_loop =
+// "reference"), against which the fast loop (list_stepper.hpp) is checked: internal to the
+// engine.
 //
 // Time stepping is LAMMPS's velocity Verlet with the wear update of the paper's `fix move`
 // (docs/model.md section 4, "Time stepping"). Step n -> n+1:
@@ -99,8 +101,9 @@ struct StepSums {
 constexpr double kMaxOmegaDt = 0.6;
 
 // Everything besides the surface arrays that a run needs to go on exactly where it was: the
-// particle, the step counter, the energy bookkeeping and the wear still to be applied (the
-// first `pending` entries of the contact buffers). Saved and loaded by engine/src/state.cpp.
+// particle, the step counter, the energy bookkeeping and (the reference loop's) how many
+// contacts' wear is still to be applied: the first `pending` entries of the contact buffers.
+// Saved and loaded by engine/src/state.cpp, with the loop's PendingWear.
 struct RunState {
     Particle particle;
     std::int64_t step = 0;
@@ -111,6 +114,20 @@ struct RunState {
     double wear_scratch_sum = 0;      // sum of dz_x iL [m]
     double applied_sum = 0;           // sum of applied displacements [m]
     std::int64_t pending = 0;         // contacts of the last step whose dz is still to apply
+};
+
+// The wear a run still has to apply in step 1 of its next step, as either step loop gives it
+// for a saved state (engine/src/state.cpp) and continues from it (resume): the spheres of the
+// last step's contacts, in the loop's order (reference: contact order; fast: lattice-site
+// order), with their moves; the work of each move, which the reference loop adds one by one
+// (empty from the fast loop, which keeps only the sum); and the sums of the moves and their
+// work, which the fast loop adds at once (its lane sums; the reference loop's are in contact
+// order).
+struct PendingWear {
+    std::vector<std::int32_t> sphere;          // surface index
+    std::vector<double> dz_normal, dz_scratch;  // dz iV, dz_x iL [m]
+    std::vector<double> work;                   // F_z,i dz per contact [J], or empty
+    double normal = 0, scratch = 0, work_sum = 0;  // sums of dz iV, dz_x iL [m], F_z dz [J]
 };
 
 [[noreturn]] inline void throw_non_finite(std::int64_t step, double dt) {
@@ -382,6 +399,36 @@ public:
 
     void finish() {}  // the surface arrays are always complete
     std::int64_t list_builds() const { return 0; }
+
+    // The wear still to apply (PendingWear): the last step's contacts in contact order.
+    PendingWear pending_wear() const {
+        PendingWear w;
+        const auto n = static_cast<std::ptrdiff_t>(state_.pending);
+        w.sphere.assign(cb_.sphere.begin(), cb_.sphere.begin() + n);
+        w.dz_normal.assign(cb_.dz_normal.begin(), cb_.dz_normal.begin() + n);
+        w.dz_scratch.assign(cb_.dz_scratch.begin(), cb_.dz_scratch.begin() + n);
+        w.work.assign(cb_.dz_work.begin(), cb_.dz_work.begin() + n);
+        for (std::ptrdiff_t c = 0; c < n; ++c) {
+            w.normal += w.dz_normal[c];
+            w.scratch += w.dz_scratch[c];
+            w.work_sum += w.work[c];
+        }
+        return w;
+    }
+    // Goes on from a saved state's pending wear (either loop's): step 1 applies it. From the
+    // fast loop there is no work per contact: the first contact carries the sum.
+    void resume(const PendingWear& w) {
+        const std::size_t n = w.sphere.size();
+        if (n > cb_.capacity())
+            throw RunError("saved state: it holds more contacts than the indenter can have");
+        cb_.sphere.assign(w.sphere.begin(), w.sphere.end());
+        for (std::size_t c = 0; c < n; ++c) {
+            cb_.dz_normal[c] = w.dz_normal[c];
+            cb_.dz_scratch[c] = w.dz_scratch[c];
+            cb_.dz_work[c] = !w.work.empty() ? w.work[c] : c == 0 ? w.work_sum : 0.0;
+        }
+        state_.pending = static_cast<std::int64_t>(n);
+    }
 
     // |E - E_0 - W_ext - W_model| / max(E_0, W_ext) now (docs/model.md section 5), W_model the
     // contact law's own sources (stiffness and lever work).
