@@ -1,7 +1,8 @@
 // The fast step loop (run.step_loop = "neighbour_list") against the scalar reference loop
 // ("reference"): every result and every sphere of the final surface, on the paper's scenes and
 // on scenes that exercise each compile-time specialisation (no friction, no horizontal motion,
-// list rebuilds, a crater at the patch edge).
+// list rebuilds, a crater at the patch edge). Indentation and scratch: tests/test_scratch.cpp,
+// ScratchStepLoops.
 //
 // Per contact both loops call the same functions (kernels/batch.hpp contact_terms, wear.hpp
 // paper_wear; the fast loop with a register of candidates as one vector value, the same

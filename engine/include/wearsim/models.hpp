@@ -41,10 +41,11 @@ struct ModelSpec {
 
 // ---- execution: the same physics, computed one way or another -----------------------------------
 
-// Step loop of an impact (engine/src/list_stepper.hpp, engine/src/stepper.hpp). Per contact
-// both compute the same numbers; their sums over contacts are ordered differently, so whole
-// runs agree to rounding (~1e-16 relative, tests/test_step_loops.cpp). The reference is kept
-// to check the fast one against.
+// Step loop of an impact, an indentation or a scratch (engine/src/list_stepper.hpp,
+// engine/src/stepper.hpp). Per contact both compute the same numbers; their sums over contacts
+// are ordered differently, so whole runs agree to rounding (~1e-16 relative in impacts,
+// tests/test_step_loops.cpp; 1e-10 or better in scratches, tests/test_scratch.cpp). The
+// reference is kept to check the fast one against.
 enum class StepLoop {
     neighbour_list,  // working set of a neighbour list, masked kernels (fast; the default)
     reference,       // grid search, gather, batched kernels and scatter every step
