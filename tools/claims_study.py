@@ -167,9 +167,6 @@ class Curves:
                          math.sin(th) ** 2 / HARDNESS, 0.0)
             self.data[(mu, k)][angle] = d
 
-    def angles(self, mu, k):
-        return sorted(self.data[(mu, k)])
-
     def mean(self, mu, k, q, angles=ANGLES):
         return [self.data[(mu, k)][a][q][0] for a in angles]
 
