@@ -10,6 +10,7 @@ add_executable(wearsim_tests
   test_scene_file.cpp
   test_scratch.cpp
   test_stability.cpp
+  test_stability_sampled.cpp
   test_converge.cpp
   test_sweep.cpp
   test_step_loops.cpp

@@ -69,11 +69,12 @@ for isa in ${ISAS:-x86-64-v2 x86-64-v3}; do
   # repeats that code on more cases or is text handling: scene-file parsing (scene_*), the
   # sweeps (sweep_*, among them the 352-impact sweep_paper_claims), the dt/resolution ladders
   # (Converge), the five scratch load studies (ScratchLoads; ScratchAnchor keeps the scratch
-  # path), and the command-line and install tests (no command line is built). That halves the
+  # path), the sampled stability matrix (SampledStability: guards, not bits; 54 s), and the
+  # command-line and install tests (no command line is built). That halves the
   # test time (22 s instead of 40 s, 2 cores); the build of the test binary is most of this
   # stage's cost anyway. A new test suite runs here unless it is added to this list.
   ctest --test-dir "$isa_dir" --output-on-failure -j2 \
-    -E '^(scene_|sweep_|Converge|ScratchLoads)|^install'
+    -E '^(scene_|sweep_|Converge|ScratchLoads|SampledStability)|^install'
   echo "run_tests: the $isa build and its tests took ${SECONDS} s"
 done
 if [[ "$sanitize" == 1 ]]; then run_sanitizers; fi
