@@ -54,7 +54,9 @@ public:
     virtual void on_sample(const HistorySample& sample) = 0;
 };
 
-// Final state of the surface, in lattice order (row-major: row i, sphere j at index i*ny + j).
+// Final state of the surface: a finite patch in lattice order (row-major: row i, sphere j at
+// index i*ny + j); the unbounded lattice's stored spheres (those the particle came near) in
+// site order (row I, then J).
 struct SurfaceSnapshot {
     std::vector<double> x, y, z, z0;
 };
