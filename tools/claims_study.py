@@ -29,7 +29,6 @@ binary, python3 and gnuplot (without gnuplot the figures are skipped with a mess
 """
 import argparse
 import collections
-import csv
 import math
 import os
 import shutil
@@ -39,6 +38,7 @@ import time
 
 sys.dont_write_bytecode = True  # no __pycache__ in tools/ from the import below
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+import resolution_study  # noqa: E402  (its sweep runner)
 from resolution_study import REPO, richardson  # noqa: E402  (the ladders' Richardson rule)
 
 SCENE = os.path.join(REPO, "scenes", "paper_fig5_oblique.toml")
@@ -89,14 +89,8 @@ def write_cases(path, rows):
 
 
 def run_sweep(wearsim, scene, cases, out, angles, aims, threads):
-    cmd = [wearsim, "sweep", scene, "--cases", cases, "--set", 'run.dt="auto"',
-           "--vary", "impact.angle=%s deg" % angles, "--aims", str(aims), "--out", out, "--quiet"]
-    if threads:
-        cmd += ["--threads", str(threads)]
-    print("$", " ".join(cmd), flush=True)
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    rows = [line for line in open(os.path.join(out, "points.csv")) if not line.startswith("#")]
-    return list(csv.DictReader(rows))
+    return resolution_study.sweep(wearsim, scene, cases, out, "impact.angle=%s deg" % angles,
+                                  aims, threads)
 
 
 def limit(values):

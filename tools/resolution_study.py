@@ -41,13 +41,18 @@ def write_ladder(path, half_x, half_y, rungs):
             f.write(f"{rs!r},{d!r},{rows},{cols}\n")
 
 
-def sweep(wearsim, scene, cases, out, vary=None, aims=0):
-    cmd = [wearsim, "sweep", os.path.join(REPO, "scenes", scene), "--cases", cases,
-           "--set", 'run.dt="auto"', "--out", out]
+def sweep(wearsim, scene, cases, out, vary=None, aims=0, threads=None):
+    """`wearsim sweep` of the scene file (a path, or a name in scenes/) over the cases at
+    dt = "auto"; its points.csv as dicts."""
+    if not os.path.exists(scene):
+        scene = os.path.join(REPO, "scenes", scene)
+    cmd = [wearsim, "sweep", scene, "--cases", cases, "--set", 'run.dt="auto"', "--out", out]
     if vary:
         cmd += ["--vary", vary]
     if aims:
         cmd += ["--aims", str(aims)]
+    if threads:
+        cmd += ["--threads", str(threads)]
     print("$", " ".join(cmd), flush=True)
     subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
     rows = [line for line in open(os.path.join(out, "points.csv")) if not line.startswith("#")]
@@ -74,15 +79,7 @@ def auto_sweep(wearsim, scene, tolerances, out, vary=None, aims=0):
     cases = os.path.join(out + ".cases.csv")
     with open(cases, "w") as f:
         f.write("run.resolution_tolerance\n" + "".join("%r\n" % t for t in tolerances))
-    cmd = [wearsim, "sweep", scene, "--cases", cases, "--set", 'run.dt="auto"', "--out", out]
-    if vary:
-        cmd += ["--vary", vary]
-    if aims:
-        cmd += ["--aims", str(aims)]
-    print("$", " ".join(cmd), flush=True)
-    subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
-    rows = [line for line in open(os.path.join(out, "points.csv")) if not line.startswith("#")]
-    return list(csv.DictReader(rows))
+    return sweep(wearsim, scene, cases, out, vary, aims)
 
 
 def ladders_of(points, label, keys):
