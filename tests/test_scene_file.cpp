@@ -802,7 +802,8 @@ TEST(scene_echo, EveryKeyIsEchoedAndLoadsBackToTheSameScene) {
                                                    {"projectile.poisson_ratio", "0.22"}}));
     // the shipped scenes, impact and scratch
     for (const char* name : {"paper_fig4_normal.toml", "paper_fig5_oblique.toml",
-                             "paper_fig10_scratch.toml", "paper_fig3_shear_hardness.toml"}) {
+                             "paper_fig10_scratch.toml", "paper_fig3_shear_hardness.toml",
+                             "fig5_oblique_auto.toml"}) {
         SCOPED_TRACE(name);
         expect_round_trip(
             wearsim::load_scene(std::filesystem::path(WEARSIM_SOURCE_DIR) / "scenes" / name));
