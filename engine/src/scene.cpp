@@ -127,7 +127,8 @@ void validate_scratch(const Scene& scene) {
                     " from the aim point (more surface.rows for a longer one)");
     }
     if (sc.fit_window) {
-        const auto [a, b] = *sc.fit_window;
+        // (not a structured binding: clang 14 cannot capture one in the lambda below)
+        const double a = (*sc.fit_window)[0], b = (*sc.fit_window)[1];
         require(std::isfinite(a) && std::isfinite(b) && a >= 0 && b > a, "scratch.fit_window",
                 [&] { return "[" + with_unit(a, "m") + ", " + with_unit(b, "m") + "]"; },
                 [] { return "[from, to] with 0 <= from < to (travelled distance)"; });
