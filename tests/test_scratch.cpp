@@ -510,6 +510,32 @@ TEST(ScratchStepLoops, EitherLoopGoesOnFromTheOthersState) {
     }
 }
 
+// A state file carries a checksum (FNV-1a over every byte before it): one flipped bit
+// anywhere, even in a number that would still parse (a sphere's height), is refused, by
+// read_state and by run_scratch, with a message naming the damage.
+TEST(SavedState, AFlippedBitIsRefusedByTheChecksum) {
+    const wearsim::Scene s = scene_c(1e-3);
+    const auto in = wearsim::run_indentation(s, {1500});
+    const wearsim::SavedState& good = in.states.at(0);
+    const auto file = std::filesystem::temp_directory_path() / "wearsim_test_flip.state";
+    for (const std::size_t at : {good.bytes.size() / 2, good.bytes.size() - 1, std::size_t{40}}) {
+        wearsim::SavedState bad = good;
+        bad.bytes[at] ^= 0x10;
+        try {
+            wearsim::run_scratch(s, bad);
+            FAIL() << "a state with byte " << at << " changed was accepted";
+        } catch (const wearsim::RunError& e) {
+            EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
+        }
+        wearsim::write_state(file, bad);
+        EXPECT_THROW(wearsim::read_state(file), wearsim::RunError) << at;
+    }
+    std::filesystem::remove(file);
+    wearsim::SavedState cut = good;  // the trailer alone missing
+    cut.bytes.resize(cut.bytes.size() - 8);
+    EXPECT_THROW(wearsim::run_scratch(s, cut), wearsim::RunError);
+}
+
 // ---- bad input of a scratch scene --------------------------------------------------------
 
 const char* kScratchScene = R"(

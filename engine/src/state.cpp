@@ -1,9 +1,10 @@
-// Binary state image, version 4. Layout: magic "WEARSIM-STATE", u32 version, u32 byte-order
+// Binary state image, version 5. Layout: magic "WEARSIM-STATE", u32 version, u32 byte-order
 // mark, the lattice and particle it belongs to (checked on load; rows = columns = 0 for the
 // unbounded lattice), RunState, on the unbounded lattice the site keys of the stored spheres,
 // the per-sphere arrays in storage order (site order on a patch), the pending wear (stepper.hpp
 // PendingWear: the last step's contacts with their moves, the reference loop's work per
-// contact or none, the sums). Doubles are stored as their bytes, so a loaded state continues
+// contact or none, the sums), and last a u64 checksum (FNV-1a, 64 bits) of every byte
+// before it. Doubles are stored as their bytes, so a loaded state continues
 // bit for bit in the loop that saved it; in the other loop it agrees to rounding (the order
 // of the sums, tests/test_scratch.cpp).
 #include "state.hpp"
@@ -24,8 +25,8 @@ namespace {
 constexpr std::string_view kMagic = "WEARSIM-STATE";
 // 2: EnergyTerms::lever_work, pending wear work; 3: the pending wear of either step loop
 // (PendingWear: its sums, the work per contact optional); 4: a patch stored in site order (was
-// cell order), the unbounded lattice's stored sites
-constexpr std::uint32_t kVersion = 4;
+// cell order), the unbounded lattice's stored sites; 5: the checksum trailer
+constexpr std::uint32_t kVersion = 5;
 constexpr std::uint32_t kByteOrder = 0x01020304;
 
 class Writer {
@@ -50,7 +51,9 @@ private:
 
 class Reader {
 public:
-    explicit Reader(const std::vector<std::uint8_t>& in) : in_(in) {}
+    // Reads in[0, size): the image without its checksum trailer.
+    Reader(const std::vector<std::uint8_t>& in, std::size_t size) : in_(in), size_(size) {}
+    explicit Reader(const std::vector<std::uint8_t>& in) : Reader(in, in.size()) {}
     template <class T>
     T get() {
         T v;
@@ -73,7 +76,8 @@ public:
         const double x = get<double>(), y = get<double>(), z = get<double>();
         return {x, y, z};
     }
-    bool at_end() const { return pos_ == in_.size(); }
+    bool at_end() const { return pos_ == size_; }
+    std::size_t remaining() const { return size_ - pos_; }
     [[noreturn]] static void fail(const std::string& why) {
         throw RunError("saved state: " + why + "; the file is damaged or was written by another "
                        "version or scene");
@@ -81,11 +85,13 @@ public:
 
 private:
     void take(void* dst, std::size_t n) {
-        if (pos_ + n > in_.size()) fail("it ends early");
+        if (n > size_ - pos_) fail("it ends early");
+        if (n == 0) return;  // dst may be an empty vector's null data(): no memcpy (UB)
         std::memcpy(dst, in_.data() + pos_, n);
         pos_ += n;
     }
     const std::vector<std::uint8_t>& in_;
+    std::size_t size_;
     std::size_t pos_ = 0;
 };
 
@@ -119,7 +125,7 @@ struct Header {
     std::int32_t rows, columns;
     double spacing, sphere_radius, particle_radius, load;
 };
-Header read_header(Reader& r) {
+void check_format(Reader& r) {
     for (char c : kMagic)
         if (r.get<char>() != c) Reader::fail("it is not a wearsim state file");
     if (const auto v = r.get<std::uint32_t>(); v != kVersion) {
@@ -132,6 +138,31 @@ Header read_header(Reader& r) {
                      std::to_string(kVersion));
     }
     if (r.get<std::uint32_t>() != kByteOrder) Reader::fail("it was written with another byte order");
+}
+
+// FNV-1a, 64 bits.
+std::uint64_t checksum(const std::uint8_t* p, std::size_t n) {
+    std::uint64_t h = 0xcbf29ce484222325ULL;
+    for (std::size_t k = 0; k < n; ++k) h = (h ^ p[k]) * 0x100000001b3ULL;
+    return h;
+}
+
+// The size of the image before its checksum trailer, once the format and the checksum are
+// checked (so that a damaged file is refused before any of it is used).
+std::size_t checked_size(const std::vector<std::uint8_t>& bytes) {
+    Reader format(bytes);
+    check_format(format);
+    constexpr std::size_t kTrailer = sizeof(std::uint64_t);
+    if (bytes.size() < kMagic.size() + 8 + kTrailer) Reader::fail("it ends early");
+    const std::size_t n = bytes.size() - kTrailer;
+    std::uint64_t stored;
+    std::memcpy(&stored, bytes.data() + n, kTrailer);
+    if (stored != checksum(bytes.data(), n)) Reader::fail("its checksum does not match its contents");
+    return n;
+}
+
+Header read_header(Reader& r) {
+    check_format(r);
     Header h;
     h.rows = r.get<std::int32_t>();
     h.columns = r.get<std::int32_t>();
@@ -149,6 +180,8 @@ void load_sites(Reader& r, Surface& surface) {
     const auto n = probe.get<std::uint64_t>();
     if (n > static_cast<std::uint64_t>(std::numeric_limits<std::int32_t>::max()))
         Reader::fail("it lists more spheres than a surface can hold");
+    if (n > probe.remaining() / sizeof(std::int64_t))  // before allocating for them
+        Reader::fail("it ends early");
     std::vector<std::int64_t> sites(static_cast<std::size_t>(n));
     r.get_array(sites, sites.size());
     for (const std::int64_t key : sites) {
@@ -163,7 +196,7 @@ void load_sites(Reader& r, Surface& surface) {
 }  // namespace
 
 double saved_load(const std::vector<std::uint8_t>& bytes) {
-    Reader r(bytes);
+    Reader r(bytes, checked_size(bytes));
     return read_header(r).load;
 }
 
@@ -203,12 +236,14 @@ SavedState save_state(const Scene& scene, const Surface& surface, const RunState
     w.put(pending.normal);
     w.put(pending.scratch);
     w.put(pending.work_sum);
+    const std::uint64_t sum = checksum(saved.bytes.data(), saved.bytes.size());
+    w.put(sum);
     return saved;
 }
 
 void load_state(const SavedState& saved, const Scene& scene, Surface& surface, RunState& st,
                 PendingWear& pending) {
-    Reader r(saved.bytes);
+    Reader r(saved.bytes, checked_size(saved.bytes));
     const Header h = read_header(r);
     const SurfaceSpec& ss = scene.surface;
     if (h.rows != ss.rows.value_or(0) || h.columns != ss.columns.value_or(0) ||
