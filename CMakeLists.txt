@@ -12,6 +12,21 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 option(WEARSIM_BUILD_TESTS "Build the tests" ON)
 option(WEARSIM_BUILD_BENCH "Build the benchmarks" ON)
 option(WEARSIM_BUILD_TOOLS "Build the command line" ON)
+# libFuzzer targets of every input the program reads (tests/fuzz/): needs clang
+# (-DCMAKE_CXX_COMPILER=clang++); the whole build then gets -fsanitize=fuzzer-no-link,address,
+# undefined so that the library's code is instrumented. Off: the build is unchanged.
+option(WEARSIM_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+if(WEARSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "WEARSIM_FUZZ=ON needs clang (-DCMAKE_CXX_COMPILER=clang++), not "
+      "${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
+    -fno-omit-frame-pointer -g -Wno-pass-failed
+    # GCC's __builtin_shuffle for clang (kernels/masked.hpp), the same permutation
+    "SHELL:-include ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/clang_compat.hpp")
+  add_link_options(-fsanitize=address,undefined)
+endif()
 # Instruction set of the library's code (and of the tests and benchmarks that compile the
 # kernels themselves): any -march value the compiler takes: native (the default, this
 # machine's), x86-64-v2 (SSE4.2, no AVX), x86-64-v3 (AVX2, FMA), x86-64-v4 (AVX-512), znver3,
@@ -139,4 +154,7 @@ if(WEARSIM_BUILD_TESTS)
 endif()
 if(WEARSIM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(WEARSIM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -11,6 +11,11 @@ packages=(
   python3 gnuplot-nox
   time  # /usr/bin/time -v: the peak memory of a sweep (docs/performance.md, "Sweep throughput")
 )
+# `install_deps.sh --fuzz`: also clang with libFuzzer, for the fuzz targets (tests/fuzz/,
+# the last stage of tools/run_tests.sh).
+if [[ "${1:-}" == --fuzz ]]; then
+  packages+=(clang-14 libclang-rt-14-dev)
+fi
 
 missing=()
 for p in "${packages[@]}"; do

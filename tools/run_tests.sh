@@ -15,8 +15,16 @@
 # consumer is built without the sanitizers): any finding fails the run. About 7 min to build
 # and 2.5-5 min to test on 2 cores; by default with the ISA stages, SANITIZE=1 forces it,
 # SANITIZE=0 skips it.
+#
+# After it, the fuzz stage (build-fuzz: clang 14 with libFuzzer, installed here by
+# install_deps.sh --fuzz): the four targets of tests/fuzz/ (scene files with overrides, sweep
+# specs and cases files, saved states, a sweep resumed from its results.csv), each run for
+# FUZZ_TIME seconds (default 60) from its committed corpus; a crash, sanitizer finding or broken
+# property fails the run (tests/fuzz/run_fuzz.sh; docs/validation.md, "Fuzzing"). About
+# 4-5 min to build and 4 min to run; by default with the other stages, FUZZ=1 forces it,
+# FUZZ=0 skips it.
 # Environment: BUILD_DIR (default build), BUILD_DIR_V2, ISAS, JOBS (default: nproc), V2,
-# SANITIZE.
+# SANITIZE, FUZZ, FUZZ_TIME.
 set -euo pipefail
 
 repo_root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
@@ -35,6 +43,10 @@ sanitize=${SANITIZE:-auto}
 if [[ "$sanitize" == auto ]]; then
   if [[ $# -eq 0 ]]; then sanitize=1; else sanitize=0; fi
 fi
+fuzz=${FUZZ:-auto}
+if [[ "$fuzz" == auto ]]; then
+  if [[ $# -eq 0 ]]; then fuzz=1; else fuzz=0; fi
+fi
 
 run_sanitizers() {
   echo "run_tests: AddressSanitizer + UndefinedBehaviorSanitizer build in build-asan"
@@ -48,8 +60,21 @@ run_sanitizers() {
   echo "run_tests: the sanitizer build and its tests took ${SECONDS} s"
 }
 
+run_fuzz() {
+  echo "run_tests: fuzz targets (clang, libFuzzer) in build-fuzz"
+  SECONDS=0
+  bash tools/install_deps.sh --fuzz
+  cmake -S . -B build-fuzz -DCMAKE_CXX_COMPILER=clang++-14 -DWEARSIM_FUZZ=ON \
+    -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWEARSIM_BUILD_TESTS=OFF -DWEARSIM_BUILD_BENCH=OFF \
+    -DWEARSIM_BUILD_TOOLS=OFF
+  cmake --build build-fuzz -j"${JOBS:-$(nproc)}"
+  bash tests/fuzz/run_fuzz.sh build-fuzz "${FUZZ_TIME:-60}"
+  echo "run_tests: the fuzz stage took ${SECONDS} s"
+}
+
 if [[ "$v2" != 1 ]]; then
   if [[ "$sanitize" == 1 ]]; then run_sanitizers; fi
+  if [[ "$fuzz" == 1 ]]; then run_fuzz; fi
   exit 0
 fi
 reference="$(cd "$build_dir" && pwd)/tests/isa/wearsim_isa_results"
@@ -77,3 +102,4 @@ for isa in ${ISAS:-x86-64-v2 x86-64-v3}; do
   echo "run_tests: the $isa build and its tests took ${SECONDS} s"
 done
 if [[ "$sanitize" == 1 ]]; then run_sanitizers; fi
+if [[ "$fuzz" == 1 ]]; then run_fuzz; fi
