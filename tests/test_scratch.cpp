@@ -536,6 +536,48 @@ TEST(SavedState, AFlippedBitIsRefusedByTheChecksum) {
     EXPECT_THROW(wearsim::run_scratch(s, cut), wearsim::RunError);
 }
 
+// The inputs that found bugs in the state reader when fuzzed (tests/fuzz/corpus/state/
+// regression_*: a mode byte, bit 0 = rewrite the checksum, bit 1 = the unbounded lattice, then
+// the file; tests/fuzz/fuzz_state.cpp): a state of an unbounded lattice listing no spheres (a
+// memcpy to a null pointer) and one listing 2e9 (a 15 GB allocation). Each is refused or runs,
+// under the sanitizer build too.
+TEST(SavedState, FuzzRegressionsAreRefusedOrRun) {
+    const std::filesystem::path dir = WEARSIM_SOURCE_DIR "/tests/fuzz/corpus/state";
+    std::ifstream scene_file(WEARSIM_SOURCE_DIR "/tests/cli/tiny_scratch.toml");
+    const std::string patch_text{std::istreambuf_iterator<char>(scene_file), {}};
+    int seen = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+        if (!entry.path().filename().string().starts_with("regression_")) continue;
+        ++seen;
+        std::ifstream in(entry.path(), std::ios::binary);
+        std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in), {}};
+        ASSERT_FALSE(bytes.empty());
+        const std::uint8_t mode = bytes.front();
+        bytes.erase(bytes.begin());
+        if ((mode & 1) && bytes.size() >= 8) {
+            std::uint64_t h = 0xcbf29ce484222325ULL;
+            for (std::size_t k = 0; k < bytes.size() - 8; ++k)
+                h = (h ^ bytes[k]) * 0x100000001b3ULL;
+            std::memcpy(bytes.data() + bytes.size() - 8, &h, 8);
+        }
+        std::string text = patch_text;
+        if (mode & 2)
+            for (const std::string line : {"rows = 41\n", "columns = 21\n"})
+                text.erase(text.find(line), line.size());
+        const wearsim::Scene s = wearsim::parse_scene(
+            text, {{"scratch.distance", "\"0.05 mm\""}, {"scratch.loads", "[\"20 N\", \"300 N\"]"}});
+        const auto file = std::filesystem::temp_directory_path() / "wearsim_test_fuzz.state";
+        std::ofstream(file, std::ios::binary)
+            .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+        try {
+            wearsim::run_scratch(s, wearsim::read_state(file));
+        } catch (const wearsim::RunError&) {
+        }
+        std::filesystem::remove(file);
+    }
+    EXPECT_GE(seen, 2);
+}
+
 // ---- bad input of a scratch scene --------------------------------------------------------
 
 const char* kScratchScene = R"(
