@@ -327,6 +327,28 @@ TEST(sweep_run, ImpossibleCasesAreMarkedAndTheRestKept) {
     fs::remove_all(dir);
 }
 
+// An "ok" row whose results are not numbers (an edited or damaged results.csv; found by
+// tests/fuzz/fuzz_resume) is not taken as done: its case runs again, and points.csv is the
+// uninterrupted run's, not one that read the text as 0.
+TEST(sweep_run, AResumedRowWithoutNumbersRunsAgain) {
+    const fs::path dir = scratch_dir();
+    const SweepPlan plan(kFig5, {}, axes({"impact.angle=30,60 deg"}));
+    ASSERT_TRUE(sweep(plan, dir / "whole", 1).complete);
+    std::string text = read_file(dir / "whole" / "results.csv");
+    const std::size_t row = text.find("\n1,") + 1;          // case 1
+    const std::size_t field = text.find(',', text.find(',', row) + 1) + 1;  // its wear_volume
+    text.replace(field, text.find(',', field) - field, "garbage");
+    fs::create_directories(dir / "edited");
+    std::ofstream(dir / "edited" / "results.csv", std::ios::binary) << text;
+    const auto resumed = sweep(plan, dir / "edited", 1);
+    EXPECT_TRUE(resumed.complete);
+    EXPECT_EQ(resumed.resumed, 1u);
+    EXPECT_EQ(resumed.progress.ran, 1u);
+    EXPECT_EQ(without_wall_time(dir / "edited" / "results.csv"), without_wall_time(dir / "whole" / "results.csv"));
+    EXPECT_EQ(read_file(dir / "edited" / "points.csv"), read_file(dir / "whole" / "points.csv"));
+    fs::remove_all(dir);
+}
+
 // Stopped after a few cases, then resumed: every case exactly once, as an uninterrupted run. A
 // torn last row (a kill in the middle of a write) and a duplicated row are dropped.
 TEST(sweep_run, ResumesAfterAStopAndATornRow) {

@@ -98,10 +98,20 @@ struct Resumed {
     std::size_t done = 0, failed = 0;
 };
 
+// A results field as results_row writes it: a number, whole ("nan" and "inf" included).
+bool is_number(std::string_view field) {
+    double v = 0;
+    const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
+    return ec == std::errc() && end == field.data() + field.size() && !field.empty();
+}
+
 // Reads the rows of an earlier run of the same sweep: marks their cases done, drops a torn or
-// duplicated row (rewriting the file without it). A missing file is created with the head.
+// duplicated row, or an "ok" row whose results (columns first_result to the status) are not all
+// numbers (an edited or damaged file: found by fuzzing, points.csv took them as 0), rewriting
+// the file without it, so that those cases run again. A missing file is created with the head.
 Resumed resume_results(const fs::path& file, const std::vector<std::string>& head,
-                       std::size_t columns, std::vector<std::uint8_t>& done) {
+                       std::size_t columns, std::size_t first_result,
+                       std::vector<std::uint8_t>& done) {
     Resumed r;
     std::error_code ec;
     if (!fs::exists(file, ec)) {
@@ -127,7 +137,12 @@ Resumed resume_results(const fs::path& file, const std::vector<std::string>& hea
         const auto fields = complete ? split_csv_line(line) : std::nullopt;
         const auto id = fields && fields->size() == columns ? parse_case_id(fields->front())
                                                             : std::nullopt;
-        if (!id || *id >= done.size() || done[*id]) {
+        const auto numbers = [&] {
+            for (std::size_t k = first_result; k + 1 < fields->size(); ++k)
+                if (!is_number((*fields)[k])) return false;
+            return true;
+        };
+        if (!id || *id >= done.size() || done[*id] || (fields->back() == "ok" && !numbers())) {
             ++dropped;
             return;
         }
@@ -426,7 +441,8 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
 
     const std::size_t total = plan.cases();
     std::vector<std::uint8_t> done(total, 0);
-    const Resumed resumed = resume_results(results, head, columns.size(), done);
+    const std::size_t first_result = 1 + plan.varied_keys().size() + (plan.aims() > 0 ? 3 : 0);
+    const Resumed resumed = resume_results(results, head, columns.size(), first_result, done);
     SweepSummary summary;
     summary.resumed = resumed.done;
     SweepProgress& progress = summary.progress;
