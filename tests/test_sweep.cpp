@@ -349,6 +349,24 @@ TEST(sweep_run, AResumedRowWithoutNumbersRunsAgain) {
     fs::remove_all(dir);
 }
 
+// A results.csv killed in the middle of its column names (the head's last line torn, no row):
+// the head is rewritten and every case runs (found by tests/fuzz/fuzz_resume: the first row was
+// appended to the torn line, its case lost).
+TEST(sweep_run, AHeadTornInItsLastLineIsRewritten) {
+    const fs::path dir = scratch_dir();
+    const SweepPlan plan(kFig5, {}, axes({"impact.angle=30,60 deg"}));
+    ASSERT_TRUE(sweep(plan, dir / "whole", 1).complete);
+    const std::string text = read_file(dir / "whole" / "results.csv");
+    const std::size_t head_end = text.find("\n0,");  // the end of the column names
+    fs::create_directories(dir / "torn");
+    std::ofstream(dir / "torn" / "results.csv", std::ios::binary) << text.substr(0, head_end - 5);
+    const auto resumed = sweep(plan, dir / "torn", 1);
+    EXPECT_TRUE(resumed.complete);
+    EXPECT_EQ(resumed.progress.ran, 2u);
+    EXPECT_EQ(without_wall_time(dir / "torn" / "results.csv"), without_wall_time(dir / "whole" / "results.csv"));
+    fs::remove_all(dir);
+}
+
 // Stopped after a few cases, then resumed: every case exactly once, as an uninterrupted run. A
 // torn last row (a kill in the middle of a write) and a duplicated row are dropped.
 TEST(sweep_run, ResumesAfterAStopAndATornRow) {

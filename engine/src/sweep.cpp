@@ -154,7 +154,9 @@ Resumed resume_results(const fs::path& file, const std::vector<std::string>& hea
         write_all(copy.get(), row, tmp, /*flush=*/false);
     });
     copy.reset();
-    if (dropped > 0 || line_no < head.size())
+    // <=: a head whose last line is torn (no '\n') is rewritten too, or the first row would be
+    // appended to it (found by fuzz_resume: that case was lost and the head damaged)
+    if (dropped > 0 || line_no <= head.size())
         fs::rename(tmp, file);
     else
         fs::remove(tmp, ec);
