@@ -536,6 +536,26 @@ TEST(SavedState, AFlippedBitIsRefusedByTheChecksum) {
     EXPECT_THROW(wearsim::run_scratch(s, cut), wearsim::RunError);
 }
 
+// A well-formed state (its checksum matching) that holds a NaN is refused, not scratched to NaN
+// results (found by tests/fuzz/fuzz_state with a NaN sphere height; here the time, at a fixed
+// offset: magic 13, version, byte order, rows, columns 4 each, 4 + 2 doubles, 5 vectors, step).
+TEST(SavedState, ANonFiniteNumberIsRefused) {
+    const wearsim::Scene s = scene_c(1e-3);
+    const auto in = wearsim::run_indentation(s, {1500});
+    wearsim::SavedState bad = in.states.at(0);
+    const double nan = std::nan("");
+    std::memcpy(bad.bytes.data() + 13 + 4 * 4 + 6 * 8 + 15 * 8 + 8, &nan, 8);
+    std::uint64_t h = 0xcbf29ce484222325ULL;
+    for (std::size_t k = 0; k < bad.bytes.size() - 8; ++k) h = (h ^ bad.bytes[k]) * 0x100000001b3ULL;
+    std::memcpy(bad.bytes.data() + bad.bytes.size() - 8, &h, 8);
+    try {
+        wearsim::run_scratch(s, bad);
+        FAIL() << "a state holding a NaN was accepted";
+    } catch (const wearsim::RunError& e) {
+        EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+    }
+}
+
 // The inputs that found bugs in the state reader when fuzzed (tests/fuzz/corpus/state/
 // regression_*: a mode byte, bit 0 = rewrite the checksum, bit 1 = the unbounded lattice, then
 // the file; tests/fuzz/fuzz_state.cpp): a state of an unbounded lattice listing no spheres (a

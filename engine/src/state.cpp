@@ -11,6 +11,7 @@
 
 #include "files.hpp"
 
+#include <cmath>
 #include <cstdlib>
 #include <cstring>
 #include <limits>
@@ -18,6 +19,7 @@
 #include <iterator>
 #include <string>
 #include <string_view>
+#include <type_traits>
 
 namespace wearsim::detail {
 namespace {
@@ -290,6 +292,17 @@ void load_state(const SavedState& saved, const Scene& scene, Surface& surface, R
             Reader::fail("a contact names a sphere that does not exist");
     st.pending = 0;  // the step loop's resume(pending) sets it
     if (!r.at_end()) Reader::fail("it has bytes after the end");
+    // Every number finite (found by fuzzing: a well-formed state with a NaN sphere height
+    // scratched to NaN results).
+    bool finite = std::isfinite(p.mass) && std::isfinite(p.inertia) && std::isfinite(st.time);
+    for (const Vec3* v : {&p.x, &p.v, &p.w, &p.f, &p.torque}) finite = finite && v->allFinite();
+    const auto all_finite = [&](const auto& v) {
+        if constexpr (std::is_floating_point_v<typename std::decay_t<decltype(v)>::value_type>)
+            for (const auto x : v) finite = finite && std::isfinite(x);
+    };
+    for_each_dynamic_array(surface.spheres, all_finite);
+    for (const auto* v : {&pending.dz_normal, &pending.dz_scratch, &pending.work}) all_finite(*v);
+    if (!finite) Reader::fail("it holds a number that is not finite");
 }
 
 }  // namespace wearsim::detail
