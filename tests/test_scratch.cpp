@@ -510,6 +510,94 @@ TEST(ScratchStepLoops, EitherLoopGoesOnFromTheOthersState) {
     }
 }
 
+// A state file carries a checksum (FNV-1a over every byte before it): one flipped bit
+// anywhere, even in a number that would still parse (a sphere's height), is refused, by
+// read_state and by run_scratch, with a message naming the damage.
+TEST(SavedState, AFlippedBitIsRefusedByTheChecksum) {
+    const wearsim::Scene s = scene_c(1e-3);
+    const auto in = wearsim::run_indentation(s, {1500});
+    const wearsim::SavedState& good = in.states.at(0);
+    const auto file = std::filesystem::temp_directory_path() / "wearsim_test_flip.state";
+    for (const std::size_t at : {good.bytes.size() / 2, good.bytes.size() - 1, std::size_t{40}}) {
+        wearsim::SavedState bad = good;
+        bad.bytes[at] ^= 0x10;
+        try {
+            wearsim::run_scratch(s, bad);
+            FAIL() << "a state with byte " << at << " changed was accepted";
+        } catch (const wearsim::RunError& e) {
+            EXPECT_NE(std::string(e.what()).find("checksum"), std::string::npos) << e.what();
+        }
+        wearsim::write_state(file, bad);
+        EXPECT_THROW(wearsim::read_state(file), wearsim::RunError) << at;
+    }
+    std::filesystem::remove(file);
+    wearsim::SavedState cut = good;  // the trailer alone missing
+    cut.bytes.resize(cut.bytes.size() - 8);
+    EXPECT_THROW(wearsim::run_scratch(s, cut), wearsim::RunError);
+}
+
+// A well-formed state (its checksum matching) that holds a NaN is refused, not scratched to NaN
+// results (found by tests/fuzz/fuzz_state with a NaN sphere height; here the time, at a fixed
+// offset: magic 13, version, byte order, rows, columns 4 each, 4 + 2 doubles, 5 vectors, step).
+TEST(SavedState, ANonFiniteNumberIsRefused) {
+    const wearsim::Scene s = scene_c(1e-3);
+    const auto in = wearsim::run_indentation(s, {1500});
+    wearsim::SavedState bad = in.states.at(0);
+    const double nan = std::nan("");
+    std::memcpy(bad.bytes.data() + 13 + 4 * 4 + 6 * 8 + 15 * 8 + 8, &nan, 8);
+    std::uint64_t h = 0xcbf29ce484222325ULL;
+    for (std::size_t k = 0; k < bad.bytes.size() - 8; ++k) h = (h ^ bad.bytes[k]) * 0x100000001b3ULL;
+    std::memcpy(bad.bytes.data() + bad.bytes.size() - 8, &h, 8);
+    try {
+        wearsim::run_scratch(s, bad);
+        FAIL() << "a state holding a NaN was accepted";
+    } catch (const wearsim::RunError& e) {
+        EXPECT_NE(std::string(e.what()).find("not finite"), std::string::npos) << e.what();
+    }
+}
+
+// The inputs that found bugs in the state reader when fuzzed (tests/fuzz/corpus/state/
+// regression_*: a mode byte, bit 0 = rewrite the checksum, bit 1 = the unbounded lattice, then
+// the file; tests/fuzz/fuzz_state.cpp): a state of an unbounded lattice listing no spheres (a
+// memcpy to a null pointer) and one listing 2e9 (a 15 GB allocation). Each is refused or runs,
+// under the sanitizer build too.
+TEST(SavedState, FuzzRegressionsAreRefusedOrRun) {
+    const std::filesystem::path dir = WEARSIM_SOURCE_DIR "/tests/fuzz/corpus/state";
+    std::ifstream scene_file(WEARSIM_SOURCE_DIR "/tests/cli/tiny_scratch.toml");
+    const std::string patch_text{std::istreambuf_iterator<char>(scene_file), {}};
+    int seen = 0;
+    for (const auto& entry : std::filesystem::directory_iterator(dir)) {
+        if (!entry.path().filename().string().starts_with("regression_")) continue;
+        ++seen;
+        std::ifstream in(entry.path(), std::ios::binary);
+        std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in), {}};
+        ASSERT_FALSE(bytes.empty());
+        const std::uint8_t mode = bytes.front();
+        bytes.erase(bytes.begin());
+        if ((mode & 1) && bytes.size() >= 8) {
+            std::uint64_t h = 0xcbf29ce484222325ULL;
+            for (std::size_t k = 0; k < bytes.size() - 8; ++k)
+                h = (h ^ bytes[k]) * 0x100000001b3ULL;
+            std::memcpy(bytes.data() + bytes.size() - 8, &h, 8);
+        }
+        std::string text = patch_text;
+        if (mode & 2)
+            for (const std::string line : {"rows = 41\n", "columns = 21\n"})
+                text.erase(text.find(line), line.size());
+        const wearsim::Scene s = wearsim::parse_scene(
+            text, {{"scratch.distance", "\"0.05 mm\""}, {"scratch.loads", "[\"20 N\", \"300 N\"]"}});
+        const auto file = std::filesystem::temp_directory_path() / "wearsim_test_fuzz.state";
+        std::ofstream(file, std::ios::binary)
+            .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+        try {
+            wearsim::run_scratch(s, wearsim::read_state(file));
+        } catch (const wearsim::RunError&) {
+        }
+        std::filesystem::remove(file);
+    }
+    EXPECT_GE(seen, 2);
+}
+
 // ---- bad input of a scratch scene --------------------------------------------------------
 
 const char* kScratchScene = R"(
