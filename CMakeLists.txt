@@ -22,9 +22,7 @@ if(WEARSIM_FUZZ)
       "${CMAKE_CXX_COMPILER_ID}")
   endif()
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
-    -fno-omit-frame-pointer -g -Wno-pass-failed
-    # GCC's __builtin_shuffle for clang (kernels/masked.hpp), the same permutation
-    "SHELL:-include ${CMAKE_CURRENT_SOURCE_DIR}/tests/fuzz/clang_compat.hpp")
+    -fno-omit-frame-pointer -g -Wno-pass-failed)
   add_link_options(-fsanitize=address,undefined)
 endif()
 # Instruction set of the library's code (and of the tests and benchmarks that compile the

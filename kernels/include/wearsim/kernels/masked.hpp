@@ -38,9 +38,10 @@ namespace detail {
 static_assert(kWidth == 8);
 // One level of the tree for two vectors at once: the even lanes of (a, b) plus the odd lanes,
 // [a0+a1, a2+a3, a4+a5, a6+a7, b0+b1, b2+b3, b4+b5, b6+b7].
+// (__builtin_shufflevector, constant lanes: GCC 12 and clang both have it.)
 inline D8 pair_sums(D8 a, D8 b) {
-    const M8 even{0, 2, 4, 6, 8, 10, 12, 14}, odd{1, 3, 5, 7, 9, 11, 13, 15};
-    return __builtin_shuffle(a, b, even) + __builtin_shuffle(a, b, odd);
+    return __builtin_shufflevector(a, b, 0, 2, 4, 6, 8, 10, 12, 14) +
+           __builtin_shufflevector(a, b, 1, 3, 5, 7, 9, 11, 13, 15);
 }
 // The trees of eight accumulators at once: lane j is ((v0 + v1) + (v2 + v3)) + ((v4 + v5) +
 // (v6 + v7)) of accumulator v_j, the same additions in the same grouping as a scalar tree: three levels of pair_sums, 7 adds and 14 shuffles instead
