@@ -10,6 +10,7 @@
 #include <fstream>
 #include <map>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 
 #include "wearsim/error.hpp"
@@ -561,41 +562,64 @@ TEST(SavedState, ANonFiniteNumberIsRefused) {
 // the file; tests/fuzz/fuzz_state.cpp): a state of an unbounded lattice listing no spheres (a
 // memcpy to a null pointer) and one listing 2e9 (a 15 GB allocation). Each is refused or runs,
 // under the sanitizer build too.
-TEST(SavedState, FuzzRegressionsAreRefusedOrRun) {
-    const std::filesystem::path dir = WEARSIM_SOURCE_DIR "/tests/fuzz/corpus/state";
+// A fuzz input of tests/fuzz/corpus/state (fuzz_state's format: a mode byte, bit 0 rewrite the
+// checksum trailer, bit 1 the unbounded lattice; then the file) scratched from on its scene.
+wearsim::ScratchResult scratch_from_fuzz_input(const std::filesystem::path& input) {
     std::ifstream scene_file(WEARSIM_SOURCE_DIR "/tests/cli/tiny_scratch.toml");
     const std::string patch_text{std::istreambuf_iterator<char>(scene_file), {}};
+    std::ifstream in(input, std::ios::binary);
+    std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in), {}};
+    if (bytes.empty()) throw std::runtime_error("empty fuzz input " + input.string());
+    const std::uint8_t mode = bytes.front();
+    bytes.erase(bytes.begin());
+    if ((mode & 1) && bytes.size() >= 8) {
+        std::uint64_t h = 0xcbf29ce484222325ULL;
+        for (std::size_t k = 0; k < bytes.size() - 8; ++k) h = (h ^ bytes[k]) * 0x100000001b3ULL;
+        std::memcpy(bytes.data() + bytes.size() - 8, &h, 8);
+    }
+    std::string text = patch_text;
+    if (mode & 2)
+        for (const std::string line : {"rows = 41\n", "columns = 21\n"})
+            text.erase(text.find(line), line.size());
+    const wearsim::Scene s = wearsim::parse_scene(
+        text, {{"scratch.distance", "\"0.05 mm\""}, {"scratch.loads", "[\"20 N\", \"300 N\"]"}});
+    const auto file = std::filesystem::temp_directory_path() / "wearsim_test_fuzz.state";
+    std::ofstream(file, std::ios::binary)
+        .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
+    struct Remove {
+        std::filesystem::path f;
+        ~Remove() { std::filesystem::remove(f); }
+    } remove{file};
+    return wearsim::run_scratch(s, wearsim::read_state(file));
+}
+
+TEST(SavedState, FuzzRegressionsAreRefusedOrRun) {
+    const std::filesystem::path dir = WEARSIM_SOURCE_DIR "/tests/fuzz/corpus/state";
     int seen = 0;
     for (const auto& entry : std::filesystem::directory_iterator(dir)) {
         if (!entry.path().filename().string().starts_with("regression_")) continue;
         ++seen;
-        std::ifstream in(entry.path(), std::ios::binary);
-        std::vector<std::uint8_t> bytes{std::istreambuf_iterator<char>(in), {}};
-        ASSERT_FALSE(bytes.empty());
-        const std::uint8_t mode = bytes.front();
-        bytes.erase(bytes.begin());
-        if ((mode & 1) && bytes.size() >= 8) {
-            std::uint64_t h = 0xcbf29ce484222325ULL;
-            for (std::size_t k = 0; k < bytes.size() - 8; ++k)
-                h = (h ^ bytes[k]) * 0x100000001b3ULL;
-            std::memcpy(bytes.data() + bytes.size() - 8, &h, 8);
-        }
-        std::string text = patch_text;
-        if (mode & 2)
-            for (const std::string line : {"rows = 41\n", "columns = 21\n"})
-                text.erase(text.find(line), line.size());
-        const wearsim::Scene s = wearsim::parse_scene(
-            text, {{"scratch.distance", "\"0.05 mm\""}, {"scratch.loads", "[\"20 N\", \"300 N\"]"}});
-        const auto file = std::filesystem::temp_directory_path() / "wearsim_test_fuzz.state";
-        std::ofstream(file, std::ios::binary)
-            .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
         try {
-            wearsim::run_scratch(s, wearsim::read_state(file));
+            const wearsim::ScratchResult r = scratch_from_fuzz_input(entry.path());
+            EXPECT_TRUE(std::isfinite(r.wear_volume_added)) << entry.path();
+            for (const wearsim::ScratchSample& x : r.samples)
+                EXPECT_TRUE(std::isfinite(x.wear_volume) && std::isfinite(x.depth)) << entry.path();
         } catch (const wearsim::RunError&) {
         }
-        std::filesystem::remove(file);
     }
     EXPECT_GE(seen, 2);
+}
+
+// A well-formed state (its checksum rewritten) whose wear sums are huge, finite numbers: the
+// scratch from it overflowed them to NaN and returned NaN wear volumes without a word (found by
+// fuzz_state in CI). The step's non-finite guard now covers the applied wear.
+TEST(SavedState, HugeWearSumsStopWithTheNonFiniteGuard) {
+    try {
+        scratch_from_fuzz_input(WEARSIM_SOURCE_DIR "/tests/fuzz/corpus/state/regression_huge_wear_sums");
+        FAIL() << "expected RunError";
+    } catch (const wearsim::RunError& e) {
+        EXPECT_NE(std::string(e.what()).find("non-finite"), std::string::npos) << e.what();
+    }
 }
 
 // ---- bad input of a scratch scene --------------------------------------------------------

@@ -18,8 +18,10 @@
 #
 # After it, the fuzz stage (build-fuzz: clang 14 with libFuzzer, installed here by
 # install_deps.sh --fuzz): the four targets of tests/fuzz/ (scene files with overrides, sweep
-# specs and cases files, saved states, a sweep resumed from its results.csv), each run for
-# FUZZ_TIME seconds (default 60) from its committed corpus; a crash, sanitizer finding or broken
+# specs and cases files, saved states, a sweep resumed from its results.csv), each run from its
+# committed corpus for a fixed number of inputs from seed 1 (about 60 s each; FUZZ_TIME=N runs
+# N seconds each instead, which explores further but differs from run to run); a crash,
+# sanitizer finding or broken
 # property fails the run (tests/fuzz/run_fuzz.sh; docs/validation.md, "Fuzzing"). About
 # 4-5 min to build and 4 min to run; by default with the other stages, FUZZ=1 forces it,
 # FUZZ=0 skips it.
@@ -68,7 +70,7 @@ run_fuzz() {
     -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWEARSIM_BUILD_TESTS=OFF -DWEARSIM_BUILD_BENCH=OFF \
     -DWEARSIM_BUILD_TOOLS=OFF
   cmake --build build-fuzz -j"${JOBS:-$(nproc)}"
-  bash tests/fuzz/run_fuzz.sh build-fuzz "${FUZZ_TIME:-60}"
+  bash tests/fuzz/run_fuzz.sh build-fuzz "${FUZZ_TIME:-fixed}"
   echo "run_tests: the fuzz stage took ${SECONDS} s"
 }
 

@@ -303,6 +303,9 @@ ScratchResult run_scratch(const Scene& scene, const SavedState& start) {
         res.steps = steps;
         stepper.finish();
         res.wear_volume_added = wear_volume(run.surface) - wear_start;
+        if (!std::isfinite(res.wear_volume_added))  // a loaded state of huge heights (fuzz_state)
+            throw RunError("the scratch's wear volume is not finite: the saved state holds "
+                           "sphere heights no run can reach; run the indentation again");
 
         // steady wear rate: WV(x) fitted over the window
         std::vector<double> x, wv;

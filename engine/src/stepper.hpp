@@ -150,7 +150,9 @@ inline void end_of_step(RunState& state, const StepSums& sums, double dt) {
         e.stiffness_work += sums.stiffness_work;
         e.lever_work += sums.lever_work;
     }
-    if (!(p.x.allFinite() && p.v.allFinite() && p.w.allFinite()))
+    // (applied_sum too: a state loaded with huge, finite wear sums can overflow it; found by
+    // fuzz_state)
+    if (!(p.x.allFinite() && p.v.allFinite() && p.w.allFinite() && std::isfinite(state.applied_sum)))
         throw_non_finite(state.step, dt);
 }
 
