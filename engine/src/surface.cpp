@@ -69,11 +69,7 @@ Surface make_lattice_surface(const SurfaceSpec& spec) {
     g.column_hi = ny - 1 - ny / 2;
     SurfaceArrays& a = s.spheres;
     const std::size_t n = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
-    for (auto* v : {&a.x, &a.y, &a.z, &a.z0, &a.vz, &a.xi_x, &a.xi_y, &a.xi_z, &a.kt,
-                    &a.wear_normal, &a.wear_scratch})
-        v->reserve(n);
-    for (auto* v : {&a.flow_vertical, &a.flow_lateral, &a.on_edge}) v->reserve(n);
-    a.site.reserve(n);
+    a.for_each_array([&](auto& v) { v.reserve(n); });
     // in site order, I major: slot (I - row_lo) ny + (J - column_lo), the lattice order
     for (std::int64_t I = g.row_lo; I <= g.row_hi; ++I)
         for (std::int64_t J = g.column_lo; J <= g.column_hi; ++J)
@@ -125,11 +121,7 @@ double crater_depth(const Surface& surface) {
 void reset(Surface& surface) {
     SurfaceArrays& a = surface.spheres;
     if (surface.unbounded()) {  // back to no sphere stored (the arrays keep their capacity)
-        for (auto* v : {&a.x, &a.y, &a.z, &a.z0, &a.vz, &a.xi_x, &a.xi_y, &a.xi_z, &a.kt,
-                        &a.wear_normal, &a.wear_scratch})
-            v->clear();
-        for (auto* v : {&a.flow_vertical, &a.flow_lateral, &a.on_edge}) v->clear();
-        a.site.clear();
+        a.for_each_array([](auto& v) { v.clear(); });
         surface.slot_of_site.clear();
         return;
     }

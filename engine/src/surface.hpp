@@ -78,6 +78,14 @@ struct SurfaceArrays {
     std::vector<std::int64_t> site;
 
     std::size_t size() const { return x.size(); }
+    // f(array) for every array above (to reserve or clear them all at once).
+    template <class F>
+    void for_each_array(F&& f) {
+        for (auto* v : {&x, &y, &z, &z0, &vz, &xi_x, &xi_y, &xi_z, &kt, &wear_normal, &wear_scratch})
+            f(*v);
+        for (auto* v : {&flow_vertical, &flow_lateral, &on_edge}) f(*v);
+        f(site);
+    }
 };
 
 struct Surface {
@@ -124,6 +132,8 @@ void for_each_sphere_within(Surface& surface, double px, double py, double pz, d
     double i0 = std::floor((px - h) / g.row_pitch) - 1.0, i1 = std::ceil((px + h) / g.row_pitch) + 1.0;
     const double lo = g.bounded ? static_cast<double>(g.row_lo) : -double(LatticeGeometry::kSiteLimit);
     const double hi = g.bounded ? static_cast<double>(g.row_hi) : double(LatticeGeometry::kSiteLimit);
+    const double clo = g.bounded ? static_cast<double>(g.column_lo) : -double(LatticeGeometry::kSiteLimit);
+    const double chi = g.bounded ? static_cast<double>(g.column_hi) : double(LatticeGeometry::kSiteLimit);
     i0 = std::max(i0, lo);
     i1 = std::min(i1, hi);
     if (!(i0 <= i1)) return;  // (before the casts: far off the patch, i0 may be any size)
@@ -134,8 +144,6 @@ void for_each_sphere_within(Surface& surface, double px, double py, double pz, d
         const double s = g.shift(I);
         double j0 = std::floor((py - s - half) / g.spacing) - 1.0;
         double j1 = std::ceil((py - s + half) / g.spacing) + 1.0;
-        const double clo = g.bounded ? static_cast<double>(g.column_lo) : -double(LatticeGeometry::kSiteLimit);
-        const double chi = g.bounded ? static_cast<double>(g.column_hi) : double(LatticeGeometry::kSiteLimit);
         j0 = std::max(j0, clo);
         j1 = std::min(j1, chi);
         if (!(j0 <= j1)) continue;
