@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "paper_scenes.hpp"
+#include "temp_path.hpp"
 #include "wearsim/error.hpp"
 #include "wearsim/output.hpp"
 #include "wearsim/scene.hpp"
@@ -699,8 +700,7 @@ TEST(scene_output, SummaryJsonKeysAndRoundTrip) {
 
 TEST(scene_output, SurfaceAndHistoryCsv) {
     // A fresh directory: several build trees may run this test at the same time.
-    const auto dir = std::filesystem::temp_directory_path() /
-                     ("wearsim_test_scene_output_" + std::to_string(std::random_device{}()));
+    const auto dir = wearsim_test::temp_path("scene_output");
     std::filesystem::create_directories(dir);
     wearsim::SurfaceSnapshot snap;
     snap.x = {0.0, 0.1};

@@ -16,6 +16,7 @@
 #include "wearsim/error.hpp"
 #include "wearsim/scene_file.hpp"
 #include "wearsim/scratch.hpp"
+#include "temp_path.hpp"
 
 namespace {
 
@@ -244,7 +245,7 @@ TEST_P(SavedState, ContinuingAnIndentationIsBitIdentical) {
     s.execution.step_loop = GetParam();
     const auto straight = wearsim::run_indentation(s, {2000, 4000});
     ASSERT_EQ(straight.states.size(), 2u);
-    const auto file = std::filesystem::temp_directory_path() / "wearsim_test_2kN.state";
+    const auto file = wearsim_test::temp_path("2kN.state");
     wearsim::write_state(file, straight.states[0]);
     const wearsim::SavedState at2 = wearsim::read_state(file);
     std::filesystem::remove(file);
@@ -275,7 +276,7 @@ TEST_P(SavedState, ScratchFromAReadBackStateIsBitIdentical) {
     wearsim::Scene s = scene_c(1e-3);
     s.execution.step_loop = GetParam();
     const auto in = wearsim::run_indentation(s, {3000});
-    const auto file = std::filesystem::temp_directory_path() / "wearsim_test_3kN.state";
+    const auto file = wearsim_test::temp_path("3kN.state");
     wearsim::write_state(file, in.states[0]);
     const auto a = wearsim::run_scratch(s, in.states[0]);
     const auto b = wearsim::run_scratch(s, wearsim::read_state(file));
@@ -518,7 +519,7 @@ TEST(SavedState, AFlippedBitIsRefusedByTheChecksum) {
     const wearsim::Scene s = scene_c(1e-3);
     const auto in = wearsim::run_indentation(s, {1500});
     const wearsim::SavedState& good = in.states.at(0);
-    const auto file = std::filesystem::temp_directory_path() / "wearsim_test_flip.state";
+    const auto file = wearsim_test::temp_path("flip.state");
     for (const std::size_t at : {good.bytes.size() / 2, good.bytes.size() - 1, std::size_t{40}}) {
         wearsim::SavedState bad = good;
         bad.bytes[at] ^= 0x10;
@@ -583,7 +584,7 @@ wearsim::ScratchResult scratch_from_fuzz_input(const std::filesystem::path& inpu
             text.erase(text.find(line), line.size());
     const wearsim::Scene s = wearsim::parse_scene(
         text, {{"scratch.distance", "\"0.05 mm\""}, {"scratch.loads", "[\"20 N\", \"300 N\"]"}});
-    const auto file = std::filesystem::temp_directory_path() / "wearsim_test_fuzz.state";
+    const auto file = wearsim_test::temp_path("fuzz.state");
     std::ofstream(file, std::ios::binary)
         .write(reinterpret_cast<const char*>(bytes.data()), static_cast<std::streamsize>(bytes.size()));
     struct Remove {

@@ -14,7 +14,6 @@
 #include <numbers>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 #include <vector>
 
 #include "wearsim/error.hpp"
@@ -23,6 +22,7 @@
 #include "wearsim/scene_file.hpp"
 #include "wearsim/sweep.hpp"
 #include "sweep_table.hpp"
+#include "temp_path.hpp"
 
 namespace {
 
@@ -57,9 +57,7 @@ std::string input_error(F&& f) {
 
 // A fresh directory for one test.
 fs::path scratch_dir() {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    const fs::path dir = fs::temp_directory_path() /
-                         ("wearsim_sweep_" + std::string(info->name()) + "_" + std::to_string(::getpid()));
+    const fs::path dir = wearsim_test::temp_path("sweep");
     fs::remove_all(dir);
     return dir;
 }
