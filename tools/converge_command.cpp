@@ -25,7 +25,8 @@ std::string num(double v) {
 // One row per rung. Columns that do not apply to the scene's kind are empty (NaN): cor,
 // rebound_angle_deg for a scratch; wear_rate, lateral_force, depth for an impact.
 void write_csv(const std::filesystem::path& file, const ConvergeStudy& study) {
-    std::ofstream out = detail::open_output(file);
+    detail::OutputFile file_out(file);
+    std::ofstream& out = file_out.stream();
     auto cell = [](double v) { return std::isfinite(v) ? num(v) : std::string(); };
     auto count = [](std::optional<int> v) { return v ? std::to_string(*v) : std::string(); };
     out << "ladder,level,load,dt,sphere_radius,spacing,rows,columns,aims,steps,wall_time,"
@@ -50,7 +51,7 @@ void write_csv(const std::filesystem::path& file, const ConvergeStudy& study) {
                 << cell(r.estimated_error) << ',' << cell(r.error_wear_volume_normal) << ','
                 << cell(r.error_wear_volume_scratch) << ',' << cell(r.error_deviation_angle)
                 << ",\"" << r.status << "\"\n";
-    detail::finish_output(out, file);
+    file_out.commit();
 }
 
 double main_error(const ConvergeLadder& l, const ConvergeRung& r) {
@@ -242,9 +243,7 @@ int run_converge_command(const ConvergeCommandOptions& o) {
     const std::filesystem::path out =
         o.out.empty() ? std::filesystem::path("wearsim_out") / (o.scene.stem().string() + "_converge")
                       : o.out;
-    std::error_code ec;
-    std::filesystem::create_directories(out, ec);
-    if (ec) throw InputError("--out", out.string(), "a directory that can be created");
+    detail::prepare_output_directory(out);
     ConvergeOptions options;
     options.dt_levels = o.dt_levels;
     options.resolution_levels = o.resolution_levels;

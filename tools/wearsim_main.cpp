@@ -8,9 +8,11 @@
 //   wearsim --version
 //
 // Exit status: 0 ok; 2 bad input (scene, override, command line, unreadable scene file);
-// 3 the run stopped (RunError); 4 a file could not be written (IoError); 130 a sweep
+// 3 stopped: the run could not go on (RunError) or a result could not be written (IoError: an
+// --out that cannot be created or written, a full disk, a file size limit); 130 a sweep
 // interrupted by a signal (rerun to resume); 1 anything else. Errors are one line on stderr.
 #include <cmath>
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <filesystem>
@@ -40,7 +42,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-enum Exit { ok = 0, unexpected = 1, bad_input = 2, run_stopped = 3, io_failed = 4 };
+enum Exit { ok = 0, unexpected = 1, bad_input = 2, stopped = 3 };
 
 struct RunOptions {
     fs::path scene;
@@ -49,16 +51,12 @@ struct RunOptions {
 };
 
 // The output directory is prepared before the run, so that an unwritable --out is reported at
-// once (as bad input) and not after a long run. Results of an earlier run in the same directory
-// are removed, so that a run that stops cannot leave them looking current.
+// once and not after a long run. Results of an earlier run in the same directory are removed,
+// so that a run that stops cannot leave them looking current.
 void prepare_output(const fs::path& dir) {
+    wearsim::detail::prepare_output_directory(dir);
     std::error_code ec;
-    fs::create_directories(dir, ec);
-    if (ec || !fs::is_directory(dir))
-        throw wearsim::InputError("--out", dir.string(),
-                                  "a directory that can be created (" +
-                                      (ec ? ec.message() : std::string("not a directory")) + ")");
-    for (const char* name : {"summary.json", "surface.csv"}) fs::remove(dir / name, ec);
+    for (const char* name : {"summary.json", "surface.csv", "history.csv"}) fs::remove(dir / name, ec);
 }
 
 void print_summary(const fs::path& scene_file, const wearsim::Scene& scene, const fs::path& out,
@@ -137,9 +135,11 @@ int run(const RunOptions& opt) {
     {
         wearsim::HistoryCsvWriter history(out / "history.csv");
         result = wearsim::run_impact(scene, &history);
-    }  // history.csv is complete here
-    wearsim::write_summary_json(out / "summary.json", scene, result);
+        history.finish();
+    }
     wearsim::write_surface_csv(out / "surface.csv", result.surface);
+    // last: a summary.json says that the run finished and that every file beside it is whole
+    wearsim::write_summary_json(out / "summary.json", scene, result);
     print_summary(opt.scene, scene, out, result);
     if (const std::string w = wearsim::resolution_warning(scene, result); !w.empty())
         std::fprintf(stderr, "wearsim: warning: %s\n", w.c_str());
@@ -155,6 +155,9 @@ int fail(Exit status, const char* what, const std::string& message) {
 }  // namespace
 
 int main(int argc, char** argv) {
+    // A file size limit (ulimit -f) is reported like a full disk, as an error of the write that
+    // passes it (EFBIG), not by SIGXFSZ ending the process with half-written files.
+    std::signal(SIGXFSZ, SIG_IGN);
     CLI::App app{"wearsim: DEM wear model for impact and scratching (Capozza et al. 2022)",
                  "wearsim"};
     app.set_version_flag("--version", std::string("wearsim ") + WEARSIM_VERSION);
@@ -193,9 +196,13 @@ int main(int argc, char** argv) {
     } catch (const wearsim::InputError& e) {
         return fail(bad_input, "error", e.what());
     } catch (const wearsim::RunError& e) {
-        return fail(run_stopped, "run stopped", e.what());
+        return fail(stopped, "run stopped", e.what());
     } catch (const wearsim::IoError& e) {
-        return fail(io_failed, "error", e.what());
+        // No file that claims to be complete was left (files.hpp): freeing space and running
+        // the same command again redoes the run, or resumes the sweep.
+        return fail(stopped, "stopped",
+                    std::string(e.what()) +
+                        "; free space (or choose another --out) and run the same command again");
     } catch (const std::exception& e) {
         return fail(unexpected, "unexpected error", e.what());
     } catch (...) {

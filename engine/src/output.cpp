@@ -87,16 +87,15 @@ std::string summary_json(const Scene& scene, const ImpactResult& r) {
 
 void write_summary_json(const std::filesystem::path& file, const Scene& scene,
                         const ImpactResult& result) {
-    std::ofstream out = detail::open_output(file);
-    out << summary_json(scene, result);
-    detail::finish_output(out, file);
+    detail::write_text_file(file, summary_json(scene, result));
 }
 
 void write_surface_csv(const std::filesystem::path& file, const SurfaceSnapshot& surface) {
     const std::size_t n = surface.x.size();
     if (surface.y.size() != n || surface.z.size() != n || surface.z0.size() != n)
         throw std::invalid_argument("write_surface_csv: x, y, z, z0 differ in length");
-    std::ofstream out = detail::open_output(file);
+    detail::OutputFile file_out(file);
+    std::ofstream& out = file_out.stream();
     out << "index,x,y,z,z0,depth\n";
     std::string line;
     for (std::size_t i = 0; i < n; ++i) {
@@ -109,11 +108,13 @@ void write_surface_csv(const std::filesystem::path& file, const SurfaceSnapshot&
         line += '\n';
         out << line;
     }
-    detail::finish_output(out, file);
+    file_out.commit();
 }
 
-HistoryCsvWriter::HistoryCsvWriter(const std::filesystem::path& file)
-    : out_(detail::open_output(file)) {
+HistoryCsvWriter::HistoryCsvWriter(const std::filesystem::path& file) : file_(file) {
+    errno = 0;
+    out_.open(file, std::ios::binary | std::ios::trunc);
+    if (!out_) throw IoError("cannot write " + file.string() + ": " + detail::system_reason());
     out_ << "step,time,x,y,z,vx,vy,vz,wx,wy,wz,fx,fy,fz,contacts,flowing_vertical,"
             "flowing_lateral,wear_volume,kinetic_translational,kinetic_rotational,"
             "strain_normal,strain_tangential,friction,wear,external_work,stiffness_work,"
@@ -132,7 +133,13 @@ void HistoryCsvWriter::on_sample(const HistorySample& s) {
     visit_energy_terms(s.energy, [&](std::string_view, double v) { append_csv(line, v); });
     line += '\n';
     out_ << line;
-    if (!out_) throw IoError("writing history.csv failed: " + detail::system_reason());
+    if (!out_) throw IoError("writing " + file_.string() + " failed: " + detail::system_reason());
+}
+
+void HistoryCsvWriter::finish() {
+    errno = 0;
+    out_.flush();
+    if (!out_) throw IoError("writing " + file_.string() + " failed: " + detail::system_reason());
 }
 
 }  // namespace wearsim

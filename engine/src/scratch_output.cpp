@@ -76,7 +76,8 @@ std::string scratch_summary_json(const Scene& scene, const ScratchStudy& study) 
 }
 
 void write_indentation_csv(const std::filesystem::path& file, const IndentationResult& r) {
-    std::ofstream out = detail::open_output(file);
+    detail::OutputFile file_out(file);
+    std::ofstream& out = file_out.stream();
     out << "step,depth,force_z,area_indented,contact_area,wear_volume,contacts,flowing_vertical\n";
     for (const IndentationSample& s : r.curve) {
         std::string line = std::to_string(s.step);
@@ -85,11 +86,12 @@ void write_indentation_csv(const std::filesystem::path& file, const IndentationR
         detail::append_csv(line, std::int64_t{s.flowing_vertical});
         out << line << '\n';
     }
-    detail::finish_output(out, file);
+    file_out.commit();
 }
 
 void write_scratch_csv(const std::filesystem::path& file, const ScratchResult& r) {
-    std::ofstream out = detail::open_output(file);
+    detail::OutputFile file_out(file);
+    std::ofstream& out = file_out.stream();
     std::string header = "step,distance,depth,force_x,force_z,area_vertical,area_lateral,"
                          "area_contact,wear_volume,contacts,flowing_vertical,flowing_lateral";
     visit_energy_terms(EnergyTerms{}, [&](std::string_view name, double) {
@@ -107,7 +109,7 @@ void write_scratch_csv(const std::filesystem::path& file, const ScratchResult& r
         visit_energy_terms(s.energy, [&](std::string_view, double v) { detail::append_csv(line, v); });
         out << line << '\n';
     }
-    detail::finish_output(out, file);
+    file_out.commit();
 }
 
 }  // namespace wearsim

@@ -310,10 +310,10 @@ void load_state(const SavedState& saved, const Scene& scene, Surface& surface, R
 namespace wearsim {
 
 void write_state(const std::filesystem::path& file, const SavedState& state) {
-    std::ofstream out = detail::open_output(file);
-    out.write(reinterpret_cast<const char*>(state.bytes.data()),
-              static_cast<std::streamsize>(state.bytes.size()));
-    detail::finish_output(out, file);
+    detail::OutputFile out(file);
+    out.stream().write(reinterpret_cast<const char*>(state.bytes.data()),
+                       static_cast<std::streamsize>(state.bytes.size()));
+    out.commit();
 }
 
 SavedState read_state(const std::filesystem::path& file) {

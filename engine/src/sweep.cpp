@@ -431,12 +431,8 @@ std::vector<std::string> SweepPlan::results_columns() const {
 
 SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
     const auto start = std::chrono::steady_clock::now();
+    detail::prepare_output_directory(options.out);
     std::error_code ec;
-    fs::create_directories(options.out, ec);
-    if (ec || !fs::is_directory(options.out))
-        throw InputError("--out", options.out.string(),
-                         "a directory that can be created (" +
-                             (ec ? ec.message() : std::string("not a directory")) + ")");
     const fs::path results = options.out / "results.csv", points = options.out / "points.csv";
     const std::vector<std::string> columns = plan.results_columns();
     const std::vector<std::string> head = table_head(plan, columns);

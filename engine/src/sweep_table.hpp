@@ -4,7 +4,9 @@
 // the tests). engine/src/sweep.cpp writes the tables, sweep_spec.cpp reads a --cases file.
 #pragma once
 
+#include <cerrno>
 #include <cstdio>
+#include <cstring>
 #include <filesystem>
 #include <memory>
 #include <optional>
@@ -13,6 +15,7 @@
 #include <sys/types.h>
 #include <vector>
 
+#include "files.hpp"
 #include "text.hpp"
 
 namespace wearsim {
@@ -51,15 +54,22 @@ File open_file(const std::filesystem::path& file, const char* mode);
 void write_all(std::FILE* f, std::string_view text, const std::filesystem::path& file, bool flush = true);
 
 // Writes `file` through a temporary beside it, renamed into place: a table is never half
-// rewritten.
+// rewritten (as OutputFile in files.hpp, for the stdio writers of the tables). A failed write
+// removes the temporary and leaves `file` as it was.
 template <class Write>
 void replace_file(const std::filesystem::path& file, Write&& write) {
     const std::filesystem::path tmp = std::filesystem::path(file).concat(".tmp");
-    {
+    try {
         File f = open_file(tmp, "wb");
         write(f.get(), tmp);
+        if (std::fclose(f.release()) != 0)
+            throw IoError("writing " + tmp.string() + " failed: " + std::strerror(errno));
+        rename_into_place(tmp, file);
+    } catch (...) {
+        std::error_code ec;
+        std::filesystem::remove(tmp, ec);
+        throw;
     }
-    std::filesystem::rename(tmp, file);
 }
 
 // Reads `file` line by line (POSIX getline), calling f(line without '\n', complete, offset).

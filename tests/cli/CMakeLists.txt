@@ -1,5 +1,6 @@
 # Command-line tests: the real binary's exit status, its one-line message on stderr and the files
-# it writes. Every bad input must exit with status 2 and name the key; a run that stops, with 3.
+# it writes. Every bad input must exit with status 2 and name the key; a run that stops, or whose
+# results cannot be written, with 3.
 # check_cli.py runs one command and checks all of that.
 if(NOT TARGET wearsim_cli)
   message(STATUS "wearsim CLI tests skipped: the command line is not built (WEARSIM_BUILD_TOOLS=OFF)")
@@ -42,8 +43,10 @@ wearsim_cli_test(scene_is_directory 2 [=[^wearsim: error: .*: expected a readabl
   run ${DIR})
 wearsim_cli_test(bad_override_syntax 2 [=[^wearsim: error: --set = hardness: expected key=value]=]
   run ${TINY} --set hardness)
-wearsim_cli_test(unwritable_out_dir 2 [=[^wearsim: error: --out = .*tiny_valid\.toml/out: expected a directory that can be created]=]
+wearsim_cli_test(unwritable_out_dir 3 [=[^wearsim: stopped: cannot create the output directory --out = .*tiny_valid\.toml/out: Not a directory; free space \(or choose another --out\) and run the same command again$]=]
   run ${TINY} --out ${TINY}/out)
+wearsim_cli_test(converge_unwritable_out_dir 3 [=[^wearsim: stopped: cannot create the output directory --out = .*tiny_valid\.toml/out: Not a directory]=]
+  converge ${TINY} --out ${TINY}/out)
 add_test(NAME cli.version
   COMMAND ${CHECK} --status 0 --stdout "^wearsim ${PROJECT_VERSION}$" -- $<TARGET_FILE:wearsim_cli> --version)
 
@@ -194,3 +197,14 @@ wearsim_cli_test(converge_scratch_aims 2 [=[^wearsim: error: --aims = 4: expecte
   converge ${SCRATCH} --aims 4 --out ${WORK}/out_converge_bad)
 wearsim_cli_test(converge_bad_levels 2 [=[^wearsim: error: --dt-levels = 40: expected 0 to 12 rungs]=]
   converge ${TINY} --dt-levels 40 --out ${WORK}/out_converge_bad)
+
+# ---- output that cannot be written ------------------------------------------------------------
+# A file size limit, a full disk (a small tmpfs: needs mount, else skipped) and a read-only --out:
+# status 3, one line naming the file and the remedy, no file claiming to be complete, and a
+# sweep that resumes to the uninterrupted tables (check_io.py).
+foreach(check size_limit full_disk read_only)
+  add_test(NAME cli.io_${check}
+    COMMAND ${Python3_EXECUTABLE} ${DIR}/check_io.py $<TARGET_FILE:wearsim_cli>
+      ${PROJECT_SOURCE_DIR}/scenes/paper_fig5_oblique.toml ${WORK} ${check})
+  set_tests_properties(cli.io_${check} PROPERTIES LABELS cli TIMEOUT 300 SKIP_RETURN_CODE 77)
+endforeach()

@@ -10,7 +10,7 @@ endif()
 set(SCENE ${PROJECT_SOURCE_DIR}/scenes/paper_fig5_oblique.toml)
 set(WORK ${CMAKE_CURRENT_BINARY_DIR})
 
-foreach(check threads interrupt impossible cases plot)
+foreach(check threads interrupt kill impossible cases plot)
   add_test(NAME sweep.${check}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_sweep.py
       $<TARGET_FILE:wearsim_cli> ${SCENE} ${WORK} ${check})

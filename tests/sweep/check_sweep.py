@@ -8,6 +8,8 @@ CHECK is one of
               and every row equals `wearsim run` of its case (its --set values and aim)
   interrupt   SIGINT after a few rows: status 130 and a message; SIGTERM on the rerun; a last
               rerun completes, every case once, equal to an uninterrupted sweep
+  kill        SIGKILL at 20 random moments (seeded), resumed after each: every case once, no
+              temporary left, results.csv and points.csv equal to an uninterrupted sweep
   impossible  impossible cases are marked with their error, the others kept; status 0
   cases       --cases FILE.csv combined with --vary: the product, columns as written
   plot        `wearsim plot` writes a PNG (skipped, status 77, without gnuplot)
@@ -15,6 +17,7 @@ CHECK is one of
 import csv
 import json
 import os
+import random
 import shutil
 import signal
 import subprocess
@@ -162,6 +165,54 @@ def check_interrupt():
     print("ok: interrupted twice, resumed, equal to an uninterrupted sweep")
 
 
+def check_kill():
+    # The interrupt check's sweep, 192 cases. Each of the 20 runs is killed at a random moment
+    # (seeded): once results.csv has reached a drawn number of rows (20 draws from 0 to 200,
+    # sorted, so that the kills follow the sweep through), plus a drawn 0-10 ms. So the kills
+    # fall at every stage: start-up and resuming (a draw below the rows already there), the
+    # cases and a row being written, the final sort and points.csv (a draw near or past 192).
+    sweep = ["sweep", SCENE, "--vary", "impact.angle=20:90:10 deg", "--set", "run.dt=1 ns",
+             "--aims", "24", "--threads", "2", "--quiet"]
+    whole, cut = fresh("whole"), fresh("cut")
+    run(sweep + ["--out", whole])
+    rng = random.Random(20261218)
+    targets = sorted(rng.randrange(0, 200) for _ in range(20))
+    results = os.path.join(cut, "results.csv")
+    killed, finished_first, at_rows = 0, 0, []
+    for target in targets:
+        proc = start(sweep + ["--out", cut])
+        deadline = time.time() + 120
+        while proc.poll() is None and rows_in(results) < target and time.time() < deadline:
+            time.sleep(0.001)
+        time.sleep(rng.uniform(0, 0.01))
+        if proc.poll() is None:
+            at_rows.append(rows_in(results))
+            proc.kill()
+            killed += 1
+        else:
+            finished_first += 1
+        proc.communicate(timeout=300)
+        if proc.returncode not in (0, -signal.SIGKILL):
+            fail("a run between kills exited with %d" % proc.returncode)
+    print("killed %d runs (at %s rows of 192), %d finished before their moment"
+          % (killed, ",".join(map(str, at_rows)), finished_first))
+    if killed < 15:
+        fail("only %d of the 20 runs were killed" % killed)
+    run(sweep + ["--out", cut])
+    _, _, rows = table(results)
+    if [int(r["case"]) for r in rows] != list(range(192)):
+        fail("cases are not each there once, in order")
+    if without_wall_time(results) != without_wall_time(os.path.join(whole, "results.csv")):
+        fail("the resumed results.csv differs from the uninterrupted one")
+    with open(os.path.join(cut, "points.csv")) as a, open(os.path.join(whole, "points.csv")) as b:
+        if a.read() != b.read():
+            fail("the resumed points.csv differs from the uninterrupted one")
+    left = [f for f in os.listdir(cut) if f.endswith(".tmp")]
+    if left:
+        fail("temporaries left: %r" % left)
+    print("ok: killed %d times, resumed, equal to an uninterrupted sweep" % killed)
+
+
 def check_impossible():
     out = fresh("out")
     proc = run(["sweep", SCENE, "--vary", "impact.speed=0,35 m/s", "--vary", "run.max_steps=10,1000000",
@@ -224,5 +275,6 @@ def check_plot():
     print("ok: plots written")
 
 
-{"threads": check_threads, "interrupt": check_interrupt, "impossible": check_impossible,
+{"threads": check_threads, "interrupt": check_interrupt, "kill": check_kill,
+ "impossible": check_impossible,
  "cases": check_cases, "plot": check_plot}[CHECK]()

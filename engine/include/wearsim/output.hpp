@@ -104,13 +104,17 @@ void write_summary_json(const std::filesystem::path& file, const Scene& scene,
 // surface.csv: one row per sphere: index, x, y, z, z0, depth (= z0 - z).
 void write_surface_csv(const std::filesystem::path& file, const SurfaceSnapshot& surface);
 
-// history.csv, streamed while the run goes on.
+// history.csv, streamed while the run goes on: a log, so a run that stops leaves the rows up to
+// the stop (summary.json, written last, is what says that a run finished). finish() flushes it
+// and throws IoError if a row was lost (a full disk); call it when the run has ended.
 class HistoryCsvWriter final : public HistoryObserver {
 public:
     explicit HistoryCsvWriter(const std::filesystem::path& file);
     void on_sample(const HistorySample& s) override;
+    void finish();
 
 private:
+    std::filesystem::path file_;
     std::ofstream out_;
 };
 
