@@ -85,7 +85,8 @@ add_library(wearsim STATIC
   engine/src/converge.cpp
   engine/src/scratch.cpp
   engine/src/scratch_output.cpp
-  engine/src/state.cpp)
+  engine/src/state.cpp
+  engine/src/half_space.cpp)
 add_library(wearsim::wearsim ALIAS wearsim)
 target_include_directories(wearsim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/engine/include>

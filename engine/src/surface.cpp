@@ -57,8 +57,7 @@ Surface make_lattice_surface(const SurfaceSpec& spec) {
     s.sphere_radius = spec.sphere_radius;
     s.area_per_sphere = kernels::lattice_area_per_sphere(spec.spacing);
     LatticeGeometry& g = s.lattice;
-    g.spacing = spec.spacing;
-    g.row_pitch = spec.spacing * std::sqrt(3.0) / 2.0;
+    g = LatticeGeometry::of_spacing(spec.spacing);
     if (!spec.rows || !spec.columns) return s;  // unbounded: nothing stored yet
 
     const int nx = *spec.rows, ny = *spec.columns;

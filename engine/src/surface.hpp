@@ -47,6 +47,14 @@ struct LatticeGeometry {
     // 2^30 spacings from the origin, kilometres at any lattice the engine can run.
     static constexpr std::int64_t kSiteLimit = std::int64_t{1} << 30;
 
+    // The unbounded lattice of spacing d.
+    static LatticeGeometry of_spacing(double d) {
+        LatticeGeometry g;
+        g.spacing = d;
+        g.row_pitch = d * std::sqrt(3.0) / 2.0;
+        return g;
+    }
+
     double x(std::int64_t I) const { return static_cast<double>(I) * row_pitch; }
     double shift(std::int64_t I) const { return I % 2 != 0 ? spacing / 2.0 : 0.0; }
     double y(std::int64_t I, std::int64_t J) const {

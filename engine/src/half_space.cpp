@@ -1,0 +1,184 @@
+// The elastic half-space on a window of lattice sites and its contact problem (half_space.hpp).
+#include "half_space.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+#include "wearsim/kernels/half_space.hpp"
+
+namespace wearsim {
+
+HalfSpaceWindow::HalfSpaceWindow(double spacing, double e_star, std::int64_t first_row,
+                                 std::int64_t first_site, int rows, int columns)
+    : lattice_(LatticeGeometry::of_spacing(spacing)), first_row_(first_row),
+      first_site_(first_site), rows_(rows), columns_(columns) {
+    if (rows < 1 || columns < 1 || !(spacing > 0) || !(e_star > 0))
+        throw std::invalid_argument("HalfSpaceWindow: empty window or non-positive d, E*");
+    const double c = kernels::cell_disc_radius(spacing);
+    const int width = 2 * columns - 1;
+    for (int parity = 0; parity < 2; ++parity) {
+        std::vector<double>& t = table_[parity];
+        t.resize(static_cast<std::size_t>(2 * rows - 1) * width);
+        double sum = 0;
+        for (int dI = -(rows - 1); dI <= rows - 1; ++dI)
+            for (int dJ = -(columns - 1); dJ <= columns - 1; ++dJ) {
+                // the same position arithmetic as the surface (surface.hpp), from site (parity, 0)
+                const double dx = lattice_.x(parity + dI) - lattice_.x(parity);
+                const double dy = lattice_.y(parity + dI, dJ) - lattice_.y(parity, 0);
+                const double g = kernels::disc_load_deflection(std::hypot(dx, dy), c, e_star);
+                t[static_cast<std::size_t>(dI + rows - 1) * width + (dJ + columns - 1)] = g;
+                sum += g;
+            }
+        norm_bound_ = std::max(norm_bound_, sum);  // >= every row sum of G
+    }
+}
+
+double HalfSpaceWindow::influence(std::size_t target, std::size_t source) const {
+    const std::int64_t dI = row_of(target) - row_of(source), dJ = site_of(target) - site_of(source);
+    const int parity = static_cast<int>(row_of(source) & 1);
+    return table_[parity][static_cast<std::size_t>(dI + rows_ - 1) * (2 * columns_ - 1) +
+                          static_cast<std::size_t>(dJ + columns_ - 1)];
+}
+
+void HalfSpaceWindow::apply(const std::vector<double>& load, std::vector<double>& deflection) const {
+    deflection.assign(size(), 0.0);
+    const int width = 2 * columns_ - 1;
+    for (std::size_t s = 0; s < size(); ++s) {
+        const double p = load[s];
+        if (p == 0.0) continue;
+        const int si = static_cast<int>(s) / columns_, sj = static_cast<int>(s) % columns_;
+        const std::vector<double>& t = table_[static_cast<int>(row_of(s) & 1)];
+        for (int ti = 0; ti < rows_; ++ti) {
+            // targets (ti, 0 .. columns - 1): offsets dJ = -sj .. columns - 1 - sj, contiguous
+            const double* g = t.data() + static_cast<std::size_t>(ti - si + rows_ - 1) * width +
+                              (columns_ - 1 - sj);
+            double* u = deflection.data() + static_cast<std::size_t>(ti) * columns_;
+            for (int tj = 0; tj < columns_; ++tj) u[tj] += g[tj] * p;
+        }
+    }
+}
+
+namespace {
+
+double dot(const std::vector<double>& a, const std::vector<double>& b) {
+    double s = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) s += a[i] * b[i];
+    return s;
+}
+
+}  // namespace
+
+// MPRGP (Dostal 2009, Sec. 8.2; half_space.hpp) for min 1/2 P^T G P - h^T P, 0 <= P <= P_max.
+// The gradient g = G P - h is a displacement: u - h. At a site:
+//  - free (0 < P < P_max): phi = g, the free gradient, beta = 0;
+//  - at a bound: phi = 0, and the chopped gradient beta = min(g, 0) at P = 0, max(g, 0) at P_max
+//    (the part that would move P off the bound, into the interior).
+// phi + beta is the projected gradient: zero exactly at the solution. A conjugate-gradient step
+// on the free sites is taken while the iterate is "proportional" (|beta|^2 <= phi_tilde . phi,
+// Gamma = 1), an expansion step (the CG step cut at the first bound, then a projected gradient
+// step of length alpha_bar = 1.9 / |G|) when CG would leave the box, and a proportioning step
+// along beta (freeing sites from their bounds) otherwise.
+ContactSolution solve_contact(const HalfSpaceWindow& window, const std::vector<double>& penetration,
+                              const std::vector<double>& max_load, double tolerance,
+                              const std::vector<double>& start, int max_iterations) {
+    const std::size_t n = window.size();
+    if (penetration.size() != n || max_load.size() != n || (!start.empty() && start.size() != n))
+        throw std::invalid_argument("solve_contact: arrays of another size than the window");
+    const double alpha_bar = 1.9 / window.norm_bound();
+    ContactSolution r;
+    std::vector<double>& x = r.load;
+    x.assign(n, 0.0);
+    for (std::size_t i = 0; i < n; ++i)
+        x[i] = std::clamp(start.empty() ? 0.0 : start[i], 0.0, max_load[i]);
+    const auto project = [&] {
+        for (std::size_t i = 0; i < n; ++i) x[i] = std::clamp(x[i], 0.0, max_load[i]);
+    };
+    std::vector<double> g(n), phi(n), beta(n), p(n), Ap(n);
+    const auto gradient = [&] {
+        window.apply(x, g);
+        for (std::size_t i = 0; i < n; ++i) g[i] -= penetration[i];
+    };
+    // phi, beta of the current x and g; returns |projected gradient|_inf
+    const auto split = [&] {
+        double worst = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            const bool at_lower = x[i] <= 0.0, at_upper = x[i] >= max_load[i];
+            phi[i] = (at_lower || at_upper) ? 0.0 : g[i];
+            beta[i] = at_lower ? std::min(g[i], 0.0) : at_upper ? std::max(g[i], 0.0) : 0.0;
+            worst = std::max(worst, std::abs(phi[i] + beta[i]));
+        }
+        return worst;
+    };
+    // phi_tilde . phi, with phi_tilde the free gradient cut to what alpha_bar allows
+    const auto proportional = [&] {
+        double tilde_dot_phi = 0;
+        for (std::size_t i = 0; i < n; ++i) {
+            if (phi[i] == 0.0) continue;
+            const double t = phi[i] > 0 ? std::min(x[i] / alpha_bar, phi[i])
+                                        : std::max((x[i] - max_load[i]) / alpha_bar, phi[i]);
+            tilde_dot_phi += t * phi[i];
+        }
+        return dot(beta, beta) <= tilde_dot_phi;
+    };
+
+    gradient();
+    r.residual = split();
+    p = phi;
+    for (r.iterations = 0; r.iterations < max_iterations && r.residual > tolerance; ++r.iterations) {
+        if (proportional()) {
+            window.apply(p, Ap);
+            const double pAp = dot(p, Ap);
+            if (!(pAp > 0)) {  // p = 0: nothing free to move; take the projected gradient step
+                for (std::size_t i = 0; i < n; ++i) x[i] -= alpha_bar * (phi[i] + beta[i]);
+                project();
+                gradient();
+                r.residual = split();
+                p = phi;
+                continue;
+            }
+            const double alpha_cg = dot(g, p) / pAp;
+            double alpha_f = std::numeric_limits<double>::infinity();  // the largest feasible step
+            for (std::size_t i = 0; i < n; ++i) {
+                if (p[i] > 0) alpha_f = std::min(alpha_f, x[i] / p[i]);
+                else if (p[i] < 0) alpha_f = std::min(alpha_f, (x[i] - max_load[i]) / p[i]);
+            }
+            if (alpha_cg <= alpha_f) {  // conjugate gradient step
+                for (std::size_t i = 0; i < n; ++i) {
+                    x[i] -= alpha_cg * p[i];
+                    g[i] -= alpha_cg * Ap[i];
+                }
+                r.residual = split();
+                const double gamma = dot(phi, Ap) / pAp;
+                for (std::size_t i = 0; i < n; ++i) p[i] = phi[i] - gamma * p[i];
+            } else {  // expansion step
+                for (std::size_t i = 0; i < n; ++i) {
+                    x[i] -= alpha_f * p[i];
+                    g[i] -= alpha_f * Ap[i];
+                }
+                project();  // rounding at the bound just reached
+                split();
+                for (std::size_t i = 0; i < n; ++i) x[i] -= alpha_bar * phi[i];
+                project();
+                gradient();
+                r.residual = split();
+                p = phi;
+            }
+        } else {  // proportioning step along beta
+            window.apply(beta, Ap);
+            const double bAb = dot(beta, Ap);
+            const double alpha = dot(g, beta) / bAb;
+            for (std::size_t i = 0; i < n; ++i) x[i] -= alpha * beta[i];
+            project();
+            gradient();
+            r.residual = split();
+            p = phi;
+        }
+    }
+    r.converged = r.residual <= tolerance;
+    window.apply(x, r.deflection);
+    return r;
+}
+
+}  // namespace wearsim

@@ -1,0 +1,199 @@
+// The elastic half-space (issue 13; kernels/half_space.hpp, engine/src/half_space.hpp) against
+// closed forms: the disc load's deflection, the influence tables against a direct sum, and the
+// quasi-static contact of a rigid sphere pressed into the half-space against Hertz.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include "half_space.hpp"
+#include "wearsim/kernels/half_space.hpp"
+#include "wearsim/kernels/wear.hpp"
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double kEStar = 110e9;  // the Fig. 5 scene's composite modulus [Pa]
+
+// Johnson's uniform disc load (Eqs. 3.38-3.39): the centre 2 p c / E*; the two branches meet at
+// the rim; the far field 1 / (pi E* s) (1 + k^2/8 + O(k^4)), k = c / s (the series of
+// E - (1 - k^2) K = pi/2 (k^2/2 + k^4/16 + ...)).
+TEST(HalfSpace, DiscLoadMeetsItsClosedForms) {
+    const double c = 1e-4;
+    const double p = 1.0 / (kPi * c * c);
+    EXPECT_NEAR(wearsim::kernels::disc_load_deflection(0.0, c, kEStar), 2 * p * c / kEStar,
+                1e-15 * p * c / kEStar);
+    const double rim = 4 * p * c / (kPi * kEStar);
+    EXPECT_NEAR(wearsim::kernels::disc_load_deflection(c, c, kEStar), rim, 1e-14 * rim);
+    EXPECT_NEAR(wearsim::kernels::disc_load_deflection(c * (1 + 1e-12), c, kEStar), rim, 1e-9 * rim);
+    for (const double k : {0.3, 0.1, 0.03}) {
+        const double s = c / k;
+        const double ratio = wearsim::kernels::disc_load_deflection(s, c, kEStar) * kPi * kEStar * s;
+        EXPECT_NEAR(ratio, 1 + k * k / 8, std::pow(k, 4)) << "k = " << k;
+    }
+    // monotone decreasing with distance
+    double last = std::numeric_limits<double>::infinity();
+    for (double s = 0; s < 10 * c; s += 0.05 * c) {
+        const double u = wearsim::kernels::disc_load_deflection(s, c, kEStar);
+        EXPECT_LT(u, last) << s / c;
+        last = u;
+    }
+}
+
+// The tables (offsets and row parities) give each pair's deflection as computed from the sites'
+// positions directly; G is symmetric (Maxwell-Betti reciprocity).
+TEST(HalfSpace, ApplyIsTheSumOfInfluences) {
+    const double d = 0.6e-3, c = wearsim::kernels::cell_disc_radius(d);
+    EXPECT_NEAR(kPi * c * c, wearsim::kernels::lattice_area_per_sphere(d), 1e-15);
+    const wearsim::HalfSpaceWindow w(d, kEStar, -3, 5, 7, 6);  // an odd first row
+    std::vector<double> load(w.size(), 0.0), u;
+    for (std::size_t k = 0; k < w.size(); k += 3) load[k] = 1.0 + 0.1 * static_cast<double>(k);
+    w.apply(load, u);
+    for (std::size_t t = 0; t < w.size(); ++t) {
+        double direct = 0;
+        for (std::size_t s = 0; s < w.size(); ++s)
+            direct += load[s] * wearsim::kernels::disc_load_deflection(
+                                    std::hypot(w.x(t) - w.x(s), w.y(t) - w.y(s)), c, kEStar);
+        EXPECT_NEAR(u[t], direct, 1e-13 * direct) << t;
+        for (std::size_t s = 0; s < w.size(); ++s)
+            EXPECT_NEAR(w.influence(t, s), w.influence(s, t), 1e-14 * w.influence(t, s));
+    }
+}
+
+struct Press {
+    double force = 0, hertz_force = 0, contact_radius = 0, hertz_radius = 0;
+    double pressure_rms = 0;  // RMS of (P_s / a_s - Hertz pressure) over the sites, / p0
+    int iterations = 0;
+    bool converged = false;
+};
+
+// A rigid paraboloid of tip radius R (Hertz's profile: a sphere's to O(s^4/R^3), which would
+// move F by ~0.1 % at a/R = 0.1 and hide the convergence) pressed to depth D into the
+// half-space with the lattice of spacing d: the rigid penetration at distance s from the axis
+// is h = D - s^2/(2R). Hertz (both moduli in E*): a = sqrt(R D), F = 4/3 E* sqrt(R) D^(3/2),
+// p = p0 sqrt(1 - s^2/a^2) with p0 = 2 E* a / (pi R).
+Press press(double R, double D, double d, double cap = std::numeric_limits<double>::infinity()) {
+    const double a = std::sqrt(R * D);
+    const int half_rows = static_cast<int>(std::ceil(1.4 * a / (d * std::sqrt(3.0) / 2)));
+    const int half_columns = static_cast<int>(std::ceil(1.4 * a / d));
+    const wearsim::HalfSpaceWindow w(d, kEStar, -half_rows, -half_columns, 2 * half_rows + 1,
+                                     2 * half_columns + 1);
+    std::vector<double> h(w.size()), max_load(w.size(), cap);
+    for (std::size_t k = 0; k < w.size(); ++k) {
+        const double s2 = w.x(k) * w.x(k) + w.y(k) * w.y(k);
+        h[k] = D - s2 / (2 * R);
+    }
+    const wearsim::ContactSolution sol = wearsim::solve_contact(w, h, max_load, 1e-7 * D);
+    Press out;
+    out.iterations = sol.iterations;
+    out.converged = sol.converged;
+    out.hertz_radius = a;
+    out.hertz_force = 4.0 / 3.0 * kEStar * std::sqrt(R) * std::pow(D, 1.5);
+    const double area = wearsim::kernels::lattice_area_per_sphere(d);
+    const double p0 = 2 * kEStar * a / (kPi * R);
+    double loaded_area = 0, sq = 0;
+    int n = 0;
+    for (std::size_t k = 0; k < w.size(); ++k) {
+        out.force += sol.load[k];
+        if (sol.load[k] > 0) loaded_area += area;
+        const double s2 = w.x(k) * w.x(k) + w.y(k) * w.y(k);
+        const double hertz = s2 < a * a ? p0 * std::sqrt(1 - s2 / (a * a)) : 0.0;
+        if (s2 < 1.2 * 1.2 * a * a) {
+            sq += std::pow(sol.load[k] / area - hertz, 2);
+            ++n;
+        }
+    }
+    out.contact_radius = std::sqrt(loaded_area / kPi);
+    out.pressure_rms = std::sqrt(sq / n) / p0;
+    return out;
+}
+
+// The elastic limit of issue 13: a rigid sphere pressed quasi-statically into the half-space
+// gives Hertz's force and pressure profile, converging under refinement. The particle of Fig. 4
+// (R = 1 cm), E* of Fig. 5, a contact of radius a = 1 mm (D = 0.1 mm, F = 14.7 kN), at a/d = 5,
+// 10, 20. Loads constant over each cell are a midpoint rule: second order in d/a for the force
+// of a smooth pressure, so the test asks |F/F_Hertz - 1| <= 0.1 (d/a)^2 (measured 0.082 %,
+// 0.061 %, 0.0062 %: 0.021, 0.061, 0.025 (d/a)^2); the pressure, a cell's mean against the
+// profile at its centre, and cut by the contact edge where it falls as sqrt(a - s), is first
+// order: RMS <= 0.15 (d/a) p0 over the sites within 1.2 a (measured 0.097, 0.097, 0.074 (d/a)).
+TEST(HalfSpace, RigidSpherePressGivesHertz) {
+    const double R = 0.01, D = 1e-4;
+    for (const int across : {5, 10, 20}) {
+        const double a = std::sqrt(R * D), d = a / across;
+        const Press p = press(R, D, d);
+        const double error = std::abs(p.force / p.hertz_force - 1);
+        std::printf("a/d = %2d: F = %.6g N (Hertz %.6g), error %.3g %%, contact radius %.4g a, "
+                    "pressure RMS %.3g p0, %d iterations\n",
+                    across, p.force, p.hertz_force, 100 * error, p.contact_radius / a,
+                    p.pressure_rms, p.iterations);
+        EXPECT_TRUE(p.converged) << across;
+        EXPECT_LT(error, 0.1 / (across * across)) << across;
+        EXPECT_LT(p.pressure_rms, 0.15 / across) << across;
+        // the loaded cells' area as a disc: its radius within a quarter spacing of a
+        EXPECT_NEAR(p.contact_radius / a, 1.0, 0.25 / across) << across;
+    }
+}
+
+// The pressure cap (the paper's flow threshold P_max = a_s H): every site where the elastic
+// pressure would pass H carries exactly a_s H, and the solution meets the contact conditions
+// (u = h where the load is free, u >= h where it is zero, u <= h at the cap).
+TEST(HalfSpace, PressureCapMeetsTheContactConditions) {
+    const double R = 0.01, D = 1e-4, d = 1e-4, hardness = 5e9;
+    const double area = wearsim::kernels::lattice_area_per_sphere(d);
+    const double a = std::sqrt(R * D);
+    const int hr = 16, hc = 14;
+    const wearsim::HalfSpaceWindow w(d, kEStar, -hr, -hc, 2 * hr + 1, 2 * hc + 1);
+    std::vector<double> h(w.size()), max_load(w.size(), area * hardness);
+    for (std::size_t k = 0; k < w.size(); ++k)
+        h[k] = D - (R - std::sqrt(R * R - w.x(k) * w.x(k) - w.y(k) * w.y(k)));
+    const double tol = 1e-7 * D;
+    const wearsim::ContactSolution sol = wearsim::solve_contact(w, h, max_load, tol);
+    ASSERT_TRUE(sol.converged);
+    int at_cap = 0, free = 0, open = 0;
+    for (std::size_t k = 0; k < w.size(); ++k) {
+        const double P = sol.load[k], gap = sol.deflection[k] - h[k];
+        if (P <= 0) {
+            ++open;
+            EXPECT_GE(gap, -tol) << k;
+        } else if (P >= max_load[k]) {
+            ++at_cap;
+            EXPECT_LE(gap, tol) << k;
+        } else {
+            ++free;
+            EXPECT_NEAR(gap, 0, tol) << k;
+        }
+    }
+    // Hertz's p0 = 2 E* a / (pi R) = 7 GPa > H: the centre flows, a ring around it is elastic
+    std::printf("at the cap %d, elastic %d, open %d sites\n", at_cap, free, open);
+    EXPECT_GT(at_cap, 20);
+    EXPECT_GT(free, 20);
+    EXPECT_GT(2 * kEStar * a / (kPi * R), hardness);
+}
+
+// A warm start (the last step's loads, as the step loop will pass) converges in fewer
+// iterations to the same loads.
+TEST(HalfSpace, WarmStartConvergesFaster) {
+    const double R = 0.01, D = 1e-4, d = 1e-4;
+    const wearsim::HalfSpaceWindow w(d, kEStar, -14, -12, 29, 25);
+    const auto penetration = [&](double depth) {
+        std::vector<double> h(w.size());
+        for (std::size_t k = 0; k < w.size(); ++k)
+            h[k] = depth - (R - std::sqrt(R * R - w.x(k) * w.x(k) - w.y(k) * w.y(k)));
+        return h;
+    };
+    const std::vector<double> cap(w.size(), std::numeric_limits<double>::infinity());
+    const auto first = wearsim::solve_contact(w, penetration(D), cap, 1e-7 * D);
+    const auto cold = wearsim::solve_contact(w, penetration(1.01 * D), cap, 1e-7 * D);
+    const auto warm = wearsim::solve_contact(w, penetration(1.01 * D), cap, 1e-7 * D, first.load);
+    ASSERT_TRUE(cold.converged && warm.converged);
+    std::printf("cold %d, warm %d iterations\n", cold.iterations, warm.iterations);
+    EXPECT_LT(warm.iterations, cold.iterations);
+    double fc = 0, fw = 0;
+    for (std::size_t k = 0; k < w.size(); ++k) fc += cold.load[k], fw += warm.load[k];
+    EXPECT_NEAR(fw, fc, 1e-5 * fc);
+}
+
+}  // namespace
