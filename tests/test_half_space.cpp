@@ -197,3 +197,111 @@ TEST(HalfSpace, WarmStartConvergesFaster) {
 }
 
 }  // namespace
+
+// ---- impacts on the half-space (engine/src/half_space_stepper.hpp) --------------------------
+
+#include <fstream>
+#include <iterator>
+#include <string>
+
+#include "wearsim/error.hpp"
+#include "wearsim/impact.hpp"
+#include "wearsim/scene_file.hpp"
+
+namespace {
+
+// A rigid steel-like sphere (R = 1 cm, 8000 kg/m^3) hitting head-on a surface of E = 200 GPa,
+// nu = 0.3 (E* = 219.8 GPa), unbounded, frictionless, with the half-space on.
+wearsim::Scene half_space_impact(double spacing, double speed, double hardness) {
+    wearsim::Scene s;
+    s.surface.sphere_radius = spacing / 2.4;
+    s.surface.spacing = spacing;
+    s.surface.hardness = hardness;
+    s.surface.youngs_modulus = 200e9;
+    s.surface.poisson_ratio = 0.3;
+    s.surface.friction = 0.0;
+    s.surface.shear_hardness_ratio = 0.25;
+    s.model.elasticity = wearsim::SurfaceElasticity::half_space;
+    s.projectile.radius = 0.01;
+    s.projectile.density = 8000;
+    s.projectile.rigid = true;
+    s.impact.speed = speed;
+    s.impact.angle = kPi / 2;
+    s.run.dt.reset();
+    s.run.surface_snapshot = false;
+    return s;
+}
+
+// Issue 13's elastic impact: nothing flows (H = 1e15 Pa), so the particle meets the continuum
+// Hertz impact of a sphere on a half-space (R* = R_p, E*): delta_max = (15 m V^2 /
+// (16 E* sqrt(R)))^(2/5) = 18.28 um at 1 m/s, t_c = 2.9432 delta_max / V = 53.8 us, COR 1. At
+// d = 72 um the contact's radius sqrt(R delta_max) = 428 um spans 6 spacings: the force of the
+// press is within 0.1 (d/a)^2 = 0.3 % of Hertz there (RigidSpherePressGivesHertz), so the
+// depth (F ~ delta^(3/2)) within 0.2 %: asked 0.5 %. The contact time is counted in steps of
+// t_c / 1000 (dt = "auto"): asked 0.5 %. COR: velocity Verlet's energy error is of order
+// (dt / t_c)^2 = 1e-6 and the solver's 1e-9 of the penetration: asked 1e-4.
+TEST(HalfSpaceImpact, ElasticImpactIsContinuumHertz) {
+    const wearsim::Scene s = half_space_impact(72e-6, 1.0, 1e15);
+    const double m = s.projectile.density * 4.0 / 3.0 * kPi * std::pow(s.projectile.radius, 3);
+    const double e_star = 200e9 / (1 - 0.09), v = s.impact.speed;
+    const double delta_max =
+        std::pow(15 * m * v * v / (16 * e_star * std::sqrt(s.projectile.radius)), 0.4);
+    const double t_c = 2.9432 * delta_max / v;
+    const wearsim::ImpactResult r = wearsim::run_impact(s);
+    std::printf("depth %.6g um (Hertz %.6g), contact time %.6g us (%.6g), COR %.8f, %d contacts\n",
+                r.max_depth * 1e6, delta_max * 1e6, r.contact_time * 1e6, t_c * 1e6, r.cor,
+                r.max_contacts);
+    EXPECT_NEAR(r.max_depth, delta_max, 0.005 * delta_max);
+    EXPECT_NEAR(r.contact_time, t_c, 0.005 * t_c);
+    EXPECT_NEAR(r.cor, 1.0, 1e-4);
+    EXPECT_EQ(r.wear_volume, 0.0);
+    EXPECT_LT(r.energy_balance_error_max, 1e-4);
+    EXPECT_GT(r.max_contacts, 100);
+}
+
+// Issue 13's elastic-plastic normal impact at V = 5 V_y against Thornton (J. Appl. Mech. 64,
+// 1997): e = sqrt(6 sqrt(3)/5 (1 - r^2/6)) [r / (r + 2 sqrt(6/5 - r^2/5))]^(1/4), r = V_y / V,
+// V_y = 1.56 sqrt(p_y^5 / (E*^4 rho)), with the limiting pressure p_y = H (the half-space caps
+// each sphere's load at a_i H). H = 1 GPa, E = 100 GPa: V_y = 45.7 mm/s. The issue's target is
+// 15 %; at d = 28 um (22 spheres across the contact) the COR is 0.831 against Thornton's 0.773,
+// +7.5 % (tools/thornton_study.py has the curve; docs/model.md, Elastic surface, why it
+// departs). The energy balance closes within 1 % (issue 13, part 2).
+TEST(HalfSpaceImpact, ElasticPlasticImpactAgainstThornton) {
+    const double e_star = 100e9 / (1 - 0.09), hardness = 1e9, rho = 8000;
+    const double v_y = 1.56 * std::sqrt(std::pow(hardness, 5) / (std::pow(e_star, 4) * rho));
+    wearsim::Scene s = half_space_impact(28e-6, 5 * v_y, hardness);
+    s.surface.youngs_modulus = 100e9;
+    const double r = 0.2;  // V_y / V
+    const double thornton = std::sqrt(6 * std::sqrt(3.0) / 5 * (1 - r * r / 6)) *
+                            std::pow(r / (r + 2 * std::sqrt(6.0 / 5 - r * r / 5)), 0.25);
+    const wearsim::ImpactResult res = wearsim::run_impact(s);
+    std::printf("V/V_y = 5: COR %.4f, Thornton %.4f (%+.2f %%), WV %.4g mm^3, balance %.2g\n",
+                res.cor, thornton, 100 * (res.cor / thornton - 1), res.wear_volume * 1e9,
+                res.energy_balance_error);
+    EXPECT_NEAR(res.cor, thornton, 0.15 * thornton);
+    EXPECT_LT(res.cor, 0.95);  // it did flow
+    EXPECT_GT(res.wear_volume, 0.0);
+    EXPECT_LT(res.energy_balance_error_max, 0.01);
+}
+
+// What the half-space does not run yet is refused, naming the key.
+TEST(HalfSpaceImpact, ScratchAndReturnMapAreRefused) {
+    wearsim::Scene s = half_space_impact(72e-6, 1.0, 1e9);
+    s.model.flow_rule = wearsim::FlowRule::return_map;
+    try {
+        wearsim::validate(s);
+        FAIL() << "return_map accepted";
+    } catch (const wearsim::InputError& e) {
+        EXPECT_EQ(e.key(), "wear.flow_rule");
+    }
+    std::ifstream in(WEARSIM_SOURCE_DIR "/tests/cli/tiny_scratch.toml");
+    const std::string scratch{std::istreambuf_iterator<char>(in), {}};
+    try {
+        wearsim::parse_scene(scratch, {{"surface.elasticity", "\"half_space\""}});
+        FAIL() << "a scratch on the half-space accepted";
+    } catch (const wearsim::InputError& e) {
+        EXPECT_EQ(e.key(), "surface.elasticity");
+    }
+}
+
+}  // namespace

@@ -372,7 +372,7 @@ TEST(scene_file, UnknownKeyListsTheKnownOnes) {
     EXPECT_EQ(what(e),
               "surface.colour: expected a known scene key (keys of [surface]: sphere_radius, "
               "spacing, spacing_ratio, rows, columns, hardness, youngs_modulus, poisson_ratio, friction, "
-              "shear_hardness_ratio)");
+              "shear_hardness_ratio, elasticity)");
 }
 
 TEST(scene_file, UnknownTable) {

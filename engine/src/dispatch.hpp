@@ -96,10 +96,12 @@ inline bool spin_stays_zero(const Scene& scene) {
 
 // The step loop of an impact: fast(Energy, Spin) runs the neighbour-list loop with the
 // compile-time features the scene allows (kernels/masked.hpp KeepEnergy/DropEnergy,
-// kernels/batch.hpp WithSpin/NoSpin), reference() the reference loop (run.step_loop).
-template <class Laws, class Fast, class Reference>
+// kernels/batch.hpp WithSpin/NoSpin), reference() the reference loop (run.step_loop),
+// half_space() the loop of surface.elasticity = "half_space" (engine/src/half_space_stepper.hpp).
+template <class Laws, class Fast, class Reference, class HalfSpace>
 decltype(auto) with_impact_loop(const Scene& scene, const Laws&, Fast&& fast,
-                                Reference&& reference) {
+                                Reference&& reference, HalfSpace&& half_space) {
+    if (scene.model.elasticity == SurfaceElasticity::half_space) return half_space();
     if (scene.execution.step_loop == StepLoop::reference) return reference();
     const auto with_energy = [&](auto spin) {
         if (scene.execution.energy_balance) return fast(kernels::KeepEnergy{}, spin);

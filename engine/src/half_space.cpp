@@ -1,4 +1,4 @@
-// The elastic half-space on a window of lattice sites and its contact problem (half_space.hpp).
+// The elastic half-space on sets of lattice sites and its contact problem (half_space.hpp).
 #include "half_space.hpp"
 
 #include <algorithm>
@@ -10,53 +10,100 @@
 
 namespace wearsim {
 
-HalfSpaceWindow::HalfSpaceWindow(double spacing, double e_star, std::int64_t first_row,
-                                 std::int64_t first_site, int rows, int columns)
-    : lattice_(LatticeGeometry::of_spacing(spacing)), first_row_(first_row),
-      first_site_(first_site), rows_(rows), columns_(columns) {
-    if (rows < 1 || columns < 1 || !(spacing > 0) || !(e_star > 0))
-        throw std::invalid_argument("HalfSpaceWindow: empty window or non-positive d, E*");
-    const double c = kernels::cell_disc_radius(spacing);
-    const int width = 2 * columns - 1;
+InfluenceTable::InfluenceTable(double spacing, double e_star)
+    : lattice_(LatticeGeometry::of_spacing(spacing)), e_star_(e_star),
+      disc_radius_(kernels::cell_disc_radius(spacing)) {
+    if (!(spacing > 0) || !(e_star > 0))
+        throw std::invalid_argument("InfluenceTable: non-positive spacing or E*");
+}
+
+void InfluenceTable::cover(std::int64_t rows, std::int64_t columns) {
+    if (rows <= rows_ && columns <= columns_) return;
+    // grown by half again, so that a contact patch that grows step by step rebuilds it rarely
+    rows_ = std::max(rows, rows_ + rows_ / 2);
+    columns_ = std::max(columns, columns_ + columns_ / 2);
+    const std::int64_t width = 2 * columns_ + 1;
     for (int parity = 0; parity < 2; ++parity) {
         std::vector<double>& t = table_[parity];
-        t.resize(static_cast<std::size_t>(2 * rows - 1) * width);
-        double sum = 0;
-        for (int dI = -(rows - 1); dI <= rows - 1; ++dI)
-            for (int dJ = -(columns - 1); dJ <= columns - 1; ++dJ) {
-                // the same position arithmetic as the surface (surface.hpp), from site (parity, 0)
+        t.resize(static_cast<std::size_t>((2 * rows_ + 1) * width));
+        for (std::int64_t dI = -rows_; dI <= rows_; ++dI)
+            for (std::int64_t dJ = -columns_; dJ <= columns_; ++dJ) {
+                // the surface's position arithmetic (surface.hpp), from site (parity, 0)
                 const double dx = lattice_.x(parity + dI) - lattice_.x(parity);
                 const double dy = lattice_.y(parity + dI, dJ) - lattice_.y(parity, 0);
-                const double g = kernels::disc_load_deflection(std::hypot(dx, dy), c, e_star);
-                t[static_cast<std::size_t>(dI + rows - 1) * width + (dJ + columns - 1)] = g;
-                sum += g;
+                t[static_cast<std::size_t>((dI + rows_) * width + dJ + columns_)] =
+                    kernels::disc_load_deflection(std::hypot(dx, dy), disc_radius_, e_star_);
             }
-        norm_bound_ = std::max(norm_bound_, sum);  // >= every row sum of G
+    }
+}
+
+double InfluenceTable::operator()(std::int64_t dI, std::int64_t dJ, int parity) {
+    cover(std::abs(dI), std::abs(dJ));
+    return at(dI, dJ, parity);
+}
+
+HalfSpaceWindow::HalfSpaceWindow(double spacing, double e_star, std::int64_t first_row,
+                                 std::int64_t first_site, int rows, int columns)
+    : table_(spacing, e_star), first_row_(first_row), first_site_(first_site), rows_(rows),
+      columns_(columns) {
+    if (rows < 1 || columns < 1) throw std::invalid_argument("HalfSpaceWindow: an empty window");
+    table_.cover(rows - 1, columns - 1);
+    for (int parity = 0; parity < 2; ++parity) {  // every offset's sum bounds every row sum
+        double sum = 0;
+        for (int dI = -(rows - 1); dI <= rows - 1; ++dI)
+            for (int dJ = -(columns - 1); dJ <= columns - 1; ++dJ) sum += table_.at(dI, dJ, parity);
+        norm_bound_ = std::max(norm_bound_, sum);
     }
 }
 
 double HalfSpaceWindow::influence(std::size_t target, std::size_t source) const {
-    const std::int64_t dI = row_of(target) - row_of(source), dJ = site_of(target) - site_of(source);
-    const int parity = static_cast<int>(row_of(source) & 1);
-    return table_[parity][static_cast<std::size_t>(dI + rows_ - 1) * (2 * columns_ - 1) +
-                          static_cast<std::size_t>(dJ + columns_ - 1)];
+    return table_.at(row_of(target) - row_of(source), site_of(target) - site_of(source),
+                     static_cast<int>(row_of(source) & 1));
 }
 
 void HalfSpaceWindow::apply(const std::vector<double>& load, std::vector<double>& deflection) const {
     deflection.assign(size(), 0.0);
-    const int width = 2 * columns_ - 1;
     for (std::size_t s = 0; s < size(); ++s) {
         const double p = load[s];
         if (p == 0.0) continue;
         const int si = static_cast<int>(s) / columns_, sj = static_cast<int>(s) % columns_;
-        const std::vector<double>& t = table_[static_cast<int>(row_of(s) & 1)];
+        const int parity = static_cast<int>(row_of(s) & 1);
         for (int ti = 0; ti < rows_; ++ti) {
             // targets (ti, 0 .. columns - 1): offsets dJ = -sj .. columns - 1 - sj, contiguous
-            const double* g = t.data() + static_cast<std::size_t>(ti - si + rows_ - 1) * width +
-                              (columns_ - 1 - sj);
+            const double* g = table_.entry(ti - si, -sj, parity);
             double* u = deflection.data() + static_cast<std::size_t>(ti) * columns_;
             for (int tj = 0; tj < columns_; ++tj) u[tj] += g[tj] * p;
         }
+    }
+}
+
+ContactSetInfluence::ContactSetInfluence(InfluenceTable& table, const std::vector<std::int64_t>& rows,
+                                         const std::vector<std::int64_t>& sites)
+    : n_(rows.size()), matrix_(rows.size() * rows.size()) {
+    if (sites.size() != n_) throw std::invalid_argument("ContactSetInfluence: rows and sites differ");
+    if (n_ == 0) return;
+    const auto [row_lo, row_hi] = std::minmax_element(rows.begin(), rows.end());
+    const auto [site_lo, site_hi] = std::minmax_element(sites.begin(), sites.end());
+    table.cover(*row_hi - *row_lo, *site_hi - *site_lo);
+    for (std::size_t t = 0; t < n_; ++t) {
+        double row_sum = 0;
+        for (std::size_t s = 0; s < n_; ++s) {
+            const double g = table.at(rows[t] - rows[s], sites[t] - sites[s],
+                                      static_cast<int>(rows[s] & 1));
+            matrix_[t * n_ + s] = g;
+            row_sum += g;
+        }
+        norm_bound_ = std::max(norm_bound_, row_sum);
+    }
+}
+
+void ContactSetInfluence::apply(const std::vector<double>& load, std::vector<double>& deflection) const {
+    deflection.assign(n_, 0.0);
+    for (std::size_t t = 0; t < n_; ++t) {
+        const double* g = matrix_.data() + t * n_;
+        double u = 0;
+        for (std::size_t s = 0; s < n_; ++s) u += g[s] * load[s];
+        deflection[t] = u;
     }
 }
 
@@ -80,7 +127,7 @@ double dot(const std::vector<double>& a, const std::vector<double>& b) {
 // Gamma = 1), an expansion step (the CG step cut at the first bound, then a projected gradient
 // step of length alpha_bar = 1.9 / |G|) when CG would leave the box, and a proportioning step
 // along beta (freeing sites from their bounds) otherwise.
-ContactSolution solve_contact(const HalfSpaceWindow& window, const std::vector<double>& penetration,
+ContactSolution solve_contact(const HalfSpaceOperator& window, const std::vector<double>& penetration,
                               const std::vector<double>& max_load, double tolerance,
                               const std::vector<double>& start, int max_iterations) {
     const std::size_t n = window.size();

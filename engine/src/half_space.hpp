@@ -1,16 +1,20 @@
 // The elastic half-space of `surface.elasticity = "half_space"` (issue 13; docs/model.md,
-// "Elastic surface") on a window of lattice sites, and the contact problem on it (internal).
+// "Elastic surface") on sets of lattice sites, and the contact problem on it (internal).
 //
-// HalfSpaceWindow: the sites (I, J) of a rectangle of the lattice (rows I0 .. I0 + rows - 1,
-// sites J0 .. J0 + columns - 1 of each), stored row-major, and the influence of each on each:
-// u_t = sum_s G(t - s) P_s, with G the disc-load deflection of kernels/half_space.hpp. The
-// lattice is periodic in I with period 2 (odd rows are shifted by d/2), so G depends on the
-// offset (dI, dJ) and on the parity of the source's row: two tables, built once.
+// InfluenceTable: the deflection of site t under a unit load at site s, G(t - s), with G the
+// disc-load deflection of kernels/half_space.hpp. The lattice is periodic in I with period 2
+// (odd rows are shifted by d/2), so G depends on the offset (dI, dJ) and on the parity of the
+// source's row: two tables, grown on demand to the largest offset asked for.
+//
+// Two operators u = G P over a set of sites (HalfSpaceOperator):
+//  - HalfSpaceWindow, the sites of a rectangle of the lattice (rows I0 .. I0 + rows - 1, sites
+//    J0 .. J0 + columns - 1), row-major: sums over the loaded sites only;
+//  - ContactSetInfluence, any list of sites (a step's contacts): the dense matrix of G among
+//    them, built once per set.
 //
 // solve_contact: the loads of a rigid body pressed into the half-space by a given rigid
 // penetration h_s at each site (the body's surface below the undeformed sphere top), with the
-// pressure capped at the hardness (the paper's flow threshold a_s H): the bound-constrained
-// quadratic problem
+// load capped (the paper's flow threshold a_i H): the bound-constrained quadratic problem
 //     minimise 1/2 P^T G P - h^T P   subject to 0 <= P_s <= P_max,s,
 // whose optimality conditions are the contact conditions: u_s = h_s where 0 < P_s < P_max (the
 // sphere top on the body), u_s >= h_s where P_s = 0 (a gap), u_s <= h_s where P_s = P_max (the
@@ -28,34 +32,76 @@
 
 namespace wearsim {
 
-class HalfSpaceWindow {
+class InfluenceTable {
+public:
+    InfluenceTable(double spacing, double e_star);
+    // G between sites whose rows differ by dI and sites by dJ, the source's row of `parity`;
+    // the table grows to cover the offset if it does not yet.
+    double operator()(std::int64_t dI, std::int64_t dJ, int parity);
+    // Grows the table to cover |dI| <= rows, |dJ| <= columns.
+    void cover(std::int64_t rows, std::int64_t columns);
+    // Covered offsets only; entries of increasing dJ are contiguous.
+    const double* entry(std::int64_t dI, std::int64_t dJ, int parity) const {
+        return table_[parity].data() + static_cast<std::size_t>((dI + rows_) * (2 * columns_ + 1) +
+                                                                (dJ + columns_));
+    }
+    double at(std::int64_t dI, std::int64_t dJ, int parity) const { return *entry(dI, dJ, parity); }
+    const LatticeGeometry& lattice() const { return lattice_; }
+    double e_star() const { return e_star_; }
+
+private:
+    LatticeGeometry lattice_;
+    double e_star_, disc_radius_;
+    std::int64_t rows_ = -1, columns_ = -1;  // covered: |dI| <= rows_, |dJ| <= columns_
+    std::vector<double> table_[2];
+};
+
+// u = G P over a set of sites.
+class HalfSpaceOperator {
+public:
+    virtual ~HalfSpaceOperator() = default;
+    virtual std::size_t size() const = 0;
+    virtual void apply(const std::vector<double>& load, std::vector<double>& deflection) const = 0;
+    // An upper bound of the largest eigenvalue of G (its largest row sum: Gershgorin, G >= 0).
+    virtual double norm_bound() const = 0;
+};
+
+class HalfSpaceWindow final : public HalfSpaceOperator {
 public:
     // `spacing` d, the composite modulus E* [Pa], the window's first row and site and its size.
     HalfSpaceWindow(double spacing, double e_star, std::int64_t first_row, std::int64_t first_site,
                     int rows, int columns);
 
-    std::size_t size() const { return static_cast<std::size_t>(rows_) * columns_; }
-    int rows() const { return rows_; }
-    int columns() const { return columns_; }
+    std::size_t size() const override { return static_cast<std::size_t>(rows_) * columns_; }
     std::int64_t row_of(std::size_t k) const { return first_row_ + static_cast<std::int64_t>(k) / columns_; }
     std::int64_t site_of(std::size_t k) const { return first_site_ + static_cast<std::int64_t>(k) % columns_; }
-    double x(std::size_t k) const { return lattice_.x(row_of(k)); }
-    double y(std::size_t k) const { return lattice_.y(row_of(k), site_of(k)); }
+    double x(std::size_t k) const { return table_.lattice().x(row_of(k)); }
+    double y(std::size_t k) const { return table_.lattice().y(row_of(k), site_of(k)); }
 
-    // u = G P over the window (loads outside it are taken as zero). Sums over the loaded
-    // sites only: O(loaded sites x window).
-    void apply(const std::vector<double>& load, std::vector<double>& deflection) const;
-    // The deflection of site t under a unit load at site s.
+    // Sums over the loaded sites only: O(loaded sites x window).
+    void apply(const std::vector<double>& load, std::vector<double>& deflection) const override;
     double influence(std::size_t target, std::size_t source) const;
-    // An upper bound of the largest eigenvalue of G (its largest row sum: Gershgorin).
-    double norm_bound() const { return norm_bound_; }
+    double norm_bound() const override { return norm_bound_; }
 
 private:
-    LatticeGeometry lattice_;
+    InfluenceTable table_;
     std::int64_t first_row_, first_site_;
     int rows_, columns_;
-    // table_[parity of the source's row][(dI + rows - 1) * (2 columns - 1) + dJ + columns - 1]
-    std::vector<double> table_[2];
+    double norm_bound_ = 0;
+};
+
+class ContactSetInfluence final : public HalfSpaceOperator {
+public:
+    // The sites (rows[k], sites[k]), k = 0 .. n - 1.
+    ContactSetInfluence(InfluenceTable& table, const std::vector<std::int64_t>& rows,
+                        const std::vector<std::int64_t>& sites);
+    std::size_t size() const override { return n_; }
+    void apply(const std::vector<double>& load, std::vector<double>& deflection) const override;
+    double norm_bound() const override { return norm_bound_; }
+
+private:
+    std::size_t n_;
+    std::vector<double> matrix_;  // G, row-major n x n
     double norm_bound_ = 0;
 };
 
@@ -71,7 +117,7 @@ struct ContactSolution {
 // site) and load caps `max_load` (P_max,s [N]; +inf for none), to a projected gradient below
 // `tolerance` [m] (a displacement: how far any sphere top may be from where the contact
 // conditions put it). `start`, if not empty, is the initial guess (e.g. the last step's loads).
-ContactSolution solve_contact(const HalfSpaceWindow& window, const std::vector<double>& penetration,
+ContactSolution solve_contact(const HalfSpaceOperator& g, const std::vector<double>& penetration,
                               const std::vector<double>& max_load, double tolerance,
                               const std::vector<double>& start = {}, int max_iterations = 10000);
 

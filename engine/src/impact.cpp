@@ -34,6 +34,11 @@ ImpactResult run_impact(const Scene& input, Workspace& workspace, HistoryObserve
 std::string resolution_warning(const Scene& scene, const ImpactResult& result) {
     const Resolution& r = result.resolution;
     if (!r.under_resolved) return {};
+    if (!std::isfinite(r.estimated_error))  // surface.elasticity = "half_space" (resolution.hpp)
+        return "the surface lattice under-resolves this contact: " +
+               detail::format_g(r.spheres_across_contact, 2) +
+               " spheres across it, fewer than the 20 the elastic half-space needs; refine "
+               "surface.sphere_radius and surface.spacing together (docs/model.md, Elastic surface)";
     // The estimate is proportional to delta_f, and so to r_s at a fixed d / r_s: r_s scaled by
     // tolerance / error would meet the tolerance at the same depth. The depth changes with the
     // lattice too (a coarse lattice sinks deeper elastically), so this is the coarsest lattice

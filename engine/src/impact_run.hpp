@@ -13,6 +13,7 @@
 #include <sstream>
 
 #include "dispatch.hpp"
+#include "half_space_stepper.hpp"
 #include "list_stepper.hpp"
 #include "resolution.hpp"
 #include "stepper.hpp"
@@ -233,8 +234,8 @@ ImpactResult run_impact_with(const Scene& scene, std::unique_ptr<ImpactStorage>&
         };
         return integrate(scene, surface, make, &list.touched, history);
     };
-    // The reference loop (engine/src/stepper.hpp): grid search, gather, batched kernels.
-    const auto reference = [&]() {
+    // The buffers of the reference and half-space loops, ready for this particle.
+    const auto buffers = [&]() -> ContactBuffers& {
         storage->all_touched = true;
         const auto capacity = static_cast<std::size_t>(surface.max_within(reach));
         if (!storage->buffers || storage->buffers->capacity() < capacity ||
@@ -246,13 +247,30 @@ ImpactResult run_impact_with(const Scene& scene, std::unique_ptr<ImpactStorage>&
             std::fill(storage->buffers->last_touch.begin(), storage->buffers->last_touch.end(),
                       -1);
         }
-        ContactBuffers& buffers = *storage->buffers;
-        auto make = [&](RunState& st) {
-            return Stepper<Laws>(scene, surface, laws, st, buffers);
-        };
+        return *storage->buffers;
+    };
+    // The reference loop (engine/src/stepper.hpp): grid search, gather, batched kernels.
+    const auto reference = [&]() {
+        ContactBuffers& b = buffers();
+        auto make = [&](RunState& st) { return Stepper<Laws>(scene, surface, laws, st, b); };
         return integrate(scene, surface, make, nullptr, history);
     };
-    return with_impact_loop(scene, laws, fast, reference);
+    // surface.elasticity = "half_space" (engine/src/half_space_stepper.hpp).
+    // Its tangential spring takes k_t at the Hertz overlap of the contact's force, so it needs
+    // the Hertz law (the only registered one).
+    const auto half_space = [&]() -> ImpactResult {
+        if constexpr (std::is_same_v<decltype(Laws::normal), kernels::HertzNormal>) {
+            ContactBuffers& b = buffers();
+            auto make = [&](RunState& st) {
+                return HalfSpaceStepper<Laws>(scene, surface, laws, st, b);
+            };
+            return integrate(scene, surface, make, nullptr, history);
+        } else {
+            throw InputError("surface.elasticity", "\"half_space\"",
+                             "a scene with the Hertz normal law (contact.normal = \"hertz\")");
+        }
+    };
+    return with_impact_loop(scene, laws, fast, reference, half_space);
 }
 
 }  // namespace wearsim::detail

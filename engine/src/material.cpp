@@ -68,6 +68,15 @@ double impact_time_step(const Scene& s, const ContactMaterial& cm,
                         const kernels::HertzNormal& normal) {
     const double mass = particle_mass(s);
     const double speed = s.impact.speed;
+    if (s.model.elasticity == SurfaceElasticity::half_space) {
+        // The half-space (engine/src/half_space_stepper.hpp): no contact has an overlap of its
+        // own, so there is no delta_f term (a sphere at its cap moves exactly as far as keeps it
+        // on the particle: no overshoot); t_c is the Hertz contact time of the particle on the
+        // half-space (R* = R_p), the elastic bound of the contact's duration.
+        const double t_half_space = kernels::hertz_contact_time(mass, speed, cm.effective_modulus,
+                                                                s.projectile.radius);
+        return std::min(t_half_space / 1000.0, 0.05 * s.surface.sphere_radius / speed);
+    }
     const double t_contact = kernels::hertz_contact_time(mass, speed, cm.effective_modulus,
                                                          cm.effective_radius);
     constexpr double c = 1.0;

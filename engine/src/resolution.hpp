@@ -32,6 +32,11 @@ inline constexpr const char* kResolutionRule =
     "penetration, an upper bound on 9 calibration ladders below 50 % (docs/accuracy.md, "
     "Resolution)";
 
+inline constexpr const char* kHalfSpaceResolutionRule =
+    "none for surface.elasticity = \"half_space\" yet; under_resolved: fewer than 20 spheres "
+    "across the contact (docs/model.md, Elastic surface)";
+inline constexpr double kHalfSpaceSpheresAcross = 20.0;
+
 // patch_radius2: the largest (x_p - x_i)^2 + (y_p - y_i)^2 of a contact over the run (0 if
 // there was one contact at most); contacts: whether there was any.
 inline Resolution resolution_of(const Scene& scene, double patch_radius2, bool contacts,
@@ -46,6 +51,16 @@ inline Resolution resolution_of(const Scene& scene, double patch_radius2, bool c
         r.estimated_error = std::numeric_limits<double>::quiet_NaN();
         r.estimated_error_method = "none: the particle did not touch the surface";
         r.under_resolved = false;
+        return r;
+    }
+    if (scene.model.elasticity == SurfaceElasticity::half_space) {
+        // The rule above measures the compliance of each sphere's own contact, which the
+        // half-space does not have. No rule for its wear volume is calibrated yet; a contact
+        // narrower than 20 spacings across is flagged (the elastic press is within 0.1 % of
+        // Hertz's force from 10 spacings of radius: tests/test_half_space.cpp).
+        r.estimated_error = std::numeric_limits<double>::quiet_NaN();
+        r.estimated_error_method = kHalfSpaceResolutionRule;
+        r.under_resolved = r.spheres_across_contact < kHalfSpaceSpheresAcross;
         return r;
     }
     r.estimated_error = std::min(1.0, flow_overlap(scene) / max_depth);

@@ -161,7 +161,9 @@ std::vector<std::string> scene_warnings(const Scene& scene) {
     // the aim-averaged wear volume converges in dt with order 0.6 only, and the auto step is
     // 5 % off at run.tolerance = 1e-3 (docs/accuracy.md, "dt = auto").
     const double delta_f = flow_overlap(scene);
-    if (delta_f > scene.surface.sphere_radius) {
+    // (the half-space's contacts have no overlap of their own: surface.elasticity)
+    if (delta_f > scene.surface.sphere_radius &&
+        scene.model.elasticity == SurfaceElasticity::none) {
         w.push_back("the overlap at which a contact carries its flow force a_s H, delta_f = " +
                     with_unit(delta_f, "m") + ", exceeds surface.sphere_radius = " +
                     with_unit(scene.surface.sphere_radius, "m") +
@@ -272,6 +274,16 @@ void validate(const Scene& scene) {
                         "under-resolved)"; });
     if (scene.is_scratch()) validate_scratch(scene);
     if (s.sphere_radius_auto) validate_auto_lattice(scene);  // (needs the rest valid)
+    if (scene.model.elasticity == SurfaceElasticity::half_space) {
+        const auto name = [] { return std::string("\"half_space\""); };
+        require(!scene.is_scratch(), "surface.elasticity", name, [] {
+            return std::string("\"none\" in a scratch scene (the half-space runs impacts so far)");
+        });
+        require(scene.model.flow_rule == FlowRule::paper, "wear.flow_rule",
+                [&] { return detail::quote(model_name(kFlowRules, scene.model.flow_rule)); },
+                [] { return std::string("\"paper\" with surface.elasticity = \"half_space\" (its "
+                                        "vertical flow is the half-space's own)"); });
+    }
 }
 
 }  // namespace wearsim

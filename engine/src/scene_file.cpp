@@ -465,7 +465,7 @@ Conversion force_list() {
 }
 
 // A choice by name from its registry (models.hpp): contact.normal, contact.tangential,
-// wear.flow_rule (ModelSpec), run.step_loop, run.rotation (ExecutionSpec).
+// wear.flow_rule, surface.elasticity (ModelSpec), run.step_loop, run.rotation (ExecutionSpec).
 template <class Part, class Model, std::size_t N>
 Conversion model_of(Part Scene::*part, Model Part::*member,
                     const std::array<RegisteredModel<Model>, N>& table) {
@@ -505,6 +505,7 @@ const std::vector<Field>& fields() {
         {"surface.poisson_ratio", required, quantity_of(&S::surface, &SurfaceSpec::poisson_ratio, D::dimensionless)},
         {"surface.friction", required, quantity_of(&S::surface, &SurfaceSpec::friction, D::dimensionless)},
         {"surface.shear_hardness_ratio", required, quantity_of(&S::surface, &SurfaceSpec::shear_hardness_ratio, D::dimensionless)},
+        {"surface.elasticity", optional, model_of(&S::model, &ModelSpec::elasticity, kElasticities)},
         {"projectile.radius", required, quantity_of(&S::projectile, &ProjectileSpec::radius, D::length)},
         {"projectile.density", required, quantity_of(&S::projectile, &ProjectileSpec::density, D::density)},
         {"projectile.youngs_modulus", optional, modulus_or_rigid()},

@@ -30,12 +30,20 @@ enum class FlowRule {
     return_map,  // a flowing sphere moves exactly as far as brings its force to the cap
 };
 
+// The surface's elastic response beyond each sphere's own contact (docs/model.md, "Elastic
+// surface"; engine/src/half_space_stepper.hpp).
+enum class SurfaceElasticity {
+    none,        // the spheres do not interact (the paper's model)
+    half_space,  // the spheres are the boundary elements of an elastic half-space of modulus E*
+};
+
 // The physics of a scene's contacts (scene keys contact.normal, contact.tangential,
-// wear.flow_rule). The defaults are the paper's model.
+// wear.flow_rule, surface.elasticity). The defaults are the paper's model.
 struct ModelSpec {
     NormalLaw normal = NormalLaw::hertz;
     TangentialLaw tangential = TangentialLaw::mindlin;
     FlowRule flow_rule = FlowRule::paper;
+    SurfaceElasticity elasticity = SurfaceElasticity::none;
     bool operator==(const ModelSpec&) const = default;
 };
 
@@ -92,6 +100,14 @@ inline constexpr std::array<RegisteredModel<FlowRule>, 2> kFlowRules{{
     {FlowRule::return_map, "return_map",
      "a flowing sphere moves exactly as far as brings its force back to a_i H (a_i mu_a H "
      "laterally), so the cap does not depend on dt (an option, not the paper's)"},
+}};
+
+inline constexpr std::array<RegisteredModel<SurfaceElasticity>, 2> kElasticities{{
+    {SurfaceElasticity::none, "none", "the surface spheres do not interact (paper)"},
+    {SurfaceElasticity::half_space, "half_space",
+     "the spheres are the boundary elements of an elastic half-space of the contact's composite "
+     "modulus E*, which carries all the normal compliance (Boussinesq; impacts; its own step "
+     "loop, run.step_loop does not apply; docs/model.md, Elastic surface)"},
 }};
 
 inline constexpr std::array<RegisteredModel<StepLoop>, 2> kStepLoops{{

@@ -39,4 +39,21 @@ inline double disc_load_deflection(double s, double c, double e_star) {
            (std::comp_ellint_2(k) - (1.0 - k * k) * std::comp_ellint_1(k));
 }
 
+// The normal law of a contact on the half-space: its force is not a function of an overlap but
+// the load the half-space solution gave it (engine/src/half_space_stepper.hpp), so it is fixed
+// per contact; the contact law (batch.hpp contact_terms) takes it as its normal law for the
+// force's direction, the tangential spring and the torque. Its strain energy is the contact's
+// share of the half-space's elastic energy, 1/2 P u; its stiffness is not used (the step loop
+// sums the half-space's own).
+struct PrescribedNormal {
+    double normal_force;   // F_n [N]
+    double strain;         // 1/2 P u [J]
+    template <class V>
+    V force(V) const { return normal_force; }
+    template <class V>
+    V stiffness(V) const { return 0.0; }
+    template <class V>
+    V strain_energy(V) const { return strain; }
+};
+
 }  // namespace wearsim::kernels

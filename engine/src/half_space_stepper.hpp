@@ -1,0 +1,236 @@
+// The step loop of `surface.elasticity = "half_space"` (issue 13; docs/model.md, "Elastic
+// surface"), impacts only for now: internal to the engine.
+//
+// The surface spheres are the boundary elements of an elastic half-space of composite modulus
+// E* (kernels/half_space.hpp): the half-space carries all of the contact's normal compliance,
+// as in Hertz theory, and a sphere in contact sits on the particle's surface with no overlap of
+// its own. (Keeping the local Hertz spring in series would count the surface's compliance twice
+// at any finite r_s: its own overlap, (P / (4/3 E* sqrt(r_s)))^(2/3) ~ 0.4 r_s at the pressures
+// of Fig. 4, adds 1.6 / N of the depth at N spacings across the contact, 16 % at N = 10; it
+// vanishes only as r_s -> 0.) Step n -> n+1, as the reference loop (stepper.hpp) but for 3:
+//   1. the plastic moves decided at the end of the last step are applied;
+//   2. the particle's first half step;
+//   3. the contacts: each sphere closer than r = R_p + r_s to the particle's centre, at its
+//      plastic height z_i, needs to be pushed down by h_i = sqrt(r^2 - s_i^2) - (z_p - z_i)
+//      (s_i its horizontal distance) to clear the particle; the loads P_i (vertical) solve the
+//      half-space contact problem with these penetrations and the caps a_i H (Eq. A.1 area,
+//      Eq. 7 threshold): solve_contact (half_space.hpp), warm-started from the last step's
+//      loads. A sphere with P_i = 0 is not in contact (the half-space under its neighbours'
+//      loads has lowered it out of reach). The contact law (kernels/batch.hpp contact_terms)
+//      then runs with the prescribed normal force P_i / n_z along the contact normal, so the
+//      tangential spring (its k_t at the Hertz overlap that would carry that force), the torque
+//      and the energies are the paper's;
+//   4. the particle's second half step;
+//   5. the wear: a sphere at its cap is deeper in the particle than the half-space lets it be,
+//      by h_i - u_i, and moves down by that much (the rigid-plastic counterpart of Eq. 4: in
+//      steady flow it is |V_z| dt); Eqs. 5 and 8 (lateral flow) as in the paper.
+// The half-space's elastic energy, 1/2 sum P_i u_i, is the normal strain energy of the balance.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+#include <vector>
+
+#include "half_space.hpp"
+#include "stepper.hpp"
+#include "wearsim/kernels/half_space.hpp"
+
+namespace wearsim::detail {
+
+template <class Laws>
+class HalfSpaceStepper {
+public:
+    HalfSpaceStepper(const Scene& scene, Surface& surface, const Laws& laws, RunState& state,
+                     ContactBuffers& buffers)
+        : k_(scene), laws_(laws), surface_(surface), state_(state), cb_(buffers),
+          e_star_(contact_material(scene).effective_modulus),
+          table_(scene.surface.spacing, e_star_) {}
+
+    double reach() const { return k_.reach; }
+
+    template <class Motion>
+    StepSums step(Motion& motion, double dt) {
+        SurfaceArrays& sp = surface_.spheres;
+        Particle& p = state_.particle;
+        const double a_s = surface_.area_per_sphere;
+        const double r = k_.reach;
+        ++state_.step;
+        state_.time += dt;
+
+        // 1. the plastic moves of the last step
+        for (std::int64_t c = 0; c < state_.pending; ++c) {
+            const std::int32_t i = cb_.sphere[c];
+            const double dz = cb_.dz_normal[c] + cb_.dz_scratch[c];
+            sp.z[i] -= dz;
+            sp.vz[i] = -dz / dt;
+            state_.applied_sum += dz;
+            state_.energy.wear += cb_.dz_work[c];
+        }
+        // 2. first half step of the particle
+        motion.first_half(p, dt);
+
+        // 3. the half-space contact problem at t_{n+1}
+        std::swap(cb_.sphere, cb_.previous);
+        cb_.sphere.clear();
+        find_contacts(surface_, p.x.x(), p.x.y(), p.x.z(), r, cb_.sphere);
+        if (cb_.last_touch.size() < sp.size()) cb_.last_touch.resize(sp.size(), -1);
+        if (last_load_.size() < sp.size()) last_load_.resize(sp.size(), 0.0);
+        const auto nc = static_cast<std::int32_t>(cb_.sphere.size());
+        StepSums sums;
+        sums.candidates = nc;
+        rows_.resize(nc);
+        sites_.resize(nc);
+        penetration_.resize(nc);
+        cap_.resize(nc);
+        start_.resize(nc);
+        double deepest = 0;
+        for (std::int32_t c = 0; c < nc; ++c) {
+            const std::int32_t i = cb_.sphere[c];
+            if (sp.on_edge[i]) throw_edge_contact(sp.x[i], sp.y[i]);
+            const double dx = p.x.x() - sp.x[i], dy = p.x.y() - sp.y[i], dz = p.x.z() - sp.z[i];
+            rows_[c] = site_row(sp.site[i]);
+            sites_[c] = site_column(sp.site[i]);
+            penetration_[c] = std::sqrt(r * r - dx * dx - dy * dy) - dz;
+            cap_[c] = kernels::effective_area(a_s, r, dz) * k_.hardness;  // a_i H, Eqs. A.1, 7
+            start_[c] = last_load_[i];
+            deepest = std::max(deepest, penetration_[c]);
+        }
+        for (const std::int32_t j : cb_.previous) last_load_[j] = 0.0;
+        ContactSolution sol;
+        if (nc > 0) {
+            const ContactSetInfluence g(table_, rows_, sites_);
+            // A sphere top within 1e-9 of the deepest penetration of where the contact
+            // conditions put it: far below the step's motion V dt (~1e-3 of delta_f).
+            sol = solve_contact(g, penetration_, cap_, 1e-9 * deepest, start_);
+            if (!sol.converged)
+                throw RunError("the half-space contact problem did not converge at step " +
+                               std::to_string(state_.step) + " (" + std::to_string(nc) +
+                               " contacts, residual " + shortest_number(sol.residual) + " m)");
+        }
+
+        const kernels::ParticleKinematics kin{
+            p.radius, r, {p.v.x(), p.v.y(), p.v.z()}, {p.w.x(), p.w.y(), p.w.z()}};
+        Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+        double loaded_area = 0;
+        for (std::int32_t c = 0; c < nc; ++c) {
+            const std::int32_t i = cb_.sphere[c];
+            const double P = sol.load[c], u = sol.deflection[c];
+            last_load_[i] = P;
+            cb_.dx[c] = p.x.x() - sp.x[i];
+            cb_.dy[c] = p.x.y() - sp.y[i];
+            cb_.dz[c] = p.x.z() - sp.z[i];  // the plastic heights' gap: Eqs. 5, A.1
+            cb_.fx[c] = cb_.fy[c] = cb_.fz[c] = 0.0;
+            cb_.dz_normal[c] = cb_.dz_scratch[c] = cb_.dz_work[c] = 0.0;
+            cb_.vertical[c] = cb_.lateral[c] = 0;
+            if (!(P > 0.0)) continue;  // not in contact: its spring is cleared below
+            ++sums.contacts;
+            loaded_area += a_s;
+            cb_.last_touch[i] = state_.step;
+            // The contact as the contact law sees it: along the normal from the deflected
+            // sphere (z_i - u) to the particle, the force F_n = P / n_z; the overlap the Hertz
+            // law would need for F_n sets the tangential spring's k_t and the torque's arm.
+            const double s2 = cb_.dx[c] * cb_.dx[c] + cb_.dy[c] * cb_.dy[c];
+            const double dz_deflected = cb_.dz[c] + u;
+            const double fn0 = P * std::sqrt(s2 + dz_deflected * dz_deflected) / dz_deflected;
+            const double delta = std::pow(fn0 / laws_.normal.coeff, 2.0 / 3.0);
+            const double dist = r - delta;
+            const double dz_kernel = std::sqrt(std::max(dist * dist - s2, 0.0));
+            const double fn = P * dist / dz_kernel;  // vertical component exactly P
+            const kernels::PrescribedNormal normal{fn, 0.5 * P * u};
+            double xi_x = sp.xi_x[i], xi_y = sp.xi_y[i], xi_z = sp.xi_z[i], kt = sp.kt[i];
+            const kernels::ContactTerms t = kernels::contact_terms(
+                cb_.dx[c], cb_.dy[c], dz_kernel, sp.vz[i], xi_x, xi_y, xi_z, kt, normal,
+                laws_.tangential, kin, dt);
+            sp.xi_x[i] = xi_x;
+            sp.xi_y[i] = xi_y;
+            sp.xi_z[i] = xi_z;
+            sp.kt[i] = kt;
+            cb_.fx[c] = t.fx;
+            cb_.fy[c] = t.fy;
+            cb_.fz[c] = t.fz;
+            force += Vec3(t.fx, t.fy, t.fz);
+            torque += Vec3(t.tx, t.ty, t.tz);
+            sums.strain_normal += t.strain_normal;
+            sums.strain_tangential += t.strain_tangential;
+            sums.slip_work += t.slip_work;
+            sums.stiffness_work += t.stiffness_work;
+            sums.lever_work += t.lever_work;
+            sums.patch_radius2 = std::max(sums.patch_radius2, s2);
+            // the rigid-plastic move of a sphere at its cap (step 5), decided from this solve
+            if (P >= cap_[c] * (1.0 - 1e-12)) {
+                cb_.vertical[c] = 1;
+                cb_.dz_normal[c] = std::max(penetration_[c] - u, 0.0);
+            }
+        }
+        for (const std::int32_t j : cb_.previous) {  // contacts that opened
+            if (cb_.last_touch[j] != state_.step) {
+                sp.xi_x[j] = sp.xi_y[j] = sp.xi_z[j] = sp.kt[j] = 0.0;
+                sp.vz[j] = 0.0;
+            }
+        }
+        p.f = force;
+        p.torque = torque;
+        // The particle on the half-space is a spring of stiffness dF/dD = 2 E* a for a contact
+        // of radius a (Hertz, and any flat-ended contact: Johnson Sec. 3.8), here a from the
+        // loaded cells' area: an upper bound with a plastic core (dF/dD is lower there).
+        sums.stiffness = 2.0 * e_star_ * std::sqrt(loaded_area / std::numbers::pi);
+        sums.omega_dt = checked_omega_dt<Motion>(sums, p.mass, dt, state_.step);
+
+        // 4. second half step
+        state_.energy.external_work += motion.second_half(p, dt);
+
+        // 5. the wear of step n+1: the rigid-plastic vertical moves (above) and the paper's
+        // lateral rule (Eqs. 5, 8) with this step's forces; each move's work F_z dz (Eqs. 21-22)
+        const kernels::WearStep ws =
+            wear_step(p.v, dt, r, a_s, k_.hardness, k_.shear_hardness);
+        for (std::int32_t c = 0; c < nc; ++c) {
+            const std::int32_t i = cb_.sphere[c];
+            if (cb_.last_touch[i] != state_.step) continue;
+            const double fx_along = -(cb_.fx[c] * ws.ex + cb_.fy[c] * ws.ey);
+            const kernels::WearIncrement w = kernels::paper_wear<true>(
+                cb_.fz[c], fx_along, cb_.dz[c], r, a_s, k_.hardness, k_.shear_hardness, 0.0, ws.dx);
+            cb_.lateral[c] = w.lateral;
+            cb_.dz_scratch[c] = w.dz_scratch;
+            cb_.dz_work[c] = cb_.fz[c] * (cb_.dz_normal[c] + cb_.dz_scratch[c]);
+            sp.wear_normal[i] += cb_.dz_normal[c];
+            sp.wear_scratch[i] += cb_.dz_scratch[c];
+            sp.flow_vertical[i] = cb_.vertical[c];
+            sp.flow_lateral[i] = cb_.lateral[c];
+            state_.wear_normal_sum += cb_.dz_normal[c];
+            state_.wear_scratch_sum += cb_.dz_scratch[c];
+            sums.flowing_vertical += cb_.vertical[c];
+            sums.flowing_lateral += cb_.lateral[c];
+            const double area = kernels::effective_area(a_s, r, cb_.dz[c]);
+            sums.area_contact += area;
+            sums.area_vertical += cb_.vertical[c] ? area : 0.0;
+            sums.area_lateral += cb_.lateral[c] ? area : 0.0;
+        }
+        state_.pending = nc;
+        iterations_ += sol.iterations;
+
+        end_of_step<true>(state_, sums, dt);
+        return sums;
+    }
+
+    void finish() {}
+    std::int64_t list_builds() const { return 0; }
+    std::int64_t solver_iterations() const { return iterations_; }
+    double balance_error() const { return detail::balance_error(state_); }
+
+private:
+    const StepConstants k_;
+    const Laws laws_;
+    Surface& surface_;
+    RunState& state_;
+    ContactBuffers& cb_;
+    double e_star_;
+    InfluenceTable table_;
+    std::vector<double> last_load_;  // per sphere: its load of the last step (the warm start)
+    std::vector<std::int64_t> rows_, sites_;
+    std::vector<double> penetration_, cap_, start_;
+    std::int64_t iterations_ = 0;
+};
+
+}  // namespace wearsim::detail
