@@ -53,6 +53,10 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(TBB REQUIRED)
+# FFTW (libfftw3-dev): the elastic half-space's convolutions (engine/src/half_space.cpp). Debian
+# ships no CMake package for it, so the library and header are found directly.
+find_library(WEARSIM_FFTW3_LIBRARY NAMES fftw3 REQUIRED)
+find_path(WEARSIM_FFTW3_INCLUDE_DIR fftw3.h REQUIRED)
 
 include(GNUInstallDirs)
 
@@ -98,8 +102,9 @@ target_include_directories(wearsim_internal INTERFACE
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/engine/src>)
 target_link_libraries(wearsim_internal INTERFACE wearsim_kernels Eigen3::Eigen)
 target_link_libraries(wearsim
-  PRIVATE wearsim_kernels tomlplusplus::tomlplusplus TBB::tbb
+  PRIVATE wearsim_kernels tomlplusplus::tomlplusplus TBB::tbb ${WEARSIM_FFTW3_LIBRARY}
           $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
+target_include_directories(wearsim PRIVATE ${WEARSIM_FFTW3_INCLUDE_DIR})
 target_compile_definitions(wearsim PRIVATE WEARSIM_VERSION="${PROJECT_VERSION}")
 target_compile_options(wearsim PRIVATE -Wall -Wextra -Wpedantic)
 # Value-safe flags that let the contact and wear loops vectorise (kernels/batch.hpp): sqrt

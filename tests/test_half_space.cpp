@@ -3,6 +3,7 @@
 // quasi-static contact of a rigid sphere pressed into the half-space against Hertz.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -60,6 +61,36 @@ TEST(HalfSpace, ApplyIsTheSumOfInfluences) {
         EXPECT_NEAR(u[t], direct, 1e-13 * direct) << t;
         for (std::size_t s = 0; s < w.size(); ++s)
             EXPECT_NEAR(w.influence(t, s), w.influence(s, t), 1e-14 * w.influence(t, s));
+    }
+}
+
+// The FFT convolution gives the dense matrix's deflections (to rounding: its sums are taken in
+// another order and through the transforms, ~1e-15 of the largest deflection per term) on a
+// disc of sites off the origin, with odd and even first rows, and grows its grid for a larger
+// set.
+TEST(HalfSpace, FftAgreesWithTheDenseMatrix) {
+    const double d = 0.6e-3;
+    wearsim::InfluenceTable dense_table(d, kEStar), fft_table(d, kEStar);
+    wearsim::FftConvolver fft(fft_table);
+    for (const int radius : {4, 9, 17}) {
+        std::vector<std::int64_t> rows, sites;
+        std::vector<double> load;
+        for (std::int64_t I = 7 - radius; I <= 7 + radius; ++I)
+            for (std::int64_t J = -3 - radius; J <= -3 + radius; ++J)
+                if ((I - 7) * (I - 7) * 3 / 4 + (J + 3) * (J + 3) <= radius * radius) {
+                    rows.push_back(I);
+                    sites.push_back(J);
+                    load.push_back(1.0 + std::sin(0.3 * static_cast<double>(I * 31 + J)));
+                }
+        const wearsim::ContactSetInfluence dense(dense_table, rows, sites);
+        const wearsim::FftContactSetInfluence fast(fft, rows, sites);
+        std::vector<double> u_dense, u_fft;
+        dense.apply(load, u_dense);
+        fast.apply(load, u_fft);
+        const double largest = *std::max_element(u_dense.begin(), u_dense.end());
+        for (std::size_t k = 0; k < load.size(); ++k)
+            EXPECT_NEAR(u_fft[k], u_dense[k], 1e-12 * largest) << radius << " " << k;
+        EXPECT_NEAR(fast.norm_bound(), dense.norm_bound(), 1e-12 * dense.norm_bound());
     }
 }
 

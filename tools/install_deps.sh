@@ -8,6 +8,7 @@ packages=(
   libeigen3-dev libtbb-dev
   libgtest-dev libgmock-dev libbenchmark-dev
   libtomlplusplus-dev libcli11-dev nlohmann-json3-dev
+  libfftw3-dev  # the elastic half-space's convolutions (surface.elasticity = "half_space")
   python3 gnuplot-nox
   time  # /usr/bin/time -v: the peak memory of a sweep (docs/performance.md, "Sweep throughput")
 )

@@ -1,9 +1,14 @@
 // The elastic half-space on sets of lattice sites and its contact problem (half_space.hpp).
 #include "half_space.hpp"
 
+#include <fftw3.h>
+
 #include <algorithm>
 #include <cmath>
+#include <complex>
+#include <cstring>
 #include <limits>
+#include <mutex>
 #include <stdexcept>
 
 #include "wearsim/kernels/half_space.hpp"
@@ -105,6 +110,130 @@ void ContactSetInfluence::apply(const std::vector<double>& load, std::vector<dou
         for (std::size_t s = 0; s < n_; ++s) u += g[s] * load[s];
         deflection[t] = u;
     }
+}
+
+// ---- FFT -------------------------------------------------------------------------------------------
+
+namespace {
+
+std::mutex& fftw_planner_lock() {  // FFTW's planner is not thread-safe (its execute functions are)
+    static std::mutex m;
+    return m;
+}
+
+int fft_size(int at_least) {  // the next power of two
+    int n = 1;
+    while (n < at_least) n *= 2;
+    return n;
+}
+
+}  // namespace
+
+FftConvolver::~FftConvolver() { release(); }
+
+void FftConvolver::release() {
+    const std::lock_guard lock(fftw_planner_lock());
+    if (forward_) fftw_destroy_plan(static_cast<fftw_plan>(forward_));
+    if (backward_) fftw_destroy_plan(static_cast<fftw_plan>(backward_));
+    fftw_free(real_);
+    for (void*& s : spectrum_) fftw_free(s), s = nullptr;
+    fftw_free(work_);
+    forward_ = backward_ = work_ = nullptr;
+    real_ = nullptr;
+}
+
+void FftConvolver::reserve(int rows, int columns) {
+    if (2 * rows - 1 <= n1_ && 2 * columns - 1 <= n2_) return;
+    const int n1 = std::max(n1_, fft_size(2 * rows - 1)), n2 = std::max(n2_, fft_size(2 * columns - 1));
+    release();
+    n1_ = n1;
+    n2_ = n2;
+    const std::size_t real = static_cast<std::size_t>(n1) * n2;
+    const std::size_t complex = static_cast<std::size_t>(n1) * (n2 / 2 + 1);
+    real_ = fftw_alloc_real(real);
+    for (void*& s : spectrum_) s = fftw_alloc_complex(complex);
+    work_ = fftw_alloc_complex(complex);
+    {
+        const std::lock_guard lock(fftw_planner_lock());
+        forward_ = fftw_plan_dft_r2c_2d(n1, n2, real_, static_cast<fftw_complex*>(work_), FFTW_ESTIMATE);
+        backward_ = fftw_plan_dft_c2r_2d(n1, n2, static_cast<fftw_complex*>(spectrum_[2]), real_,
+                                         FFTW_ESTIMATE);
+    }
+    if (!real_ || !work_ || !forward_ || !backward_)
+        throw std::runtime_error("FftConvolver: FFTW could not allocate or plan " +
+                                 std::to_string(n1) + " x " + std::to_string(n2));
+    // The tables' spectra: G(dI, dJ) at the grid's circular offsets (dI = i for i < n1/2, i - n1
+    // above: every offset between two sites of a box of half the grid's size, once), divided
+    // by the grid size, the scaling of FFTW's unnormalised inverse.
+    table_.cover(n1 / 2, n2 / 2);
+    const double scale = 1.0 / static_cast<double>(real);
+    for (int parity = 0; parity < 2; ++parity) {
+        for (int i = 0; i < n1; ++i)
+            for (int j = 0; j < n2; ++j) {
+                const int dI = i < n1 / 2 ? i : i - n1, dJ = j < n2 / 2 ? j : j - n2;
+                real_[static_cast<std::size_t>(i) * n2 + j] = scale * table_.at(dI, dJ, parity);
+            }
+        fftw_execute_dft_r2c(static_cast<fftw_plan>(forward_), real_,
+                             static_cast<fftw_complex*>(spectrum_[parity]));
+    }
+}
+
+void FftConvolver::convolve(int rows, int columns, const std::vector<double>& even,
+                            const std::vector<double>& odd, std::vector<double>& u) {
+    reserve(rows, columns);
+    const std::size_t real = static_cast<std::size_t>(n1_) * n2_;
+    const std::size_t complex = static_cast<std::size_t>(n1_) * (n2_ / 2 + 1);
+    const auto forward = [&](const std::vector<double>& load, void* out) {
+        std::fill(real_, real_ + real, 0.0);
+        for (int i = 0; i < rows; ++i)
+            std::memcpy(real_ + static_cast<std::size_t>(i) * n2_,
+                        load.data() + static_cast<std::size_t>(i) * columns,
+                        sizeof(double) * static_cast<std::size_t>(columns));
+        fftw_execute_dft_r2c(static_cast<fftw_plan>(forward_), real_, static_cast<fftw_complex*>(out));
+    };
+    forward(even, spectrum_[2]);
+    forward(odd, work_);
+    auto* sum = reinterpret_cast<std::complex<double>*>(spectrum_[2]);
+    const auto* odd_spectrum = reinterpret_cast<const std::complex<double>*>(work_);
+    const auto* k_even = reinterpret_cast<const std::complex<double>*>(spectrum_[0]);
+    const auto* k_odd = reinterpret_cast<const std::complex<double>*>(spectrum_[1]);
+    for (std::size_t k = 0; k < complex; ++k) sum[k] = k_even[k] * sum[k] + k_odd[k] * odd_spectrum[k];
+    fftw_execute_dft_c2r(static_cast<fftw_plan>(backward_), static_cast<fftw_complex*>(spectrum_[2]), real_);
+    u.resize(static_cast<std::size_t>(rows) * columns);
+    for (int i = 0; i < rows; ++i)
+        std::memcpy(u.data() + static_cast<std::size_t>(i) * columns,
+                    real_ + static_cast<std::size_t>(i) * n2_,
+                    sizeof(double) * static_cast<std::size_t>(columns));
+}
+
+FftContactSetInfluence::FftContactSetInfluence(FftConvolver& fft, const std::vector<std::int64_t>& rows,
+                                               const std::vector<std::int64_t>& sites)
+    : fft_(fft), slot_(rows.size()), odd_(rows.size()) {
+    if (sites.size() != rows.size())
+        throw std::invalid_argument("FftContactSetInfluence: rows and sites differ");
+    if (rows.empty()) return;
+    const auto [row_lo, row_hi] = std::minmax_element(rows.begin(), rows.end());
+    const auto [site_lo, site_hi] = std::minmax_element(sites.begin(), sites.end());
+    rows_ = static_cast<int>(*row_hi - *row_lo + 1);
+    columns_ = static_cast<int>(*site_hi - *site_lo + 1);
+    for (std::size_t k = 0; k < rows.size(); ++k) {
+        slot_[k] = static_cast<std::size_t>((rows[k] - *row_lo) * columns_ + (sites[k] - *site_lo));
+        odd_[k] = static_cast<std::uint8_t>(rows[k] & 1);
+    }
+    fft_.reserve(rows_, columns_);
+    std::vector<double> ones(rows.size(), 1.0), u;
+    apply(ones, u);  // G 1: every row sum (G >= 0), the Gershgorin bound
+    for (const double v : u) norm_bound_ = std::max(norm_bound_, v);
+}
+
+void FftContactSetInfluence::apply(const std::vector<double>& load, std::vector<double>& deflection) const {
+    const std::size_t box = static_cast<std::size_t>(rows_) * columns_;
+    even_load_.assign(box, 0.0);
+    odd_load_.assign(box, 0.0);
+    for (std::size_t k = 0; k < slot_.size(); ++k) (odd_[k] ? odd_load_ : even_load_)[slot_[k]] = load[k];
+    fft_.convolve(rows_, columns_, even_load_, odd_load_, box_u_);
+    deflection.resize(slot_.size());
+    for (std::size_t k = 0; k < slot_.size(); ++k) deflection[k] = box_u_[slot_[k]];
 }
 
 namespace {

@@ -105,6 +105,54 @@ private:
     double norm_bound_ = 0;
 };
 
+// u = G P by FFT: the linear convolution of the loads with G over the bounding box of the sites,
+// zero-padded to an FFT grid at least twice its size, one convolution per row parity of the
+// sources (the tables differ), their sum transformed back: O(N log N) for a box of N sites,
+// against O(n^2) for the dense matrix of n sites. FftConvolver holds the FFTW plans, buffers and
+// the tables' spectra for one grid size, grown when a box needs more; one per step loop (FFTW's
+// plans are made under a lock: its planner is not thread-safe; executing them is).
+class FftConvolver {
+public:
+    explicit FftConvolver(InfluenceTable& table) : table_(table) {}
+    ~FftConvolver();
+    FftConvolver(const FftConvolver&) = delete;
+    FftConvolver& operator=(const FftConvolver&) = delete;
+
+    // Makes the grid at least (2 rows - 1) x (2 columns - 1).
+    void reserve(int rows, int columns);
+    // u(t) = sum_s G(t - s) P(s) over the box, row-major rows x columns: the loads of sources on
+    // even rows of the lattice in `even`, on odd rows in `odd` (each rows x columns); `u` out.
+    void convolve(int rows, int columns, const std::vector<double>& even,
+                  const std::vector<double>& odd, std::vector<double>& u);
+
+private:
+    InfluenceTable& table_;
+    int n1_ = 0, n2_ = 0;  // the grid
+    double* real_ = nullptr;
+    void* spectrum_[3] = {nullptr, nullptr, nullptr};  // kernel even, kernel odd, work
+    void* work_ = nullptr;                             // the odd loads' spectrum
+    void* forward_ = nullptr;                          // fftw_plan r2c
+    void* backward_ = nullptr;                         // fftw_plan c2r
+    void release();
+};
+
+class FftContactSetInfluence final : public HalfSpaceOperator {
+public:
+    FftContactSetInfluence(FftConvolver& fft, const std::vector<std::int64_t>& rows,
+                           const std::vector<std::int64_t>& sites);
+    std::size_t size() const override { return slot_.size(); }
+    void apply(const std::vector<double>& load, std::vector<double>& deflection) const override;
+    double norm_bound() const override { return norm_bound_; }
+
+private:
+    FftConvolver& fft_;
+    int rows_ = 0, columns_ = 0;
+    std::vector<std::size_t> slot_;   // the box index of each site
+    std::vector<std::uint8_t> odd_;   // its row's parity
+    mutable std::vector<double> even_load_, odd_load_, box_u_;
+    double norm_bound_ = 0;
+};
+
 struct ContactSolution {
     std::vector<double> load;        // P_s [N]
     std::vector<double> deflection;  // u_s = (G P)_s [m]

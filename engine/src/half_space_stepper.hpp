@@ -39,6 +39,13 @@
 
 namespace wearsim::detail {
 
+// From this many contacts the half-space is summed by FFT (FftContactSetInfluence), below by
+// its dense matrix (ContactSetInfluence). Measured on Fig. 5 at 45 deg (one `wearsim run`):
+// with the FFT from 50 contacts, 0.066 / 0.45 / 2.1 s at r_s = 62.5 / 31.25 / 15.6 um (up to
+// 36 / 135 / 526 contacts); from 200, 0.034 / 0.26 / 2.1 s; from 400, 3.9 s at 15.6 um; the
+// dense matrix alone 0.034 / 0.60 / 11.6 s.
+inline constexpr int kFftFromContacts = 200;
+
 template <class Laws>
 class HalfSpaceStepper {
 public:
@@ -100,10 +107,16 @@ public:
         for (const std::int32_t j : cb_.previous) last_load_[j] = 0.0;
         ContactSolution sol;
         if (nc > 0) {
-            const ContactSetInfluence g(table_, rows_, sites_);
             // A sphere top within 1e-9 of the deepest penetration of where the contact
             // conditions put it: far below the step's motion V dt (~1e-3 of delta_f).
-            sol = solve_contact(g, penetration_, cap_, 1e-9 * deepest, start_);
+            const double tolerance = 1e-9 * deepest;
+            if (nc >= kFftFromContacts) {
+                const FftContactSetInfluence g(fft_, rows_, sites_);
+                sol = solve_contact(g, penetration_, cap_, tolerance, start_);
+            } else {
+                const ContactSetInfluence g(table_, rows_, sites_);
+                sol = solve_contact(g, penetration_, cap_, tolerance, start_);
+            }
             if (!sol.converged)
                 throw RunError("the half-space contact problem did not converge at step " +
                                std::to_string(state_.step) + " (" + std::to_string(nc) +
@@ -227,6 +240,7 @@ private:
     ContactBuffers& cb_;
     double e_star_;
     InfluenceTable table_;
+    FftConvolver fft_{table_};
     std::vector<double> last_load_;  // per sphere: its load of the last step (the warm start)
     std::vector<std::int64_t> rows_, sites_;
     std::vector<double> penetration_, cap_, start_;
