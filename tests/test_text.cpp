@@ -8,6 +8,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <limits>
 #include <random>
 #include <string>
@@ -45,6 +46,33 @@ TEST(text, CsvNumbersAreWhatPrintf17gWrites) {
         }
     }
     EXPECT_EQ(differ, 0);
+}
+
+// Messages and the scene echo: the shortest text that reads back, without an exponent where
+// the integer written out is no longer ("30", not "3e+01": a user who wrote 30.0 or -30 m/s).
+TEST(text, ShortestNumberWritesIntegersOutWhereThatIsNoLonger) {
+    using wearsim::detail::shortest_number;
+    EXPECT_EQ(shortest_number(30), "30");
+    EXPECT_EQ(shortest_number(-30), "-30");
+    EXPECT_EQ(shortest_number(100), "100");
+    EXPECT_EQ(shortest_number(10000), "10000");
+    EXPECT_EQ(shortest_number(100000), "1e+05");
+    EXPECT_EQ(shortest_number(-2e11), "-2e+11");
+    EXPECT_EQ(shortest_number(1e300), "1e+300");
+    EXPECT_EQ(shortest_number(21), "21");
+    EXPECT_EQ(shortest_number(0.0004), "0.0004");
+    EXPECT_EQ(shortest_number(-1e-9), "-1e-09");
+    EXPECT_EQ(shortest_number(0.1), "0.1");
+    EXPECT_EQ(shortest_number(1.5e3), "1500");
+    EXPECT_EQ(shortest_number(123456789012345678.0), "123456789012345680");
+    EXPECT_EQ(shortest_number(std::numeric_limits<double>::infinity()), "inf");
+    std::mt19937_64 rng(20261217);
+    for (int k = 0; k < 20000; ++k) {
+        const double v = std::bit_cast<double>(rng());
+        if (!std::isfinite(v)) continue;
+        const std::string t = shortest_number(v);
+        EXPECT_EQ(std::strtod(t.c_str(), nullptr), v) << t;
+    }
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <cstddef>
 #include <cstdlib>
 #include <string>
 #include <string_view>
@@ -35,10 +36,12 @@ inline std::string format_g(double v, int digits) {
     return std::string(buf, r.ptr);
 }
 
-// The shortest %g-style text that reads back to the same double ("0.0004", "2e+11", "nan"):
-// std::to_chars in its general format (printf's %g, [charconv.to.chars]) at the fewest digits
-// that round-trip. The one formatter of numbers in messages and in the scene echo; CSV files
-// use append_csv (always 17 digits).
+// The shortest %g-style text that reads back to the same double ("0.0004", "2e+11", "30",
+// "nan"): std::to_chars in its general format (printf's %g, [charconv.to.chars]) at the fewest
+// digits that round-trip. %g writes an exponent when those digits end before the decimal point
+// (30 at one digit is "3e+01"); such a value is an integer, written out where that is no longer
+// ("30", "-1000", but "2e+11"). The one formatter of numbers in messages and in the scene echo;
+// CSV files use append_csv (always 17 digits).
 inline std::string shortest_number(double v) {
     char buf[40];
     std::to_chars_result r{buf, std::errc{}};
@@ -48,7 +51,13 @@ inline std::string shortest_number(double v) {
         std::from_chars(buf, r.ptr, back);
         if (!std::isfinite(v) || back == v) break;
     }
-    return std::string(buf, r.ptr);
+    const std::string general(buf, r.ptr);
+    if (std::isfinite(v) && v == std::trunc(v) && general.find('e') != std::string::npos) {
+        const auto f = std::to_chars(buf, buf + sizeof buf, v, std::chars_format::fixed, 0);
+        if (f.ec == std::errc{} && f.ptr - buf <= static_cast<std::ptrdiff_t>(general.size()))
+            return std::string(buf, f.ptr);
+    }
+    return general;
 }
 
 // Appends one CSV field, ",<v>": doubles with 17 significant digits, which read back to the
