@@ -518,6 +518,11 @@ TEST(scene_overrides, ErrorsNameTheKey) {
     e = parse_error(kBase, {{"surface.hardness", "3 mm"}});
     EXPECT_EQ(e.key(), "surface.hardness");
     EXPECT_EQ(e.value(), "\"3 mm\"");
+    // A table where a key was meant: not "did you mean "surface"?", which is what was given.
+    e = parse_error(kBase, {{"surface", "3"}});
+    EXPECT_EQ(what(e), "surface: expected a scene key, not a table: surface.NAME (keys of [surface]: "
+                       "sphere_radius, spacing, spacing_ratio, rows, columns, hardness, youngs_modulus, "
+                       "poisson_ratio, friction, shear_hardness_ratio)");
     // Text that is TOML of more than one value stays text: no way to inject other keys.
     e = parse_error(kBase, {{"surface.friction", "0.4\nhardness = 1"}});
     EXPECT_EQ(e.key(), "surface.friction");

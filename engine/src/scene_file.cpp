@@ -590,6 +590,13 @@ std::optional<std::string> suggestion(std::string_view key) {
 
 InputError unknown_key(const std::string& key) {
     std::string expected = "a known scene key";
+    if (is_table_name(key)) {  // --set surface=3: a table, where a key of it was meant
+        std::string known;
+        for (const Field& f : fields())
+            if (f.table() == key) known += (known.empty() ? "" : ", ") + std::string(f.name());
+        return InputError(key, "", "a scene key, not a table: " + key + ".NAME (keys of [" + key +
+                                       "]: " + known + ")");
+    }
     if (auto s = suggestion(key)) {
         expected += " (did you mean " + quote(*s) + "?)";
     } else {
