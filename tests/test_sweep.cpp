@@ -184,6 +184,21 @@ TEST(sweep_spec, CasesFile) {
     std::ofstream(file) << "impact.angle\n30 dgr\n";
     EXPECT_NE(input_error([&] { wearsim::read_cases_csv(file); }).find("\"dgr\" is not a unit"), std::string::npos);
     EXPECT_NE(input_error([&] { wearsim::read_cases_csv(dir / "none.csv"); }).find("no such file"), std::string::npos);
+    // A spreadsheet's byte-order mark is not part of the first key (it made "\xEF\xBB\xBFimpact.angle:
+    // expected a known scene key (did you mean "impact.angle"?)").
+    std::ofstream(file) << "\xEF\xBB\xBFimpact.angle\n30 deg\n";
+    EXPECT_EQ(wearsim::read_cases_csv(file).keys, std::vector<std::string>{"impact.angle"});
+    fs::remove_all(dir);
+}
+
+// A cases file's errors in the plan name --cases, not --vary (tests/cli/bad/cases_key_also_set.csv).
+TEST(sweep_plan, CasesErrorsNameTheCasesOption) {
+    const fs::path dir = scratch_dir();
+    fs::create_directories(dir);
+    const fs::path file = dir / "cases.csv";
+    std::ofstream(file) << "impact.speed\n30\n40\n";
+    EXPECT_EQ(input_error([&] { SweepPlan(kFig5, {{"impact.speed", "30"}}, {wearsim::read_cases_csv(file)}); }),
+              "--cases = impact.speed: expected a key not also given with --set");
     fs::remove_all(dir);
 }
 

@@ -342,15 +342,15 @@ SweepPlan::SweepPlan(fs::path scene, std::vector<Override> base, std::vector<Swe
     if (aims_ > 0 && in_base("impact.aim"))
         throw InputError("--set", "impact.aim", "no impact.aim together with --aims (the aims set it)");
     for (const SweepAxis& axis : axes_) {
-        if (axis.points.empty()) throw InputError("--vary", axis.source, "at least one value");
+        if (axis.points.empty()) throw InputError(axis.option, axis.source, "at least one value");
         for (std::size_t k = 0; k < axis.keys.size(); ++k) {
             const std::string& key = axis.keys[k];
             if (std::find(varied_keys_.begin(), varied_keys_.end(), key) != varied_keys_.end())
-                throw InputError("--vary", key, "each key varied once (" + key + " is varied twice)");
+                throw InputError(axis.option, key, "each key varied once (" + key + " is varied twice)");
             if (in_base(key))
-                throw InputError("--vary", key, "a key not also given with --set");
+                throw InputError(axis.option, key, "a key not also given with --set");
             if (aims_ > 0 && key == "impact.aim")
-                throw InputError("--vary", key, "no impact.aim together with --aims (the aims set it)");
+                throw InputError(axis.option, key, "no impact.aim together with --aims (the aims set it)");
             varied_keys_.push_back(key);
             // An unknown key would fail every case: report it now. Its InputError names the
             // key with no value ("did you mean ..."); other errors of this one value are left
@@ -364,7 +364,7 @@ SweepPlan::SweepPlan(fs::path scene, std::vector<Override> base, std::vector<Swe
             }
         }
         if (points_ > kMaxCases / axis.points.size())
-            throw InputError("--vary", axis.source, "at most " + std::to_string(kMaxCases) + " cases in all");
+            throw InputError(axis.option, axis.source, "at most " + std::to_string(kMaxCases) + " cases in all");
         points_ *= axis.points.size();
     }
     if (points_ > kMaxCases / aims_per_point())

@@ -224,8 +224,10 @@ SweepAxis read_cases_csv(const fs::path& file) {
     if (!fs::is_regular_file(file, ec))
         throw InputError("--cases", file.string(), "a readable CSV file of cases (no such file)");
     const std::string text = read_text_file(file);
-    SweepAxis axis{"cases " + file.string() + " (fnv1a64 " + fnv1a64(text) + ")", {}, {}};
-    std::istringstream in(text);
+    SweepAxis axis{"cases " + file.string() + " (fnv1a64 " + fnv1a64(text) + ")", {}, {}, "--cases"};
+    // A UTF-8 byte-order mark (spreadsheets write one) is not part of the first key.
+    constexpr std::string_view kBom = "\xEF\xBB\xBF";
+    std::istringstream in(text.starts_with(kBom) ? text.substr(kBom.size()) : text);
     std::string line;
     for (std::size_t line_no = 1; std::getline(in, line); ++line_no) {
         if (!line.empty() && line.back() == '\r') line.pop_back();

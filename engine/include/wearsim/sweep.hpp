@@ -32,6 +32,7 @@ struct SweepAxis {
     std::string source;                           // as given: "impact.angle=15:90:7.5 deg", a file
     std::vector<std::string> keys;
     std::vector<std::vector<SweepValue>> points;  // points[p][k] is the value of keys[k]
+    std::string option = "--vary";                // the option that gave it, for messages: "--cases"
 };
 
 // SPEC is a list "30,35,40" or an inclusive range "start:stop:step" ("15:90:5", a negative step
@@ -45,7 +46,7 @@ SweepAxis parse_vary(std::string_view key_equals_spec);
 // A CSV file of cases: the header names scene keys, each row is one parameter point. A value is
 // a number with an optional unit (30 deg) or else given to the scene as written (rigid; quote
 // one that holds a comma: "[""1 mm"", ""0 mm""]"). Lines starting with '#' and blank lines are
-// skipped. Throws InputError naming the file and line.
+// skipped, and so is a UTF-8 byte-order mark. Throws InputError naming the file and line.
 SweepAxis read_cases_csv(const std::filesystem::path& file);
 
 inline constexpr std::uint64_t kDefaultAimSeed = 1;
