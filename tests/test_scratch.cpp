@@ -683,6 +683,8 @@ TEST(ScratchScene, BadInputNamesTheKey) {
               std::string::npos);
     EXPECT_NE(error_of({{"scratch.loads", "[\"2 mm\"]"}}, &key).find("force"), std::string::npos);
     EXPECT_EQ(key, "scratch.loads");
+    EXPECT_EQ(error_of({{"scratch.loads", "[\"2 kN\", \"5 kN\", \"2000 N\"]"}}, &key),
+              "scratch.loads = 2000 N: expected distinct loads (2000 N is given twice)");
     EXPECT_NE(error_of({{"wear.flow_rule", "\"return_map\""}}, &key).find("does not converge"),
               std::string::npos);
     EXPECT_EQ(key, "wear.flow_rule");

@@ -111,6 +111,13 @@ void validate_scratch(const Scene& scene) {
     const ScratchSpec& sc = *scene.scratch;
     require(!sc.loads.empty(), "scratch.loads", "[]", "at least one load");
     for (double l : sc.loads) positive("scratch.loads", l, "N");
+    // Each load is one scratch and its files, scratch_<load>N (the load to 12 digits): a load
+    // given twice overwrote its files and was fitted twice (H_l = 0 from one point, r^2 = 1).
+    for (std::size_t i = 1; i < sc.loads.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j)
+            require(detail::format_g(sc.loads[i], 12) != detail::format_g(sc.loads[j], 12),
+                    "scratch.loads", [&] { return with_unit(sc.loads[i], "N"); },
+                    [&] { return "distinct loads (" + with_unit(sc.loads[j], "N") + " is given twice)"; });
     positive("scratch.speed", sc.speed, "m/s");
     require(sc.distance.has_value() != sc.duration.has_value(), "scratch.distance", "",
             "exactly one of scratch.distance and scratch.duration");
