@@ -256,6 +256,8 @@ TEST(Converge, ResolutionLadderHasALimitForEveryQuantity) {
 
     o.resolution_levels = 17;
     EXPECT_THROW(wearsim::run_convergence(s, o), wearsim::InputError);
+    o.resolution_levels = 0;  // and o.dt_levels = 0: a study of nothing was "done" with status 0
+    EXPECT_THROW(wearsim::run_convergence(s, o), wearsim::InputError);
     o.resolution_levels = 14;  // the paper's 179 x 28 patch would reach 4e7 spheres
     EXPECT_THROW(wearsim::run_convergence(wearsim::test::fig5_oblique(90), o),
                  wearsim::InputError);

@@ -230,7 +230,8 @@ CLI::App* add_converge_command(CLI::App& app, ConvergeCommandOptions& o) {
     cmd->add_option("--resolution-levels", o.resolution_levels,
                     "resolution rungs, r_s and d / sqrt(2) each (default 3)");
     cmd->add_option("--aims", o.aims, "aim points averaged per rung (default 0: the scene's aim)");
-    cmd->add_option("--threads", o.threads, "threads (default: all cores)");
+    cmd->add_option("--threads", o.threads, "threads (default: all cores)")
+        ->check(CLI::Range(1, 1024));
     cmd->add_flag("!--no-plot", o.plot, "do not draw converge.png");
     return cmd;
 }

@@ -219,6 +219,9 @@ ConvergeStudy run_convergence(const Scene& input, const ConvergeOptions& o) {
     if (o.resolution_levels < 0 || o.resolution_levels > 16)
         throw InputError("--resolution-levels", std::to_string(o.resolution_levels),
                          "0 to 16 rungs (r_s down to 2^-7.5 of the scene's)");
+    if (o.dt_levels == 0 && o.resolution_levels == 0)
+        throw InputError("--dt-levels", "0", "at least one rung (--resolution-levels is 0 too: "
+                                             "the study would run nothing)");
     // The resolution ladder keeps the patch: its last rung has 2^(levels - 1) times the
     // spheres. Refuse what cannot fit rather than run out of memory hours later.
     // (The unbounded lattice stores only the spheres near the crater: nothing to refuse.)
