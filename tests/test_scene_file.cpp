@@ -374,6 +374,14 @@ TEST(scene_file, UnknownKeyListsTheKnownOnes) {
               "shear_hardness_ratio)");
 }
 
+// A quoted key with a dot is one name, not a key of a table: "did you mean" the same text would
+// not help.
+TEST(scene_file, QuotedDottedKeyIsOneName) {
+    const auto e = parse_error("\"surface.friction\" = 0.5\n" + with_line("friction", ""));
+    EXPECT_EQ(what(e), "surface.friction: expected a known scene key (in quotes, \"surface.friction\" "
+                       "is one name with a dot in it, not a key of a table: leave out the quotes)");
+}
+
 TEST(scene_file, UnknownTable) {
     auto e = parse_error(with_line("[surface]", "[surfce]"));
     EXPECT_EQ(e.key(), "surfce");

@@ -598,7 +598,11 @@ InputError unknown_key(const std::string& key) {
                                        "]: " + known + ")");
     }
     if (auto s = suggestion(key)) {
-        expected += " (did you mean " + quote(*s) + "?)";
+        if (*s == key)  // "run.dt" = ... at the top: in quotes, one name that holds a dot
+            expected += " (in quotes, " + quote(key) + " is one name with a dot in it, not a "
+                        "key of a table: leave out the quotes)";
+        else
+            expected += " (did you mean " + quote(*s) + "?)";
     } else {
         const auto dot = key.find('.');
         const std::string table = key.substr(0, dot);
