@@ -838,7 +838,7 @@ record_every = 10
 [scratch]
 loads = ["2 kN", "5 kN"]
 speed = "0.1 m/s"
-duration = "1 ms"
+duration = "60 ms"  # 6 mm at 0.1 m/s: past the fit window
 fit_window = ["1 mm", "5 mm"]
 record_every = 20
 )";

@@ -683,6 +683,9 @@ TEST(ScratchScene, BadInputNamesTheKey) {
               std::string::npos);
     EXPECT_NE(error_of({{"scratch.loads", "[\"2 mm\"]"}}, &key).find("force"), std::string::npos);
     EXPECT_EQ(key, "scratch.loads");
+    EXPECT_EQ(error_of({{"scratch.fit_window", "[\"10 mm\", \"12 mm\"]"}}, &key),
+              "scratch.fit_window = [0.01 m, 0.012 m]: expected a window that starts before the "
+              "scratch ends, at 0.01 m (scratch.distance)");
     EXPECT_EQ(error_of({{"scratch.loads", "[\"2 kN\", \"5 kN\", \"2000 N\"]"}}, &key),
               "scratch.loads = 2000 N: expected distinct loads (2000 N is given twice)");
     EXPECT_NE(error_of({{"wear.flow_rule", "\"return_map\""}}, &key).find("does not converge"),

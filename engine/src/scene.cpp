@@ -136,9 +136,15 @@ void validate_scratch(const Scene& scene) {
     if (sc.fit_window) {
         // (not a structured binding: clang 14 cannot capture one in the lambda below)
         const double a = (*sc.fit_window)[0], b = (*sc.fit_window)[1];
+        const auto window = [&] { return "[" + with_unit(a, "m") + ", " + with_unit(b, "m") + "]"; };
         require(std::isfinite(a) && std::isfinite(b) && a >= 0 && b > a, "scratch.fit_window",
-                [&] { return "[" + with_unit(a, "m") + ", " + with_unit(b, "m") + "]"; },
-                [] { return "[from, to] with 0 <= from < to (travelled distance)"; });
+                window, [] { return "[from, to] with 0 <= from < to (travelled distance)"; });
+        // (a window past the end held no samples: the scratch ran, then the fit refused it)
+        const double travel = sc.distance ? *sc.distance : sc.speed * *sc.duration;
+        require(a < travel, "scratch.fit_window", window, [&] {
+            return "a window that starts before the scratch ends, at " + with_unit(travel, "m") +
+                   (sc.distance ? " (scratch.distance)" : " (scratch.speed * scratch.duration)");
+        });
     }
     at_least("scratch.record_every", sc.record_every, 1);
     // Measured on scene C: under a constant load the return map's large first moves kick the
