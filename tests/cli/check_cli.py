@@ -7,6 +7,8 @@ check_cli.py --status N [--stderr REGEX] [--stdout REGEX] [--out DIR --files F,.
 A failing run (status != 0) must print exactly one line on stderr. --out DIR is removed before
 the run, so the files checked afterwards were written by this run. JSON keys are dotted paths
 into DIR/summary.json ("scene.surface.hardness").
+
+check() does the same from Python (tests/cli/check_bad_corpus.py uses it).
 """
 import argparse
 import json
@@ -18,13 +20,17 @@ import subprocess
 import sys
 
 
+class CheckFailed(Exception):
+    """A check failed; the message says which, with the run's status, stdout and stderr."""
+
+
 def fail(msg, proc=None):
-    print("FAIL: " + msg)
+    text = "FAIL: " + msg
     if proc is not None:
-        print("--- exit status: %d" % proc.returncode)
-        print("--- stdout:\n" + proc.stdout)
-        print("--- stderr:\n" + proc.stderr)
-    sys.exit(1)
+        text += "\n--- exit status: %d" % proc.returncode
+        text += "\n--- stdout:\n" + proc.stdout
+        text += "\n--- stderr:\n" + proc.stderr
+    raise CheckFailed(text)
 
 
 def lookup(doc, dotted):
@@ -33,6 +39,50 @@ def lookup(doc, dotted):
             return None, False
         doc = doc[part]
     return doc, True
+
+
+def check(command, status, stderr=None, stdout=None, out=None, files=(), json_keys=(),
+          json_values=(), timeout=600):
+    """Runs `command` and checks it; returns the finished process or raises CheckFailed."""
+    if not command:
+        fail("no command given")
+    if out:
+        shutil.rmtree(out, ignore_errors=True)
+    try:
+        proc = subprocess.run(command, capture_output=True, text=True, timeout=timeout)
+    except subprocess.TimeoutExpired:
+        fail("did not finish in %d s: %s" % (timeout, " ".join(command)))
+
+    if proc.returncode != status:
+        fail("exit status %d, expected %d" % (proc.returncode, status), proc)
+    if stderr and not re.search(stderr, proc.stderr):
+        fail("stderr does not match /%s/" % stderr, proc)
+    if stdout and not re.search(stdout, proc.stdout):
+        fail("stdout does not match /%s/" % stdout, proc)
+    if status != 0 and len(proc.stderr.splitlines()) != 1:
+        fail("a failing run must print exactly one line on stderr", proc)
+    if proc.returncode < 0:
+        fail("killed by signal %d" % -proc.returncode, proc)
+
+    for name in files:
+        path = os.path.join(out, name)
+        if not os.path.isfile(path) or os.path.getsize(path) == 0:
+            fail("missing or empty output file " + path, proc)
+    if json_keys or json_values:
+        with open(os.path.join(out, "summary.json")) as f:
+            summary = json.load(f)
+        for key in json_keys:
+            value, found = lookup(summary, key)
+            if not found:
+                fail("summary.json has no key " + key)
+            if value is None or (isinstance(value, float) and not math.isfinite(value)):
+                fail("summary.json: %s is not finite" % key)
+        for item in json_values:
+            key, expected = item.split("=", 1)
+            value, found = lookup(summary, key)
+            if not found or not isinstance(value, (int, float)) or value != float(expected):
+                fail("summary.json: %s = %r, expected %s" % (key, value, expected))
+    return proc
 
 
 def main():
@@ -47,42 +97,14 @@ def main():
     ap.add_argument("command", nargs=argparse.REMAINDER)
     args = ap.parse_args()
     command = args.command[1:] if args.command[:1] == ["--"] else args.command
-    if not command:
-        fail("no command given")
-
-    if args.out:
-        shutil.rmtree(args.out, ignore_errors=True)
-    proc = subprocess.run(command, capture_output=True, text=True, timeout=600)
-
-    if proc.returncode != args.status:
-        fail("exit status %d, expected %d" % (proc.returncode, args.status), proc)
-    if args.stderr and not re.search(args.stderr, proc.stderr):
-        fail("stderr does not match /%s/" % args.stderr, proc)
-    if args.stdout and not re.search(args.stdout, proc.stdout):
-        fail("stdout does not match /%s/" % args.stdout, proc)
-    if args.status != 0 and len(proc.stderr.splitlines()) != 1:
-        fail("a failing run must print exactly one line on stderr", proc)
-    if proc.returncode < 0:
-        fail("killed by signal %d" % -proc.returncode, proc)
-
-    for name in filter(None, args.files.split(",")):
-        path = os.path.join(args.out, name)
-        if not os.path.isfile(path) or os.path.getsize(path) == 0:
-            fail("missing or empty output file " + path, proc)
-    if args.json_keys or args.json_value:
-        with open(os.path.join(args.out, "summary.json")) as f:
-            summary = json.load(f)
-        for key in filter(None, args.json_keys.split(",")):
-            value, found = lookup(summary, key)
-            if not found:
-                fail("summary.json has no key " + key)
-            if value is None or (isinstance(value, float) and not math.isfinite(value)):
-                fail("summary.json: %s is not finite" % key)
-        for item in args.json_value:
-            key, expected = item.split("=", 1)
-            value, found = lookup(summary, key)
-            if not found or not isinstance(value, (int, float)) or value != float(expected):
-                fail("summary.json: %s = %r, expected %s" % (key, value, expected))
+    try:
+        check(command, args.status, stderr=args.stderr, stdout=args.stdout, out=args.out,
+              files=list(filter(None, args.files.split(","))),
+              json_keys=list(filter(None, args.json_keys.split(","))),
+              json_values=args.json_value)
+    except CheckFailed as e:
+        print(e)
+        sys.exit(1)
     print("ok")
 
 
