@@ -47,18 +47,19 @@ wearsim_cli_test(unwritable_out_dir 2 [=[^wearsim: error: --out = .*tiny_valid\.
 add_test(NAME cli.version
   COMMAND ${CHECK} --status 0 --stdout "^wearsim ${PROJECT_VERSION}$" -- $<TARGET_FILE:wearsim_cli> --version)
 
-# ---- scene files ----------------------------------------------------------------------------
-wearsim_cli_test(syntax_error 2 [=[^wearsim: error: .*bad_syntax\.toml:5:[0-9]+: expected valid TOML \(]=]
-  run ${DIR}/bad_syntax.toml)
-wearsim_cli_test(misspelled_key 2
-  [=[^wearsim: error: surface\.hardnes: expected a known scene key \(did you mean "surface\.hardness"\?\)$]=]
-  run ${DIR}/bad_misspelled_key.toml)
-wearsim_cli_test(unknown_table 2
-  [=[^wearsim: error: surfce: expected a known scene key \(did you mean "surface"\?\)$]=]
-  run ${DIR}/bad_unknown_table.toml)
-wearsim_cli_test(missing_key 2
-  [=[^wearsim: error: surface\.hardness: expected a value \(required key is missing\): a pressure]=]
-  run ${DIR}/bad_missing_key.toml)
+# ---- the bad-input corpus: tests/cli/bad/ (its README.md) ---------------------------------
+# One test per case file, cli.bad.<name>: the file's header gives the command, the exit status and
+# the regex of the one line on stderr; check_bad_corpus.py runs it with check_cli.py's checks.
+# (Bad scene files are there: TOML syntax, unknown, misspelled and missing keys, every key's bad
+# values; BadCorpus.EverySceneKeyHasACase in wearsim_tests checks that every key has a case.)
+file(GLOB BAD_CASES CONFIGURE_DEPENDS ${DIR}/bad/*.toml ${DIR}/bad/*.args ${DIR}/bad/*.csv)
+foreach(case ${BAD_CASES})
+  get_filename_component(name ${case} NAME_WE)
+  add_test(NAME cli.bad.${name}
+    COMMAND ${Python3_EXECUTABLE} ${DIR}/check_bad_corpus.py --wearsim $<TARGET_FILE:wearsim_cli>
+      --work ${WORK}/bad ${case})
+  set_tests_properties(cli.bad.${name} PROPERTIES LABELS cli TIMEOUT 60)
+endforeach()
 
 # ---- overrides: keys ------------------------------------------------------------------------
 wearsim_cli_bad_set(override_unknown_key "surface.colour=red"
