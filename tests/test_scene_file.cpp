@@ -375,6 +375,14 @@ TEST(scene_file, UnknownKeyListsTheKnownOnes) {
               "shear_hardness_ratio, elasticity)");
 }
 
+// A quoted key with a dot is one name, not a key of a table: "did you mean" the same text would
+// not help.
+TEST(scene_file, QuotedDottedKeyIsOneName) {
+    const auto e = parse_error("\"surface.friction\" = 0.5\n" + with_line("friction", ""));
+    EXPECT_EQ(what(e), "surface.friction: expected a known scene key (in quotes, \"surface.friction\" "
+                       "is one name with a dot in it, not a key of a table: leave out the quotes)");
+}
+
 TEST(scene_file, UnknownTable) {
     auto e = parse_error(with_line("[surface]", "[surfce]"));
     EXPECT_EQ(e.key(), "surfce");
@@ -519,6 +527,11 @@ TEST(scene_overrides, ErrorsNameTheKey) {
     e = parse_error(kBase, {{"surface.hardness", "3 mm"}});
     EXPECT_EQ(e.key(), "surface.hardness");
     EXPECT_EQ(e.value(), "\"3 mm\"");
+    // A table where a key was meant: not "did you mean "surface"?", which is what was given.
+    e = parse_error(kBase, {{"surface", "3"}});
+    EXPECT_EQ(what(e), "surface: expected a scene key, not a table: surface.NAME (keys of [surface]: "
+                       "sphere_radius, spacing, spacing_ratio, rows, columns, hardness, youngs_modulus, "
+                       "poisson_ratio, friction, shear_hardness_ratio)");
     // Text that is TOML of more than one value stays text: no way to inject other keys.
     e = parse_error(kBase, {{"surface.friction", "0.4\nhardness = 1"}});
     EXPECT_EQ(e.key(), "surface.friction");
@@ -825,7 +838,7 @@ record_every = 10
 [scratch]
 loads = ["2 kN", "5 kN"]
 speed = "0.1 m/s"
-duration = "1 ms"
+duration = "60 ms"  # 6 mm at 0.1 m/s: past the fit window
 fit_window = ["1 mm", "5 mm"]
 record_every = 20
 )";

@@ -111,6 +111,13 @@ void validate_scratch(const Scene& scene) {
     const ScratchSpec& sc = *scene.scratch;
     require(!sc.loads.empty(), "scratch.loads", "[]", "at least one load");
     for (double l : sc.loads) positive("scratch.loads", l, "N");
+    // Each load is one scratch and its files, scratch_<load>N (the load to 12 digits): a load
+    // given twice overwrote its files and was fitted twice (H_l = 0 from one point, r^2 = 1).
+    for (std::size_t i = 1; i < sc.loads.size(); ++i)
+        for (std::size_t j = 0; j < i; ++j)
+            require(detail::format_g(sc.loads[i], 12) != detail::format_g(sc.loads[j], 12),
+                    "scratch.loads", [&] { return with_unit(sc.loads[i], "N"); },
+                    [&] { return "distinct loads (" + with_unit(sc.loads[j], "N") + " is given twice)"; });
     positive("scratch.speed", sc.speed, "m/s");
     require(sc.distance.has_value() != sc.duration.has_value(), "scratch.distance", "",
             "exactly one of scratch.distance and scratch.duration");
@@ -129,9 +136,15 @@ void validate_scratch(const Scene& scene) {
     if (sc.fit_window) {
         // (not a structured binding: clang 14 cannot capture one in the lambda below)
         const double a = (*sc.fit_window)[0], b = (*sc.fit_window)[1];
+        const auto window = [&] { return "[" + with_unit(a, "m") + ", " + with_unit(b, "m") + "]"; };
         require(std::isfinite(a) && std::isfinite(b) && a >= 0 && b > a, "scratch.fit_window",
-                [&] { return "[" + with_unit(a, "m") + ", " + with_unit(b, "m") + "]"; },
-                [] { return "[from, to] with 0 <= from < to (travelled distance)"; });
+                window, [] { return "[from, to] with 0 <= from < to (travelled distance)"; });
+        // (a window past the end held no samples: the scratch ran, then the fit refused it)
+        const double travel = sc.distance ? *sc.distance : sc.speed * *sc.duration;
+        require(a < travel, "scratch.fit_window", window, [&] {
+            return "a window that starts before the scratch ends, at " + with_unit(travel, "m") +
+                   (sc.distance ? " (scratch.distance)" : " (scratch.speed * scratch.duration)");
+        });
     }
     at_least("scratch.record_every", sc.record_every, 1);
     // Measured on scene C: under a constant load the return map's large first moves kick the
