@@ -19,20 +19,21 @@ using wearsim::test::MatrixCase;
 bool is_guard_message(const std::string& m) {
     for (const char* g : {"edge of the surface patch", "too large for the contact stiffness",
                           "energy balance is off", "passed through the sphere layer",
-                          "moves ", "non-finite", "run.max_steps"})
+                          "moves ", "non-finite", "run.max_steps",
+                          "half-space contact problem did not converge",
+                          "sank too deep for the elastic half-space"})
         if (m.find(g) != std::string::npos) return true;
     return false;
 }
 
 class StabilityMatrix : public ::testing::TestWithParam<MatrixCase> {};
 
-TEST_P(StabilityMatrix, FinishesSoundlyOrStopsWithAGuard) {
-    const wearsim::Scene s = wearsim::test::matrix_scene(GetParam());
+void finishes_soundly_or_stops_with_a_guard(const wearsim::Scene& s, const std::string& name) {
     try {
         const wearsim::ImpactResult r = wearsim::run_impact(s);
         std::printf("%-22s finished: WV %.3e m^3, COR %.4f, balance %.2e, %lld steps of %.2e s, "
                     "omega dt %.3f\n",
-                    GetParam().name.c_str(), r.wear_volume, r.cor, r.energy_balance_error_max,
+                    name.c_str(), r.wear_volume, r.cor, r.energy_balance_error_max,
                     static_cast<long long>(r.steps), r.dt, r.max_omega_dt);
         for (double v : {r.wear_volume, r.wear_volume_normal, r.wear_volume_scratch, r.cor,
                          r.rebound_angle_deg, r.deviation_angle_deg, r.max_depth,
@@ -43,9 +44,21 @@ TEST_P(StabilityMatrix, FinishesSoundlyOrStopsWithAGuard) {
         EXPECT_GT(r.cor, 0.0);
         EXPECT_LE(r.cor, 1.0 + 1e-3);
     } catch (const wearsim::RunError& e) {
-        std::printf("%-22s stopped: %s\n", GetParam().name.c_str(), e.what());
+        std::printf("%-22s stopped: %s\n", name.c_str(), e.what());
         EXPECT_TRUE(is_guard_message(e.what())) << e.what();
     }
+}
+
+TEST_P(StabilityMatrix, FinishesSoundlyOrStopsWithAGuard) {
+    finishes_soundly_or_stops_with_a_guard(wearsim::test::matrix_scene(GetParam()),
+                                           GetParam().name);
+}
+
+// The same scenes on the elastic half-space (surface.elasticity = "half_space", issue 13).
+TEST_P(StabilityMatrix, OnTheHalfSpaceFinishesSoundlyOrStopsWithAGuard) {
+    wearsim::Scene s = wearsim::test::matrix_scene(GetParam());
+    s.model.elasticity = wearsim::SurfaceElasticity::half_space;
+    finishes_soundly_or_stops_with_a_guard(s, GetParam().name);
 }
 
 INSTANTIATE_TEST_SUITE_P(ExtremeScenes, StabilityMatrix,

@@ -46,6 +46,20 @@ namespace wearsim::detail {
 // dense matrix alone 0.034 / 0.60 / 11.6 s.
 inline constexpr int kFftFromContacts = 200;
 
+// The half-space takes vertical loads on a plane (Boussinesq): a contact whose normal is more
+// than 60 deg from the vertical (the sphere's centre less than r/2 below the particle's: the
+// particle has sunk half its radius into the surface) is outside it, and its cap a_i H
+// (Eq. A.1, a_s r / (z_p - z_i)) grows without bound as the sphere nears the particle's
+// equator (found by the stability matrix: V = 1000 m/s on E = 1 GPa, and on H = 10 MPa).
+[[noreturn]] inline void throw_too_deep(double cos_normal, std::int64_t step) {
+    throw RunError("the particle sank too deep for the elastic half-space at step " +
+                   std::to_string(step) + ": a contact normal is " +
+                   format_g(std::acos(std::clamp(cos_normal, -1.0, 1.0)) * 180.0 / std::numbers::pi, 3) +
+                   " deg from the vertical, beyond the 60 deg the half-space's vertical loads "
+                   "allow (a shallow contact, depth well below R_p); use surface.elasticity = "
+                   "\"none\" for such an impact");
+}
+
 template <class Laws>
 class HalfSpaceStepper {
 public:
@@ -97,6 +111,7 @@ public:
             const std::int32_t i = cb_.sphere[c];
             if (sp.on_edge[i]) throw_edge_contact(sp.x[i], sp.y[i]);
             const double dx = p.x.x() - sp.x[i], dy = p.x.y() - sp.y[i], dz = p.x.z() - sp.z[i];
+            if (dz < 0.5 * r) throw_too_deep(dz / r, state_.step);
             rows_[c] = site_row(sp.site[i]);
             sites_[c] = site_column(sp.site[i]);
             penetration_[c] = std::sqrt(r * r - dx * dx - dy * dy) - dz;
