@@ -2,6 +2,7 @@
 // its first order, errors fall along the ladder, and the study does not depend on threads.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdlib>
@@ -129,6 +130,82 @@ TEST_P(AutoStepOnTheStabilityMatrix, MeetsTheToleranceOrTheSceneWarns) {
 INSTANTIATE_TEST_SUITE_P(ExtremeScenes, AutoStepOnTheStabilityMatrix,
                          ::testing::ValuesIn(wearsim::test::stability_matrix()),
                          [](const auto& info) { return info.param.name; });
+
+// The impact rule's flow constant c (engine/src/material.cpp, impact_flow_error_constant):
+// exactly 1 on every scene of the paper's lattice, so their automatic steps are today's
+// tol delta_f / V bit for bit; max(0.8 sin^2(theta), 0.1) where the lattice resolves the
+// contact (N >= 30 spheres across the plastic contact), linear in N from N = 20.
+TEST(AutoTimeStep, PaperLatticeKeepsTheFlowConstantOfOne) {
+    std::vector<wearsim::Scene> paper;
+    for (const double v : {5.0, 10.0, 15.0, 30.0, 45.0})
+        for (const double h : {0.85e9, 1.7e9, 3.4e9}) paper.push_back(wearsim::test::fig4_normal(v, h));
+    for (double angle = 5; angle <= 90; angle += 2.5)
+        for (const double v : {30.0, 35.0, 40.0})
+            for (const double mu_a : {0.1, 0.15, 0.25})
+                paper.push_back(wearsim::test::fig5_oblique(angle, v, mu_a));
+    for (wearsim::Scene& s : paper) {
+        s.run.dt.reset();
+        EXPECT_EQ(wearsim::impact_flow_error_constant(s), 1.0);
+        EXPECT_EQ(wearsim::auto_time_step(s),
+                  std::min(s.run.tolerance * wearsim::flow_overlap(s) / s.impact.speed,
+                           0.05 * s.surface.sphere_radius / s.impact.speed));
+        s.surface.rows.reset();  // the unbounded lattice: the same rule
+        s.surface.columns.reset();
+        EXPECT_EQ(wearsim::impact_flow_error_constant(s), 1.0);
+    }
+    // the most resolved of them, Fig. 4 at 0.85 GPa: 15.8 spheres across, below the 20 where
+    // the fine branch starts
+    EXPECT_NEAR(wearsim::auto_time_step(wearsim::test::fig4_normal(45, 0.85e9)), 0.53e-9, 0.01e-9);
+    // Fig. 5 at r_s = 7.8 um: the fine branch at every angle of the 15-90 deg curve
+    wearsim::Scene f = wearsim::test::fig5_oblique(45);
+    f.surface.sphere_radius = 7.8e-6;
+    f.surface.spacing = 2.4 * 7.8e-6;
+    EXPECT_DOUBLE_EQ(wearsim::impact_flow_error_constant(f), 0.4);
+    f.impact.angle = 90 * wearsim::test::kDeg;
+    EXPECT_DOUBLE_EQ(wearsim::impact_flow_error_constant(f), 0.8);
+    f.impact.angle = 15 * wearsim::test::kDeg;  // 30.4 spheres across: the floor
+    EXPECT_DOUBLE_EQ(wearsim::impact_flow_error_constant(f), 0.1);
+    // between the branches: Fig. 5 at 90 deg, r_s = 15.6 um has N = 30.1; at 19.5 um, 24
+    f.impact.angle = 90 * wearsim::test::kDeg;
+    f.surface.sphere_radius = 19.5e-6;
+    f.surface.spacing = 2.4 * 19.5e-6;
+    const double c = wearsim::impact_flow_error_constant(f);
+    EXPECT_GT(c, 0.8);
+    EXPECT_LT(c, 1.0);
+}
+
+// The fine branch on a dt ladder (docs/accuracy.md, "dt = auto on fine lattices"): Fig. 5 on
+// the unbounded lattice at r_s = 12.5 um (N = 31.6 at 45 deg, 37.6 at 90), dt auto, /2, /4,
+// 2 aims (on this lattice the aims' constants agree to 5 %), the error of the wear volume at the
+// auto step against the ladder's Richardson limit. Measured (2 aims): 6.1e-4 at 45 deg
+// (c = 0.4; measured constant 0.245), 8.1e-4 at 90 deg (c = 0.8; 0.645). Fails for a rule
+// 25 % less cautious at 90 deg; and the error is above 0.4 tol: the rule does use its margin.
+TEST(AutoTimeStep, FineLatticeRuleMeetsTheTolerance) {
+    for (const double angle : {45.0, 90.0}) {
+        wearsim::Scene s = wearsim::test::fig5_oblique(angle);
+        s.surface.rows.reset();
+        s.surface.columns.reset();
+        s.surface.sphere_radius = 12.5e-6;
+        s.surface.spacing = 2.4 * 12.5e-6;
+        s.run.dt.reset();
+        s.run.surface_snapshot = false;
+        EXPECT_DOUBLE_EQ(wearsim::impact_flow_error_constant(s), angle == 90 ? 0.8 : 0.4);
+        wearsim::ConvergeOptions o;
+        o.dt_levels = 3;
+        o.aims = 2;
+        const std::vector<wearsim::AutoStepCheck> checks = wearsim::check_auto_time_step(s, o);
+        ASSERT_EQ(checks.size(), 1u);
+        const wearsim::AutoStepCheck& c = checks.front();
+        std::printf("%2.0f deg, r_s 12.5 um: auto dt %.4g ns, WV %.6e m^3, error %.2e (%s, order "
+                    "%.2f)\n",
+                    angle, c.dt * 1e9, c.value, c.error, c.richardson ? "Richardson" : "finest rung",
+                    c.observed_order);
+        ASSERT_EQ(c.status, "ok");
+        EXPECT_TRUE(c.richardson);
+        EXPECT_TRUE(c.meets) << "error " << c.error;
+        EXPECT_GT(c.error, 0.4 * c.tolerance);
+    }
+}
 
 // The Fig. 10 scratch (tests: 10 mm at 5 and 21 kN, fit 5-10 mm; docs/accuracy.md: 30 mm, fit 10-30 mm):
 // dt = "auto" is 1.58 us, set by the indenter's frequency on its contacts at 21 kN.

@@ -42,7 +42,59 @@ double hertz_overlap(double force, const kernels::HertzNormal& normal) {
     return std::pow(force / normal.coeff, 2.0 / 3.0);
 }
 
-// An impact: dt = min(t_c / 1000, tol delta_f / (c V), 0.05 r_s / V) with c = 1, where
+}  // namespace
+
+// The flow-rule error constant c of an impact's time step (docs/accuracy.md, "dt = auto on
+// fine lattices"), a function of N = 2 a / d, the spheres across the plastic contact of the
+// resolution limit (a = sqrt(2 R_p h), capped at R_p, h = plastic_penetration: the a priori
+// form of resolution.spheres_across_contact, 4-10 % below it: 50.5 against 52.5 on Fig. 5 at
+// 45 deg and 7.8 um, 60 against 61.7 at 90 deg), and of the impact angle theta:
+//   c = 1                                   for N <= 20 (kCoarse),
+//   c = max(0.8 sin^2(theta), 0.1)          for N >= 30 (kFine), linear in N between.
+// Measured with tools/dt_study.py (docs/accuracy.md): dt ladders 2^k tol delta_f / V, k = 5
+// down to -2, 8 aims, unbounded lattice at d = 2.4 r_s, each aim against its own Richardson
+// limit (order 0.93-1.19 wherever N > 6), the constant of a rung
+// c = error / (V dt / delta_f):
+//  - where N >= 25 the constant is the same on every rung and every aim (the error is smooth
+//    and first order in dt, the aims agree to 5 %) and does not depend on the lattice (15.6 to
+//    3.9 um), the speed (15-70 m/s), the hardness (2-13 GPa), mu_a or the friction: it is the
+//    flow rule's overshoot, as above.
+//    It does depend on the angle: the worst aim of Fig. 5 at 7.8 um is 0.021, 0.072, 0.13, 0.20,
+//    0.26, 0.32, 0.37, 0.40, 0.44, 0.47, 0.65 at 15 to 90 deg by 7.5 (0.67 at 15.6 um, 90
+//    deg; Fig. 4, normal, 0.63-0.65 at N = 27-53): c / sin^2(theta) is 0.47-0.55 from 22.5 to
+//    89 deg and 0.63-0.67 at 90 deg (no horizontal motion, no lateral flow, which relieves
+//    the overshoot of a sphere that also flows laterally). kNormal = 0.8 is 1.2 times the
+//    largest (0.668: 90 deg, 15.6 um), 1.45 times the largest oblique one (0.275 at 45 deg,
+//    no friction); the floor kFloor = 0.1 (the scratch rule's c_s, the lateral flow's error
+//    per V_x) holds grazing impacts, where sin^2 vanishes but the lateral flow does not
+//    (15 deg: 0.021 measured, 5x below it; 0.028 at 5 deg, which stays at c = 1, N = 17.7);
+//  - where N is small the error jitters with dt, aim by aim (which sphere flows at which step;
+//    the 8-aim mean is smoother, not smooth): the worst aim's c at 90 deg is 0.74 at N = 15,
+//    0.85 at N = 7.5, 1.1 at N = 3.8 and 20 at N = 1.9 (the paper's lattice, r_s = 250 um,
+//    where a step of 2 dt moves WV by 1e-2); Fig. 4 (N = 13 at 45 m/s, 7.7 at 15 m/s) needs
+//    the c = 1 found above. kCoarse = 20 keeps c = 1 on every scene of the paper's lattice
+//    (the most resolved is Fig. 4 at 0.85 GPa, N = 15.8) and above the worst aim measured at
+//    N = 15; kFine = 30 is where the aims stop jittering (N = 25-30: within 5 % of the mean).
+// With it the error at the automatic step is at most 8.1e-4 on every ladder measured (8 aims;
+// Fig. 5 at 90 deg, 15.6 um), 6.8e-4 for oblique impacts.
+// N grows as sqrt(sin theta) / d, so at r_s = 7.8 um every angle from 15 deg (N = 30.5) is on
+// the fine branch (Fig. 5, 45 deg: c = 0.4, dt 2.5 times the c = 1 step; 90 deg: 1.25 times).
+double impact_flow_error_constant(const Scene& s) {
+    constexpr double kCoarse = 20, kFine = 30, kNormal = 0.8, kFloor = 0.1;
+    const double rp = s.projectile.radius;
+    const double a = std::min(std::sqrt(2.0 * rp * plastic_penetration(s)), rp);
+    const double across = 2.0 * a / s.surface.spacing;
+    if (!(across > kCoarse)) return 1.0;  // exactly 1: the paper's lattice keeps its steps
+    const double sin_t = std::sin(s.impact.angle);
+    const double fine = std::max(kNormal * sin_t * sin_t, kFloor);
+    if (across >= kFine) return fine;
+    return 1.0 + (fine - 1.0) * (across - kCoarse) / (kFine - kCoarse);
+}
+
+namespace {
+
+// An impact: dt = min(t_c / 1000, tol delta_f / (c V), 0.05 r_s / V) with c = 1 (on a lattice
+// that resolves the contact, less: impact_flow_error_constant above), where
 //  - t_c is the Hertz contact time of the particle on a single fixed sphere at the impact
 //    speed V (docs/model.md section 6). 1000 steps per elastic contact keep the velocity-Verlet
 //    error of the rebound far below 1e-3 (it is of order (dt/t_c)^2);
@@ -64,13 +116,14 @@ double hertz_overlap(double force, const kernels::HertzNormal& normal) {
 //    the impact protocol allows (engine/src/impact.cpp).
 // At the default tolerance this gives 0.84 ns for the Fig. 4 scene (set by delta_f) and
 // 2.7 ns for Fig. 5 (set by delta_f).
+// On a lattice that resolves the contact, c is smaller: impact_flow_error_constant below.
 double impact_time_step(const Scene& s, const ContactMaterial& cm,
                         const kernels::HertzNormal& normal) {
     const double mass = particle_mass(s);
     const double speed = s.impact.speed;
     const double t_contact = kernels::hertz_contact_time(mass, speed, cm.effective_modulus,
                                                          cm.effective_radius);
-    constexpr double c = 1.0;
+    const double c = impact_flow_error_constant(s);
     return std::min({t_contact / 1000.0, s.run.tolerance / c * hertz_overlap(flow_force(s), normal) / speed,
                      0.05 * s.surface.sphere_radius / speed});
 }

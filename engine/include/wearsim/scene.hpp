@@ -151,6 +151,12 @@ double auto_sphere_radius(const Scene& scene);
 // when sphere_radius_auto, else the scene unchanged.
 Scene resolve_lattice(const Scene& scene);
 
+// The constant c of the flow term tol delta_f / (c V) of an impact's automatic time step: 1
+// on a lattice with at most 20 spheres across the plastic contact (every scene of the paper's
+// lattice), max(0.8 sin^2(theta), 0.1) from 30 on (docs/accuracy.md, "dt = auto on fine
+// lattices").
+double impact_flow_error_constant(const Scene& scene);
+
 // The time step used when scene.run.dt is empty ("auto"). See the definition for the rule.
 double auto_time_step(const Scene& scene);
 
