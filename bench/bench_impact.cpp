@@ -107,7 +107,8 @@ BENCHMARK(BM_impact_fig4)->ArgName("reference")->Arg(0)->Arg(1)->Unit(benchmark:
 // fast"): the fast loop on scenes of about 100, 1,000 and 10,000 contacts per step.
 //   Arg 0: Fig. 4 at the paper's lattice (112 contacts per step);
 //   Arg 1: Fig. 5 at r_s = 7.8 um, d = 18.75 um, on a 10 mm x 5 mm patch, dt auto (about
-//          1,300; the issue's fine-lattice target, 48,000 steps);
+//          1,300; the issue's fine-lattice target: 19,300 steps, 48,000 before dt = "auto"
+//          took the fine-lattice constant c = 0.4, docs/accuracy.md);
 //   Arg 2: Fig. 4 at r_s = 27.8 um, d = 66.7 um, on a 16 mm x 16 mm patch (about 8,300).
 // time_per_contact is the counter to read; contacts_per_step says where on the curve it is.
 wearsim::Scene refined(wearsim::Scene s, double sphere_radius, double half_x, double half_y) {
