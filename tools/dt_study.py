@@ -23,7 +23,7 @@ dt_study.csv in --out.
 
 A ladder is a name of LADDERS or fig5_a<deg>[_v<m/s>][_h<GPa>][_m<mu_a>][_f<mu>] /
 fig4[_v<m/s>][_h<GPa>] (that scene at that angle, speed, hardness, shear hardness ratio,
-friction). `--ladders study` runs every ladder of docs/accuracy.md (about 75 minutes on one
+friction). `--ladders study` runs every ladder of docs/accuracy.md (about 40 minutes on one
 core; fig5_45 and fig5_90 alone about a minute each). Needs only the wearsim binary and python3.
 """
 import argparse
