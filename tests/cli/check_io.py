@@ -105,23 +105,30 @@ def check_size_limit():
                    + re.escape(REMEDY) + "$", "run, 64 KiB limit")
     if os.path.exists(os.path.join(out, "summary.json")):
         fail("a run that could not write its files left a summary.json")
-    # A sweep: the table's head alone is torn at 300 bytes; at 6 KiB some rows are written and
-    # the last one is torn. Each is resumed without the limit.
+    # A sweep: the table's head alone cut (limits from 300 bytes), then some rows written and the
+    # last one cut (from 6 KiB). Where a limit falls on a line's end (the head's length follows
+    # the paths in it) the next one, 7 bytes on, is tried: the case wanted is a torn line. Each
+    # is resumed without the limit.
     whole = uninterrupted_sweep()
-    for limit in (300, 6 * 1024):
-        cut = fresh("sweep_%d" % limit)
-        proc = wearsim(SWEEP + ["--out", cut], limit=limit)
-        expect_stopped(proc, r"^wearsim: stopped: writing .*results\.csv failed: File too large"
-                       + re.escape(REMEDY) + "$", "sweep, %d-byte limit" % limit)
-        if os.path.exists(os.path.join(cut, "points.csv")):
-            fail("a sweep that could not write its rows left a points.csv")
-        # The write that passed the limit stopped at it: the last row (or head line) is torn.
-        with open(os.path.join(cut, "results.csv"), "rb") as f:
-            written = f.read()
-        if len(written) != limit or written.endswith(b"\n"):
-            fail("expected results.csv cut at the %d-byte limit in the middle of a line, got %d "
-                 "bytes" % (limit, len(written)))
-        check_resumes_to(cut, whole, "sweep, %d-byte limit" % limit)
+    for first in (300, 6 * 1024):
+        for limit in range(first, first + 50, 7):
+            cut = fresh("sweep_%d" % limit)
+            proc = wearsim(SWEEP + ["--out", cut], limit=limit)
+            expect_stopped(proc, r"^wearsim: stopped: writing .*results\.csv failed: File too large"
+                           + re.escape(REMEDY) + "$", "sweep, %d-byte limit" % limit)
+            if os.path.exists(os.path.join(cut, "points.csv")):
+                fail("a sweep that could not write its rows left a points.csv")
+            # the write that passed the limit stopped at it
+            with open(os.path.join(cut, "results.csv"), "rb") as f:
+                written = f.read()
+            if len(written) != limit:
+                fail("results.csv is %d bytes, not cut at the %d-byte limit" % (len(written), limit))
+            if not written.endswith(b"\n"):
+                break
+            print("sweep, %d-byte limit: the cut fell on a line's end; the next limit" % limit)
+        else:
+            fail("no limit from %d on cut a line" % first)
+        check_resumes_to(cut, whole, "sweep, %d-byte limit (a torn line)" % limit)
     print("ok: file size limits stop the run and the sweep with status 3; the sweep resumes")
 
 
