@@ -19,6 +19,7 @@
 #include <wearsim/impact.hpp>
 #include <wearsim/scene.hpp>
 
+#include "bench_scenes.hpp"
 #include "half_space.hpp"
 #include "wearsim/kernels/wear.hpp"
 
@@ -89,20 +90,12 @@ BENCHMARK(BM_half_space_solve)
 // Fig. 5 (R_p = 3 mm, 35 m/s, 45 deg) on the unbounded lattice at r_s = 31.25 um, d = 75 um,
 // dt = "auto": Arg 0 the paper's surface, 1 the half-space.
 void BM_half_space_fig5(benchmark::State& state) {
-    wearsim::Scene s;
+    wearsim::Scene s = wearsim::bench::fig5_scene();
     s.surface.sphere_radius = 31.25e-6;
     s.surface.spacing = 75e-6;
-    s.surface.hardness = 6.6e9;
-    s.surface.youngs_modulus = 200e9;
-    s.surface.poisson_ratio = 0.3;
-    s.surface.friction = 0.5;
-    s.surface.shear_hardness_ratio = 0.25;
-    s.projectile.radius = 3e-3;
-    s.projectile.density = 2500.0;
-    s.impact.speed = 35.0;
-    s.impact.angle = std::numbers::pi / 4;
+    s.surface.rows.reset();
+    s.surface.columns.reset();
     s.run.dt.reset();
-    s.run.surface_snapshot = false;
     if (state.range(0)) s.model.elasticity = wearsim::SurfaceElasticity::half_space;
     wearsim::Workspace workspace;
     wearsim::ImpactResult r = wearsim::run_impact(s, workspace);

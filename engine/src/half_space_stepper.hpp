@@ -77,26 +77,9 @@ public:
         Particle& p = state_.particle;
         const double a_s = surface_.area_per_sphere;
         const double r = k_.reach;
-        ++state_.step;
-        state_.time += dt;
-
-        // 1. the plastic moves of the last step
-        for (std::int64_t c = 0; c < state_.pending; ++c) {
-            const std::int32_t i = cb_.sphere[c];
-            const double dz = cb_.dz_normal[c] + cb_.dz_scratch[c];
-            sp.z[i] -= dz;
-            sp.vz[i] = -dz / dt;
-            state_.applied_sum += dz;
-            state_.energy.wear += cb_.dz_work[c];
-        }
-        // 2. first half step of the particle
-        motion.first_half(p, dt);
-
-        // 3. the half-space contact problem at t_{n+1}
-        std::swap(cb_.sphere, cb_.previous);
-        cb_.sphere.clear();
-        find_contacts(surface_, p.x.x(), p.x.y(), p.x.z(), r, cb_.sphere);
-        if (cb_.last_touch.size() < sp.size()) cb_.last_touch.resize(sp.size(), -1);
+        // 1. the plastic moves of the last step, 2. first half step of the particle, 3. the
+        // half-space contact problem at t_{n+1}
+        begin_step(surface_, cb_, state_, motion, dt, r);
         if (last_load_.size() < sp.size()) last_load_.resize(sp.size(), 0.0);
         const auto nc = static_cast<std::int32_t>(cb_.sphere.size());
         StepSums sums;
@@ -192,12 +175,7 @@ public:
                 cb_.dz_normal[c] = std::max(penetration_[c] - u, 0.0);
             }
         }
-        for (const std::int32_t j : cb_.previous) {  // contacts that opened
-            if (cb_.last_touch[j] != state_.step) {
-                sp.xi_x[j] = sp.xi_y[j] = sp.xi_z[j] = sp.kt[j] = 0.0;
-                sp.vz[j] = 0.0;
-            }
-        }
+        clear_opened_contacts(sp, cb_, state_.step);
         p.f = force;
         p.torque = torque;
         // The particle on the half-space is a spring of stiffness dF/dD = 2 E* a for a contact
@@ -222,18 +200,7 @@ public:
             cb_.lateral[c] = w.lateral;
             cb_.dz_scratch[c] = w.dz_scratch;
             cb_.dz_work[c] = cb_.fz[c] * (cb_.dz_normal[c] + cb_.dz_scratch[c]);
-            sp.wear_normal[i] += cb_.dz_normal[c];
-            sp.wear_scratch[i] += cb_.dz_scratch[c];
-            sp.flow_vertical[i] = cb_.vertical[c];
-            sp.flow_lateral[i] = cb_.lateral[c];
-            state_.wear_normal_sum += cb_.dz_normal[c];
-            state_.wear_scratch_sum += cb_.dz_scratch[c];
-            sums.flowing_vertical += cb_.vertical[c];
-            sums.flowing_lateral += cb_.lateral[c];
-            const double area = kernels::effective_area(a_s, r, cb_.dz[c]);
-            sums.area_contact += area;
-            sums.area_vertical += cb_.vertical[c] ? area : 0.0;
-            sums.area_lateral += cb_.lateral[c] ? area : 0.0;
+            record_wear(sp, cb_, c, state_, sums, a_s, r);
         }
         state_.pending = nc;
         iterations_ += sol.iterations;

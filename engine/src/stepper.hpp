@@ -210,6 +210,51 @@ inline kernels::WearStep wear_step(const Vec3& v, double dt, double reach, doubl
             kernels::vertical_increment(v.z(), dt), vh * dt, ex, ey};
 }
 
+// Step 1 of the reference and half-space loops: the wear displacements decided at the end of
+// the last step, the first `state.pending` entries of the buffers, applied in contact order
+// (Eq. 9), with the flow rule's work of each move (Eqs. 21, 22).
+inline void apply_pending_wear(SurfaceArrays& sp, const ContactBuffers& cb, RunState& state,
+                               double dt) {
+    for (std::int64_t c = 0; c < state.pending; ++c) {
+        const std::int32_t i = cb.sphere[c];
+        const double dz = cb.dz_normal[c] + cb.dz_scratch[c];
+        sp.z[i] -= dz;
+        sp.vz[i] = -dz / dt;
+        state.applied_sum += dz;
+        state.energy.wear += cb.dz_work[c];
+    }
+}
+
+// The springs of the last step's contacts that did not touch in this one are cleared, and those
+// spheres no longer move (reference and half-space loops).
+inline void clear_opened_contacts(SurfaceArrays& sp, ContactBuffers& cb, std::int64_t step) {
+    for (const std::int32_t j : cb.previous) {
+        if (cb.last_touch[j] != step) {
+            sp.xi_x[j] = sp.xi_y[j] = sp.xi_z[j] = sp.kt[j] = 0.0;
+            sp.vz[j] = 0.0;
+        }
+    }
+}
+
+// Step 5's bookkeeping of contact c of the reference and half-space loops: its wear into the
+// sphere's and the run's sums, the flow counts and the load-bearing areas (Eqs. 19, 20, A.1).
+inline void record_wear(SurfaceArrays& sp, const ContactBuffers& cb, std::int32_t c,
+                        RunState& state, StepSums& sums, double area_per_sphere, double reach) {
+    const std::int32_t i = cb.sphere[c];
+    sp.wear_normal[i] += cb.dz_normal[c];
+    sp.wear_scratch[i] += cb.dz_scratch[c];
+    sp.flow_vertical[i] = cb.vertical[c];
+    sp.flow_lateral[i] = cb.lateral[c];
+    state.wear_normal_sum += cb.dz_normal[c];
+    state.wear_scratch_sum += cb.dz_scratch[c];
+    sums.flowing_vertical += cb.vertical[c];
+    sums.flowing_lateral += cb.lateral[c];
+    const double area = kernels::effective_area(area_per_sphere, reach, cb.dz[c]);  // Eq. A.1
+    sums.area_contact += area;
+    sums.area_vertical += cb.vertical[c] ? area : 0.0;
+    sums.area_lateral += cb.lateral[c] ? area : 0.0;
+}
+
 // ---- particle motion, one policy per protocol ------------------------------------------------
 
 // Impact: free translation and rotation, velocity Verlet (LAMMPS fix nve/sphere).
@@ -263,6 +308,24 @@ struct ScratchMotion {
 
 // ---- the step ----------------------------------------------------------------------------------
 
+// Steps 1 to the contact search of step 3, shared by the reference and half-space loops: the
+// step counter and time, the last step's wear applied, the particle's first half step, and the
+// spheres within `reach` of it in cb.sphere (in site order; the last step's in cb.previous).
+template <class Motion>
+void begin_step(Surface& surface, ContactBuffers& cb, RunState& state, Motion& motion, double dt,
+                double reach) {
+    SurfaceArrays& sp = surface.spheres;
+    Particle& p = state.particle;
+    ++state.step;
+    state.time += dt;
+    apply_pending_wear(sp, cb, state, dt);  // 1. (Eq. 9)
+    motion.first_half(p, dt);               // 2.
+    std::swap(cb.sphere, cb.previous);      // 3. contacts at t_{n+1}
+    cb.sphere.clear();
+    find_contacts(surface, p.x.x(), p.x.y(), p.x.z(), reach, cb.sphere);
+    if (cb.last_touch.size() < sp.size()) cb.last_touch.resize(sp.size(), -1);  // unbounded
+}
+
 // The scene's contact and wear laws as evaluator types (kernels/contact.hpp, kernels/wear.hpp):
 // the one thing the step loops are templated on besides the motion and the execution
 // features. engine/src/dispatch.hpp builds them from the registry (wearsim/models.hpp).
@@ -298,26 +361,9 @@ public:
         SurfaceArrays& sp = surface_.spheres;
         Particle& p = state_.particle;
         const double a_s = surface_.area_per_sphere;
-        ++state_.step;
-        state_.time += dt;
-
-        // 1. apply the wear displacements decided at the end of the last step (Eq. 9)
-        for (std::int64_t c = 0; c < state_.pending; ++c) {
-            const std::int32_t i = cb_.sphere[c];
-            const double dz = cb_.dz_normal[c] + cb_.dz_scratch[c];
-            sp.z[i] -= dz;
-            sp.vz[i] = -dz / dt;
-            state_.applied_sum += dz;
-            state_.energy.wear += cb_.dz_work[c];  // the flow rule's work of the move (Eqs. 21, 22)
-        }
-        // 2. first half step of the particle
-        motion.first_half(p, dt);
-
-        // 3. contacts and forces at t_{n+1}
-        std::swap(cb_.sphere, cb_.previous);
-        cb_.sphere.clear();
-        find_contacts(surface_, p.x.x(), p.x.y(), p.x.z(), k_.reach, cb_.sphere);
-        if (cb_.last_touch.size() < sp.size()) cb_.last_touch.resize(sp.size(), -1);  // unbounded
+        // 1. apply the wear displacements decided at the end of the last step, 2. first half
+        // step of the particle, 3. contacts and forces at t_{n+1}
+        begin_step(surface_, cb_, state_, motion, dt, k_.reach);
         StepSums sums;
         const auto nc = static_cast<std::int32_t>(cb_.sphere.size());
         sums.candidates = nc;  // (the grid search's tests are not counted)
@@ -356,13 +402,7 @@ public:
             sums.stiffness += cb_.normal_stiffness[c];
             sums.lever_work += cb_.lever_work[c];
         }
-        // springs of contacts that opened are cleared; their spheres no longer move
-        for (const std::int32_t j : cb_.previous) {
-            if (cb_.last_touch[j] != state_.step) {
-                sp.xi_x[j] = sp.xi_y[j] = sp.xi_z[j] = sp.kt[j] = 0.0;
-                sp.vz[j] = 0.0;
-            }
-        }
+        clear_opened_contacts(sp, cb_, state_.step);
         p.f = force;
         p.torque = torque;
 
@@ -379,21 +419,7 @@ public:
             wear_step(p.v, dt, k_.reach, a_s, k_.hardness, k_.shear_hardness);
         // the flow rule reads x_p - x_i from dx, dy, dz: the positions of the force pass
         kernels::flow_increments<true>(cb_.wear_batch(), nc, ws, laws_.flow, laws_.normal);
-        for (std::int32_t c = 0; c < nc; ++c) {
-            const std::int32_t i = cb_.sphere[c];
-            sp.wear_normal[i] += cb_.dz_normal[c];
-            sp.wear_scratch[i] += cb_.dz_scratch[c];
-            sp.flow_vertical[i] = cb_.vertical[c];
-            sp.flow_lateral[i] = cb_.lateral[c];
-            state_.wear_normal_sum += cb_.dz_normal[c];
-            state_.wear_scratch_sum += cb_.dz_scratch[c];
-            sums.flowing_vertical += cb_.vertical[c];
-            sums.flowing_lateral += cb_.lateral[c];
-            const double area = kernels::effective_area(a_s, k_.reach, cb_.dz[c]);  // Eq. A.1
-            sums.area_contact += area;
-            sums.area_vertical += cb_.vertical[c] ? area : 0.0;
-            sums.area_lateral += cb_.lateral[c] ? area : 0.0;
-        }
+        for (std::int32_t c = 0; c < nc; ++c) record_wear(sp, cb_, c, state_, sums, a_s, k_.reach);
         state_.pending = nc;
 
         end_of_step<true>(state_, sums, dt);
