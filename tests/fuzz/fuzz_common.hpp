@@ -1,6 +1,6 @@
 // Shared by the fuzz targets (tests/fuzz/, docs/validation.md "Fuzzing"). The property every
 // target checks: an input either works or is refused with the engine's InputError, RunError or
-// IoError (the command line's status 2, 3, 4). Any other exception escapes the target, so
+// IoError (the command line's status 2, 3, 3). Any other exception escapes the target, so
 // libFuzzer reports it as a crash, as it does a sanitizer finding; check() aborts on a broken
 // property (a NaN in an output, a damaged file accepted).
 #pragma once
