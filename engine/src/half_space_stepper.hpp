@@ -203,7 +203,6 @@ public:
             record_wear(sp, cb_, c, state_, sums, a_s, r);
         }
         state_.pending = nc;
-        iterations_ += sol.iterations;
 
         end_of_step<true>(state_, sums, dt);
         return sums;
@@ -211,7 +210,6 @@ public:
 
     void finish() {}
     std::int64_t list_builds() const { return 0; }
-    std::int64_t solver_iterations() const { return iterations_; }
     double balance_error() const { return detail::balance_error(state_); }
 
 private:
@@ -226,7 +224,6 @@ private:
     std::vector<double> last_load_;  // per sphere: its load of the last step (the warm start)
     std::vector<std::int64_t> rows_, sites_;
     std::vector<double> penetration_, cap_, start_;
-    std::int64_t iterations_ = 0;
 };
 
 }  // namespace wearsim::detail
