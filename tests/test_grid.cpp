@@ -162,6 +162,43 @@ TEST_P(GridVsBruteForce, UnboundedLatticeFindsThePatchsSpheres) {
     EXPECT_EQ(open.spheres.size(), 0u);
 }
 
+// surface_height_at: the stored height of the sphere nearest horizontally, against a brute-force
+// nearest over the patch at random points (each sphere lowered by its own amount), the same on
+// the unbounded lattice with those spheres stored, and 0 where nothing is stored.
+TEST(Lattice, SurfaceHeightIsThatOfTheNearestSphere) {
+    wearsim::SurfaceSpec spec;
+    spec.rows = 15;
+    spec.columns = 12;
+    wearsim::Surface patch = wearsim::make_lattice_surface(spec);
+    for (std::size_t i = 0; i < patch.spheres.size(); ++i) patch.spheres.z[i] = -1e-6 * double(i + 1);
+    wearsim::SurfaceSpec open = spec;
+    open.rows.reset();
+    open.columns.reset();
+    wearsim::Surface unbounded = wearsim::make_lattice_surface(open);
+    EXPECT_EQ(wearsim::surface_height_at(unbounded, 0.0, 0.0), 0.0);  // nothing stored yet
+    std::mt19937_64 rng(5);
+    std::uniform_real_distribution<double> ux(-3e-3, 3e-3), uy(-2.5e-3, 2.5e-3);
+    for (int t = 0; t < 2000; ++t) {
+        const double x = ux(rng), y = uy(rng);
+        std::size_t best = 0;
+        double b2 = INFINITY;
+        for (std::size_t i = 0; i < patch.spheres.size(); ++i) {
+            const double dx = x - patch.spheres.x[i], dy = y - patch.spheres.y[i];
+            if (dx * dx + dy * dy < b2) b2 = dx * dx + dy * dy, best = i;
+        }
+        ASSERT_EQ(wearsim::surface_height_at(patch, x, y), patch.spheres.z[best]) << x << " " << y;
+        const auto key = patch.spheres.site[best];
+        if (!unbounded.slot_of_site.count(key)) {
+            const std::int32_t slot =
+                unbounded.add_site(wearsim::site_row(key), wearsim::site_column(key));
+            unbounded.spheres.z[static_cast<std::size_t>(slot)] = patch.spheres.z[best];
+        }
+        ASSERT_EQ(wearsim::surface_height_at(unbounded, x, y), patch.spheres.z[best]);
+    }
+    EXPECT_EQ(wearsim::surface_height_at(patch, 1.0, 0.0), 0.0);  // off the patch
+    EXPECT_EQ(wearsim::surface_height_at(patch, NAN, 0.0), 0.0);
+}
+
 TEST(Lattice, UnboundedSearchFarAwayOrNonFiniteFindsNothing) {
     wearsim::SurfaceSpec spec;
     wearsim::Surface open = wearsim::make_lattice_surface(spec);

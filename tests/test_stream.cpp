@@ -126,6 +126,38 @@ TEST(Stream, LaterImpactsSeeTheSurfaceTheEarlierOnesLeft) {
     EXPECT_NEAR(a_s * sum, stream.summary.wear_volume, 1e-12 * stream.summary.wear_volume);
 }
 
+// An impact's resolution estimate delta_f / depth takes its penetration below the surface it
+// meets, not below the original flat (which max_depth reports). A second normal impact into
+// the first one's crater goes deeper below the flat than the first (it adds a crater of its
+// own) but less deep below the crater (it already fits the ball, and an equal plastic volume in
+// a wider cap is a shallower layer), so its estimate is the larger. The tolerance sits between
+// the two estimates: with the depth below the flat, as before this was fixed, the second impact
+// had the smaller estimate and was not flagged.
+TEST(Stream, ResolutionOfAnImpactOnAWornSurfaceIsMeasuredFromIt) {
+    for (const auto loop : {wearsim::StepLoop::neighbour_list, wearsim::StepLoop::reference}) {
+        Scene s = tiny_stream(2, 0.0);  // both impacts at the origin
+        s.stream->speed_sd = s.stream->angle_sd = s.stream->radius_sd = 0;
+        s.stream->angle = std::numbers::pi / 2;
+        s.surface.sphere_radius = 25e-6;  // a crater of some 40 spheres across, not one sphere
+        s.surface.spacing = 60e-6;
+        s.execution.step_loop = loop;
+        const wearsim::ImpactResult single = wearsim::run_impact(wearsim::stream_impact_scene(s, 1));
+        const double e1 = single.resolution.estimated_error;
+        ASSERT_GT(e1, 0.0);
+        ASSERT_LT(e1, 0.5);
+        EXPECT_EQ(e1, std::min(1.0, wearsim::flow_overlap(s) / single.max_depth));  // fresh flat
+        s.run.resolution_tolerance = 1.3 * e1;
+        const wearsim::StreamResult stream = wearsim::run_stream(s);
+        ASSERT_EQ(stream.impacts.size(), 2u);
+        const StreamImpact &first = stream.impacts[0], &second = stream.impacts[1];
+        ASSERT_GT(second.wear_volume, 0.0);
+        EXPECT_GT(second.max_depth, first.max_depth);  // below the original flat
+        EXPECT_FALSE(first.under_resolved);
+        EXPECT_TRUE(second.under_resolved) << "the second impact's depth counts the first crater";
+        EXPECT_EQ(stream.summary.under_resolved_impacts, 1);
+    }
+}
+
 TEST(Stream, PatchAndUnboundedLatticeGiveTheSameStream) {
     const Scene unbounded = tiny_stream(5, 2e-3);
     Scene patch = unbounded;

@@ -78,6 +78,9 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
     std::int64_t first_contact = -1, last_contact = -1;
     bool in_contact = false;
     double max_patch_radius2 = 0;  // of the contact patch (resolution.hpp)
+    // the surface under the aim before the impact: the resolution's depth is measured from it
+    const double aim_surface_height =
+        surface_height_at(surface, scene.impact.aim[0], scene.impact.aim[1]);
     const double z_floor = -2.0 * rs - 2.0 * p.radius;  // centre below this: passed through
     const double max_travel2 = max_travel * max_travel;  // (infinite: no limit)
 
@@ -207,9 +210,13 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         res.rebound_angular_velocity[k] = p.w[k];
     }
     res.crater_depth = touched ? crater_depth(surface, *touched) : crater_depth(surface);
+    // The resolution estimate takes the penetration below the surface this impact met, not
+    // below the original flat: on a worn surface (a stream's later impacts) max_depth includes
+    // the earlier craters. Measured from the height, before the impact, of the sphere nearest
+    // below the aim point (0 on a fresh flat, so the same bits there: x + 0.0 = x).
     res.resolution =
         resolution_of(scene, max_patch_radius2, first_contact >= 0, res.crater_depth,
-                      res.max_depth);
+                      res.max_depth + aim_surface_height);
     if (scene.run.surface_snapshot) {
         res.surface = snapshot(surface);
         if constexpr (requires { stepper.elastic_depth_at_max_load(surface.spheres, {}); })

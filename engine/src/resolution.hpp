@@ -38,7 +38,10 @@ inline constexpr const char* kHalfSpaceResolutionRule =
 inline constexpr double kHalfSpaceSpheresAcross = 20.0;
 
 // patch_radius2: the largest (x_p - x_i)^2 + (y_p - y_i)^2 of a contact over the run (0 if
-// there was one contact at most); contacts: whether there was any.
+// there was one contact at most); contacts: whether there was any; max_depth: the particle's
+// deepest penetration below the surface it met (below the sphere tops of a fresh flat; a
+// particle that stayed above the worn surface under its aim gives 0 or less, and the capped
+// estimate 1).
 inline Resolution resolution_of(const Scene& scene, double patch_radius2, bool contacts,
                                 double crater_depth, double max_depth) {
     Resolution r;
@@ -47,7 +50,7 @@ inline Resolution resolution_of(const Scene& scene, double patch_radius2, bool c
     const double d = scene.surface.spacing;
     r.spheres_across_contact = contacts ? (2.0 * std::sqrt(patch_radius2) + d) / d : 0.0;
     r.crater_depth_over_rs = crater_depth / scene.surface.sphere_radius;
-    if (!contacts || !(max_depth > 0.0)) {
+    if (!contacts) {
         r.estimated_error = std::numeric_limits<double>::quiet_NaN();
         r.estimated_error_method = "none: the particle did not touch the surface";
         r.under_resolved = false;
@@ -63,7 +66,7 @@ inline Resolution resolution_of(const Scene& scene, double patch_radius2, bool c
         r.under_resolved = r.spheres_across_contact < kHalfSpaceSpheresAcross;
         return r;
     }
-    r.estimated_error = std::min(1.0, flow_overlap(scene) / max_depth);
+    r.estimated_error = max_depth > 0.0 ? std::min(1.0, flow_overlap(scene) / max_depth) : 1.0;
     r.estimated_error_method = kResolutionRule;
     r.under_resolved = r.estimated_error > scene.run.resolution_tolerance;
     return r;

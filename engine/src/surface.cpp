@@ -141,6 +141,33 @@ double wear_volume(const Surface& surface) {
 
 namespace wearsim {
 
+double surface_height_at(const Surface& surface, double x, double y) {
+    const LatticeGeometry& g = surface.lattice;
+    if (!(std::isfinite(x) && std::isfinite(y)) || !(g.spacing > 0.0)) return 0.0;
+    const double lim = static_cast<double>(LatticeGeometry::kSiteLimit) - 2.0;
+    const double ic = std::round(x / g.row_pitch);
+    if (!(std::abs(ic) < lim)) return 0.0;
+    // the nearest site is in the row nearest to x or a neighbour of it, and within one site of
+    // the nearest in its row
+    std::int64_t best_i = 0, best_j = 0;
+    double best = std::numeric_limits<double>::infinity();
+    for (auto I = static_cast<std::int64_t>(ic) - 1; I <= static_cast<std::int64_t>(ic) + 1; ++I) {
+        const double jc = std::round((y - g.shift(I)) / g.spacing);
+        if (!(std::abs(jc) < lim)) return 0.0;
+        for (auto J = static_cast<std::int64_t>(jc) - 1; J <= static_cast<std::int64_t>(jc) + 1; ++J) {
+            const double dx = x - g.x(I), dy = y - g.y(I, J), d2 = dx * dx + dy * dy;
+            if (d2 < best) best = d2, best_i = I, best_j = J;
+        }
+    }
+    if (g.bounded) {
+        if (best_i < g.row_lo || best_i > g.row_hi || best_j < g.column_lo || best_j > g.column_hi)
+            return 0.0;
+        return surface.spheres.z[static_cast<std::size_t>(g.patch_slot(best_i, best_j))];
+    }
+    const auto it = surface.slot_of_site.find(site_key(best_i, best_j));
+    return it == surface.slot_of_site.end() ? 0.0 : surface.spheres.z[static_cast<std::size_t>(it->second)];
+}
+
 double crater_depth(const Surface& surface) {
     const auto& a = surface.spheres;
     double deepest = 0;

@@ -186,6 +186,12 @@ void find_contacts(Surface& surface, double px, double py, double pz, double rea
     for_each_sphere_within(surface, px, py, pz, reach, [&](std::int32_t i) { out.push_back(i); });
 }
 
+// The height z of the sphere whose site is nearest to (x, y) horizontally (ties: the first in
+// site order), as stored now: 0 for a site of the unbounded lattice not stored yet, and for a
+// point off a finite patch. Reads only. (The surface under an impact's aim, where an earlier
+// impact may have worn it: engine/src/impact_run.hpp.)
+double surface_height_at(const Surface& surface, double x, double y);
+
 // Wear volume a_s sum_i (z0 - z_i) (Eq. 6), summed in site order (so the same on a patch and
 // on the unbounded lattice, where the spheres not stored add exact zeros).
 double wear_volume(const Surface& surface);
