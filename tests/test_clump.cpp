@@ -524,6 +524,21 @@ TEST(Clump, HeavierExplicitMassWearsMore) {
     EXPECT_GT(b.max_depth, a.max_depth);
 }
 
+// particle_mass (the automatic time step, the resolution rule's plastic penetration, wearsim
+// plot --eq16) is the clump's: the union's (twice a sphere's for the dimer), or the explicit
+// projectile.mass; it was one sphere's of projectile.radius before.
+TEST(Clump, ParticleMassIsTheClumpsMass) {
+    const double R = 2e-3, rho = 2500, m = rho * 4.0 / 3.0 * std::numbers::pi * R * R * R;
+    Scene s = clump_scene("dimer", R);
+    s.projectile.density = rho;
+    EXPECT_NEAR(wearsim::particle_mass(s), 2 * m, 1e-15 * m);
+    const wearsim::detail::ClumpBody u = wearsim::detail::make_clump(s);
+    EXPECT_EQ(wearsim::particle_mass(with_mass_properties(s, 3 * u.mass, 3 * u.moments)),
+              3 * u.mass);
+    s.projectile.shape = "sphere";
+    EXPECT_NEAR(wearsim::particle_mass(s), m, 1e-15 * m);
+}
+
 // The explicit mass and moments are reported in summary.json's "clump" and echoed in "scene".
 TEST(Clump, SummaryReportsTheMassProperties) {
     const Scene s = anchor_named("S2");

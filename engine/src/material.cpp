@@ -8,6 +8,7 @@
 #include "wearsim/kernels/contact.hpp"
 #include "wearsim/kernels/wear.hpp"
 #include "wearsim/scene.hpp"
+#include "clump.hpp"
 
 namespace wearsim {
 
@@ -243,6 +244,8 @@ double auto_time_step(const Scene& s) {
 }
 
 double particle_mass(const Scene& s) {
+    // a clump's: projectile.mass, or density times the union's volume (engine/src/clump.cpp)
+    if (detail::is_clump(s)) return detail::make_clump(s).mass;
     return s.projectile.density * 4.0 / 3.0 * kPi * std::pow(s.projectile.radius, 3);
 }
 

@@ -177,7 +177,8 @@ struct ContactMaterial {
 };
 ContactMaterial contact_material(const Scene& scene);
 
-// Mass of the particle, rho 4/3 pi R_p^3 [kg].
+// Mass of the particle [kg]: rho 4/3 pi R_p^3 for a sphere; a clump's projectile.mass, or rho
+// times the volume of its spheres' union (docs/model.md section 8).
 double particle_mass(const Scene& scene);
 
 // delta_f = (a_s H / (4/3 E* sqrt(R*)))^(2/3): the Hertz overlap at which one contact carries
