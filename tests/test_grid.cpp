@@ -197,6 +197,26 @@ TEST(Lattice, SurfaceHeightIsThatOfTheNearestSphere) {
     }
     EXPECT_EQ(wearsim::surface_height_at(patch, 1.0, 0.0), 0.0);  // off the patch
     EXPECT_EQ(wearsim::surface_height_at(patch, NAN, 0.0), 0.0);
+    // mean_surface_height: the mean over the sites within the radius, against brute force (in
+    // site order, which is the patch's storage order), and the nearest sphere's with none
+    for (int t = 0; t < 200; ++t) {
+        const double x = ux(rng), y = uy(rng), radius = 0.1e-3 + 1e-3 * std::abs(ux(rng));
+        double sum = 0;
+        int n = 0;
+        for (std::size_t i = 0; i < patch.spheres.size(); ++i) {
+            const double dx = x - patch.spheres.x[i], dy = y - patch.spheres.y[i];
+            if (dx * dx + dy * dy < radius * radius) sum += patch.spheres.z[i], ++n;
+        }
+        const double mean = wearsim::mean_surface_height(patch, x, y, radius);
+        if (n > 0)
+            ASSERT_DOUBLE_EQ(mean, sum / n) << x << " " << y << " " << radius;
+        else
+            ASSERT_EQ(mean, wearsim::surface_height_at(patch, x, y));
+    }
+    EXPECT_EQ(wearsim::mean_surface_height(patch, 0.0, 0.0, 1e-9),
+              wearsim::surface_height_at(patch, 0.0, 0.0));  // no site within 1 nm but one
+    wearsim::Surface fresh = wearsim::make_lattice_surface(open);
+    EXPECT_EQ(wearsim::mean_surface_height(fresh, 0.3e-3, -0.2e-3, 1e-3), 0.0);  // the flat
 }
 
 TEST(Lattice, UnboundedSearchFarAwayOrNonFiniteFindsNothing) {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "paper_scenes.hpp"
+#include "impact_run.hpp"
 #include "resolution.hpp"
 #include "wearsim/impact.hpp"
 #include "wearsim/sweep.hpp"
@@ -54,6 +55,42 @@ TEST(Resolution, MeasuresAreConsistentAndTheSameInBothLoops) {
 
 // An impact always ends in contact (its velocity points down), so the no-contact branch is
 // checked on the rule itself.
+// On a worn surface the estimate takes the depth below the surface the impact meets: a patch
+// lowered as a whole by Delta is the flat Delta lower, and its impact has the flat's estimate
+// (not bit for bit: the particle starts at the same height and meets the surface Delta later,
+// so its steps fall differently; to 1e-3), where the depth below the original flat would be
+// Delta more. Fig. 5 at 30 and 90 deg, r_s = 50 um (a contact some 15 spheres across), Delta
+// = 20 um, about half the depth; both loops.
+TEST(Resolution, EstimateOnALoweredFlatIsTheFlats) {
+    for (const double angle : {30.0, 90.0})
+        for (const auto loop : {wearsim::StepLoop::reference, wearsim::StepLoop::neighbour_list}) {
+            wearsim::Scene s = wearsim::test::fig5_oblique(angle);
+            s.surface.sphere_radius = 50e-6;
+            s.surface.spacing = 120e-6;
+            s.surface.rows = 101;
+            s.surface.columns = 51;
+            s.run.dt.reset();
+            s.execution.step_loop = loop;
+            const wearsim::ImpactResult flat = wearsim::run_impact(s);
+            wearsim::Surface surface = wearsim::make_lattice_surface(s.surface);
+            constexpr double kDelta = 20e-6;
+            for (double& z : surface.spheres.z) z -= kDelta;
+            for (double& z : surface.spheres.z0) z -= kDelta;
+            wearsim::detail::StepLoopBuffers loops;
+            const wearsim::ImpactResult low = wearsim::detail::with_laws(s, [&](const auto& laws) {
+                return wearsim::detail::impact_on_surface(s, surface, loops,
+                                                          wearsim::detail::kSkinPerSphereRadius,
+                                                          laws, nullptr);
+            });
+            const double e = flat.resolution.estimated_error;
+            ASSERT_GT(e, 0.01);
+            ASSERT_LT(e, 0.9);
+            EXPECT_NEAR(low.max_depth, flat.max_depth + kDelta, 2e-3 * flat.max_depth) << angle;
+            EXPECT_NEAR(low.resolution.estimated_error, e, 1e-3 * e) << angle;
+            EXPECT_NEAR(low.wear_volume, flat.wear_volume, 1e-3 * flat.wear_volume) << angle;
+        }
+}
+
 TEST(Resolution, NoContactHasNoEstimate) {
     const wearsim::Scene s = wearsim::test::fig5_oblique(45);
     const wearsim::Resolution r = wearsim::detail::resolution_of(s, 0.0, false, 0.0, 0.0);

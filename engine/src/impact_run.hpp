@@ -78,9 +78,13 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
     std::int64_t first_contact = -1, last_contact = -1;
     bool in_contact = false;
     double max_patch_radius2 = 0;  // of the contact patch (resolution.hpp)
-    // the surface under the aim before the impact: the resolution's depth is measured from it
-    const double aim_surface_height =
-        surface_height_at(surface, scene.impact.aim[0], scene.impact.aim[1]);
+    // The surface under the aim before the impact, which the resolution's depth is measured
+    // from: its mean height over the disc of the fully plastic contact radius sqrt(2 R_p h)
+    // (h: plastic_penetration, scene.hpp) about the aim, so that one sphere's height on a rough
+    // surface does not decide it.
+    const double aim_surface_height = mean_surface_height(
+        surface, scene.impact.aim[0], scene.impact.aim[1],
+        std::sqrt(2.0 * scene.projectile.radius * plastic_penetration(scene)));
     const double z_floor = -2.0 * rs - 2.0 * p.radius;  // centre below this: passed through
     const double max_travel2 = max_travel * max_travel;  // (infinite: no limit)
 
@@ -212,8 +216,8 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
     res.crater_depth = touched ? crater_depth(surface, *touched) : crater_depth(surface);
     // The resolution estimate takes the penetration below the surface this impact met, not
     // below the original flat: on a worn surface (a stream's later impacts) max_depth includes
-    // the earlier craters. Measured from the height, before the impact, of the sphere nearest
-    // below the aim point (0 on a fresh flat, so the same bits there: x + 0.0 = x).
+    // the earlier craters. Measured from the mean height, before the impact, of the surface
+    // about the aim point (0 on a fresh flat, so the same bits there: x + 0.0 = x).
     res.resolution =
         resolution_of(scene, max_patch_radius2, first_contact >= 0, res.crater_depth,
                       res.max_depth + aim_surface_height);

@@ -168,6 +168,38 @@ double surface_height_at(const Surface& surface, double x, double y) {
     return it == surface.slot_of_site.end() ? 0.0 : surface.spheres.z[static_cast<std::size_t>(it->second)];
 }
 
+double mean_surface_height(const Surface& surface, double x, double y, double radius) {
+    const LatticeGeometry& g = surface.lattice;
+    if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(radius)) || !(g.spacing > 0.0))
+        return 0.0;
+    const double lim = static_cast<double>(LatticeGeometry::kSiteLimit) - 2.0;
+    const double r2 = radius * radius;
+    const double i0 = std::floor((x - radius) / g.row_pitch), i1 = std::ceil((x + radius) / g.row_pitch);
+    if (!(radius > 0.0) || !(std::abs(i0) < lim && std::abs(i1) < lim)) return surface_height_at(surface, x, y);
+    double sum = 0;
+    std::int64_t n = 0;
+    for (auto I = static_cast<std::int64_t>(i0); I <= static_cast<std::int64_t>(i1); ++I) {
+        const double j0 = std::floor((y - g.shift(I) - radius) / g.spacing),
+                     j1 = std::ceil((y - g.shift(I) + radius) / g.spacing);
+        if (!(std::abs(j0) < lim && std::abs(j1) < lim)) return surface_height_at(surface, x, y);
+        for (auto J = static_cast<std::int64_t>(j0); J <= static_cast<std::int64_t>(j1); ++J) {
+            const double dx = x - g.x(I), dy = y - g.y(I, J);
+            if (!(dx * dx + dy * dy < r2)) continue;
+            double z = 0.0;  // a site not stored, or off a finite patch: the flat
+            if (g.bounded) {
+                if (I >= g.row_lo && I <= g.row_hi && J >= g.column_lo && J <= g.column_hi)
+                    z = surface.spheres.z[static_cast<std::size_t>(g.patch_slot(I, J))];
+            } else if (const auto it = surface.slot_of_site.find(site_key(I, J));
+                       it != surface.slot_of_site.end()) {
+                z = surface.spheres.z[static_cast<std::size_t>(it->second)];
+            }
+            sum += z;
+            ++n;
+        }
+    }
+    return n > 0 ? sum / static_cast<double>(n) : surface_height_at(surface, x, y);
+}
+
 double crater_depth(const Surface& surface) {
     const auto& a = surface.spheres;
     double deepest = 0;

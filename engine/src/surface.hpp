@@ -191,6 +191,10 @@ void find_contacts(Surface& surface, double px, double py, double pz, double rea
 // point off a finite patch. Reads only. (The surface under an impact's aim, where an earlier
 // impact may have worn it: engine/src/impact_run.hpp.)
 double surface_height_at(const Surface& surface, double x, double y);
+// The mean height z over the lattice sites within `radius` of (x, y) horizontally, in site
+// order (a site not stored, or off a finite patch, counts as the flat, 0); with no site that
+// close, surface_height_at. Reads only. 0 exactly on a fresh flat.
+double mean_surface_height(const Surface& surface, double x, double y, double radius);
 
 // Wear volume a_s sum_i (z0 - z_i) (Eq. 6), summed in site order (so the same on a patch and
 // on the unbounded lattice, where the spheres not stored add exact zeros).
