@@ -516,6 +516,29 @@ TEST(scene_overrides, SupplyAMissingKeyOrTable) {
     EXPECT_EQ(*t.run.dt, 5e-9);
 }
 
+// KEY= (an empty value) removes the key: the scene file's patch becomes the unbounded lattice;
+// a required key removed is reported missing, by name; a key the file does not have is no
+// error (impact.aim: its default); an unknown key is refused as with a value.
+TEST(scene_overrides, EmptyValueRemovesTheKey) {
+    const Scene s = with_overrides({{"surface.rows", ""}, {"surface.columns", ""}});
+    EXPECT_FALSE(s.surface.rows.has_value());
+    EXPECT_FALSE(s.surface.columns.has_value());
+    EXPECT_TRUE(s.surface.unbounded());
+    std::string no_patch = with_line("rows", "");
+    no_patch.erase(no_patch.find("columns = 21\n"), 13);
+    EXPECT_EQ(s, wearsim::parse_scene(no_patch));
+    EXPECT_EQ(with_overrides({{"impact.aim", ""}}).impact.aim, (std::array<double, 2>{0, 0}));
+    auto e = parse_error(kBase, {{"surface.hardness", ""}});
+    EXPECT_EQ(e.key(), "surface.hardness");
+    EXPECT_NE(what(e).find("required key is missing"), std::string::npos) << what(e);
+    // removed, then given again: the last override wins
+    EXPECT_EQ(with_overrides({{"surface.hardness", ""}, {"surface.hardness", "2 GPa"}}).surface.hardness, 2e9);
+    e = parse_error(kBase, {{"run.dt", ""}});  // [run] had only dt: the table goes with it
+    EXPECT_EQ(e.key(), "run.dt");
+    e = parse_error(kBase, {{"surface.colour", ""}});
+    EXPECT_EQ(e.key(), "surface.colour");  // an unknown key, even to remove
+}
+
 TEST(scene_overrides, ErrorsNameTheKey) {
     auto e = parse_error(kBase, {{"surface.colour", "red"}});
     EXPECT_EQ(e.key(), "surface.colour");

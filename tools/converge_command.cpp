@@ -225,7 +225,7 @@ CLI::App* add_converge_command(CLI::App& app, ConvergeCommandOptions& o) {
     CLI::App* cmd = app.add_subcommand(
         "converge", "error against run time: ladders of time steps and surface resolutions");
     cmd->add_option("scene", o.scene, "scene file (TOML), an impact or a scratch")->required();
-    cmd->add_option("--set", o.sets, "override a scene key (repeatable)")->type_name("KEY=VALUE");
+    cmd->add_option("--set", o.sets, "override a scene key; KEY= removes it (repeatable)")->type_name("KEY=VALUE");
     cmd->add_option("--out,-o", o.out, "output directory (default: wearsim_out/<stem>_converge)");
     cmd->add_option("--dt-levels", o.dt_levels, "time-step rungs, halving (default 5)");
     cmd->add_option("--resolution-levels", o.resolution_levels,

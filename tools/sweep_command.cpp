@@ -101,7 +101,7 @@ CLI::App* add_sweep_command(CLI::App& app, SweepCommandOptions& o) {
                     "CSV file of cases: a header of scene keys, one row per parameter point "
                     "(combined with any --vary as one more axis, the slowest)")
         ->type_name("FILE.csv");
-    cmd->add_option("--set", o.sets, "override a scene key for every case (repeatable)")
+    cmd->add_option("--set", o.sets, "override a scene key for every case; KEY= removes it (repeatable)")
         ->type_name("KEY=VALUE")
         ->allow_extra_args(false);
     cmd->add_option("--out,-o", o.out, "output directory (results.csv, points.csv)")->required();

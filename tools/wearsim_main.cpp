@@ -308,7 +308,7 @@ int main(int argc, char** argv) {
         "run", "run an impact or scratch scene (one with [scratch]); results go to --out");
     run_cmd->add_option("scene", opt.scene, "scene file (TOML)")->required();
     run_cmd->add_option("--set", opt.sets,
-                        "override a scene key, e.g. --set surface.hardness=\"3 GPa\" (repeatable)")
+                        "override a scene key, e.g. --set surface.hardness=\"3 GPa\"; KEY= removes it (repeatable)")
         ->type_name("KEY=VALUE")
         ->allow_extra_args(false);
     run_cmd->add_option("--out,-o", opt.out,

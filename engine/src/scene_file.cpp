@@ -844,6 +844,13 @@ void apply_override(toml::table& root, const Override& o) {
     const Field* f = find_field(o.key);
     if (!f) throw unknown_key(o.key);
     const std::string table(f->table()), name(f->name());
+    if (o.value.empty()) {  // KEY= removes the key (a required one is then reported missing)
+        if (toml::table* t = root.get_as<toml::table>(table)) {
+            t->erase(name);
+            if (t->empty()) root.erase(table);  // an empty [indentation] would make a scratch
+        }
+        return;
+    }
     if (!root.contains(table)) root.insert(table, toml::table{});
     toml::table* t = root.get_as<toml::table>(table);
     if (!t) throw InputError(table, render(*root.get(table)), "a table [" + table + "]");

@@ -17,6 +17,13 @@ set(DIR ${CMAKE_CURRENT_SOURCE_DIR})
 set(TINY ${DIR}/tiny_valid.toml)
 set(WORK ${CMAKE_CURRENT_BINARY_DIR})
 
+# KEY= removes a key: without rows and columns the tiny scene runs on the unbounded lattice.
+add_test(NAME cli.run_tiny_scene_with_keys_removed
+  COMMAND ${CHECK} --status 0 --stdout "lattice .* unbounded" --out ${WORK}/out_removed
+    --files summary.json
+    -- $<TARGET_FILE:wearsim_cli> run ${TINY} --set surface.rows= --set surface.columns=
+    --out ${WORK}/out_removed
+  WORKING_DIRECTORY ${WORK})
 # wearsim_cli_test(NAME STATUS STDERR_REGEX ARGS...): `wearsim ARGS...` exits with STATUS and
 # its stderr matches STDERR_REGEX (write regexes as [=[...]=] so that CMake keeps backslashes).
 function(wearsim_cli_test name status regex)

@@ -25,7 +25,8 @@ double parse_quantity(std::string_view text, Dimension dimension, std::string_vi
 // One command-line override, `key=value` (e.g. surface.hardness="3 GPa").
 struct Override {
     std::string key;    // dotted, e.g. "surface.hardness"
-    std::string value;  // TOML value text ("\"3 GPa\"", "0.5", "[\"1 mm\", \"0 mm\"]") or bare text
+    std::string value;  // TOML value text ("\"3 GPa\"", "0.5", "[\"1 mm\", \"0 mm\"]") or bare text;
+                        // empty: remove the key (--set surface.rows= for the unbounded lattice)
 };
 Override parse_override(std::string_view key_equals_value);
 
