@@ -539,6 +539,17 @@ TEST(scene_overrides, EmptyValueRemovesTheKey) {
     EXPECT_EQ(e.key(), "surface.colour");  // an unknown key, even to remove
 }
 
+// A bare integer with no exact double (beyond 2^53) is a number like any other: an angle of
+// 1111111111111111903 rad is refused by name, not by a crash (fuzz_sweep_spec found it,
+// 2026-12-18); a length of that size is the nearest double.
+TEST(scene_overrides, HugeIntegersAreNumbers) {
+    auto e = parse_error(kBase, {{"impact.angle", "1111111111111111903"}});
+    EXPECT_EQ(e.key(), "impact.angle");
+    EXPECT_NE(what(e).find("radians"), std::string::npos) << what(e);
+    EXPECT_EQ(with_overrides({{"projectile.density", "1111111111111111903"}}).projectile.density,
+              1111111111111111903.0);
+}
+
 TEST(scene_overrides, ErrorsNameTheKey) {
     auto e = parse_error(kBase, {{"surface.colour", "red"}});
     EXPECT_EQ(e.key(), "surface.colour");

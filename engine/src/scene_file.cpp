@@ -199,7 +199,10 @@ double quantity(const toml::node& n, Dimension dim, std::string_view key,
     if (const auto* s = n.as_string())
         return quantity_from_text(s->get(), dim, key, /*unit_required=*/true, what);
     if (n.is_number()) {
-        const double v = n.value<double>().value();
+        // (toml++'s value<double>() is empty for an integer with no exact double, beyond 2^53:
+        // such a number is taken as the nearest double, and the range checks judge it)
+        const double v = n.is_integer() ? static_cast<double>(n.as_integer()->get())
+                                        : n.as_floating_point()->get();
         // A bare angle is in radians; 45 almost certainly meant 45 deg.
         if (dim == Dimension::angle && v > kHalfPi) {
             std::string why = "a bare number is in radians, and must be at most pi/2";
