@@ -162,10 +162,11 @@ TEST_P(GridVsBruteForce, UnboundedLatticeFindsThePatchsSpheres) {
     EXPECT_EQ(open.spheres.size(), 0u);
 }
 
-// surface_height_at: the stored height of the sphere nearest horizontally, against a brute-force
-// nearest over the patch at random points (each sphere lowered by its own amount), the same on
-// the unbounded lattice with those spheres stored, and 0 where nothing is stored.
-TEST(Lattice, SurfaceHeightIsThatOfTheNearestSphere) {
+// mean_surface_height: the mean stored height over the sites within the radius (at least one
+// spacing), against brute force over a patch whose every sphere is lowered by its own amount
+// (sites off the patch do not count), and the same on the unbounded lattice with some of those
+// spheres stored (the rest count as the flat, 0); 0 on a fresh flat.
+TEST(Lattice, MeanSurfaceHeightIsTheMeanOverTheDisc) {
     wearsim::SurfaceSpec spec;
     spec.rows = 15;
     spec.columns = 12;
@@ -175,48 +176,38 @@ TEST(Lattice, SurfaceHeightIsThatOfTheNearestSphere) {
     open.rows.reset();
     open.columns.reset();
     wearsim::Surface unbounded = wearsim::make_lattice_surface(open);
-    EXPECT_EQ(wearsim::surface_height_at(unbounded, 0.0, 0.0), 0.0);  // nothing stored yet
+    EXPECT_EQ(wearsim::mean_surface_height(unbounded, 0.3e-3, -0.2e-3, 1e-3), 0.0);
+    for (std::size_t i = 0; i < patch.spheres.size(); i += 3) {  // a third of them stored
+        const auto key = patch.spheres.site[i];
+        const std::int32_t slot = unbounded.add_site(wearsim::site_row(key), wearsim::site_column(key));
+        unbounded.spheres.z[static_cast<std::size_t>(slot)] = patch.spheres.z[i];
+    }
+    const double d = spec.spacing;
     std::mt19937_64 rng(5);
-    std::uniform_real_distribution<double> ux(-3e-3, 3e-3), uy(-2.5e-3, 2.5e-3);
-    for (int t = 0; t < 2000; ++t) {
-        const double x = ux(rng), y = uy(rng);
-        std::size_t best = 0;
-        double b2 = INFINITY;
+    std::uniform_real_distribution<double> ux(-3e-3, 3e-3), uy(-2.5e-3, 2.5e-3), ur(0.0, 2e-3);
+    for (int t = 0; t < 500; ++t) {
+        const double x = ux(rng), y = uy(rng), radius = ur(rng), r = std::max(radius, d);
+        double sum_patch = 0, sum_open = 0;
+        int n_patch = 0;
         for (std::size_t i = 0; i < patch.spheres.size(); ++i) {
             const double dx = x - patch.spheres.x[i], dy = y - patch.spheres.y[i];
-            if (dx * dx + dy * dy < b2) b2 = dx * dx + dy * dy, best = i;
+            if (!(dx * dx + dy * dy < r * r)) continue;
+            sum_patch += patch.spheres.z[i];
+            ++n_patch;
+            if (i % 3 == 0) sum_open += patch.spheres.z[i];
         }
-        ASSERT_EQ(wearsim::surface_height_at(patch, x, y), patch.spheres.z[best]) << x << " " << y;
-        const auto key = patch.spheres.site[best];
-        if (!unbounded.slot_of_site.count(key)) {
-            const std::int32_t slot =
-                unbounded.add_site(wearsim::site_row(key), wearsim::site_column(key));
-            unbounded.spheres.z[static_cast<std::size_t>(slot)] = patch.spheres.z[best];
-        }
-        ASSERT_EQ(wearsim::surface_height_at(unbounded, x, y), patch.spheres.z[best]);
+        ASSERT_GT(n_patch, 0) << "a disc of one spacing holds a site";  // (inside the patch)
+        ASSERT_DOUBLE_EQ(wearsim::mean_surface_height(patch, x, y, radius), sum_patch / n_patch);
+        // the unbounded lattice counts the disc's sites off the patch too (at 0)
+        int n_open = 0;
+        for (std::int64_t I = -30; I <= 30; ++I)
+            for (std::int64_t J = -30; J <= 30; ++J) {
+                const double dx = x - patch.lattice.x(I), dy = y - patch.lattice.y(I, J);
+                n_open += dx * dx + dy * dy < r * r;
+            }
+        ASSERT_DOUBLE_EQ(wearsim::mean_surface_height(unbounded, x, y, radius), sum_open / n_open);
     }
-    EXPECT_EQ(wearsim::surface_height_at(patch, 1.0, 0.0), 0.0);  // off the patch
-    EXPECT_EQ(wearsim::surface_height_at(patch, NAN, 0.0), 0.0);
-    // mean_surface_height: the mean over the sites within the radius, against brute force (in
-    // site order, which is the patch's storage order), and the nearest sphere's with none
-    for (int t = 0; t < 200; ++t) {
-        const double x = ux(rng), y = uy(rng), radius = 0.1e-3 + 1e-3 * std::abs(ux(rng));
-        double sum = 0;
-        int n = 0;
-        for (std::size_t i = 0; i < patch.spheres.size(); ++i) {
-            const double dx = x - patch.spheres.x[i], dy = y - patch.spheres.y[i];
-            if (dx * dx + dy * dy < radius * radius) sum += patch.spheres.z[i], ++n;
-        }
-        const double mean = wearsim::mean_surface_height(patch, x, y, radius);
-        if (n > 0)
-            ASSERT_DOUBLE_EQ(mean, sum / n) << x << " " << y << " " << radius;
-        else
-            ASSERT_EQ(mean, wearsim::surface_height_at(patch, x, y));
-    }
-    EXPECT_EQ(wearsim::mean_surface_height(patch, 0.0, 0.0, 1e-9),
-              wearsim::surface_height_at(patch, 0.0, 0.0));  // no site within 1 nm but one
-    wearsim::Surface fresh = wearsim::make_lattice_surface(open);
-    EXPECT_EQ(wearsim::mean_surface_height(fresh, 0.3e-3, -0.2e-3, 1e-3), 0.0);  // the flat
+    EXPECT_EQ(wearsim::mean_surface_height(patch, NAN, 0.0, 1e-3), 0.0);
 }
 
 TEST(Lattice, UnboundedSearchFarAwayOrNonFiniteFindsNothing) {

@@ -87,6 +87,29 @@ ClumpBody explicit_clump(const ProjectileSpec& p, const std::vector<BodySphere>&
 
 }  // namespace
 
+namespace {
+// The union's mass properties: for overlapping spheres an integration of some 20 ms, and one
+// impact asks for its clump several times (validation, the touch height, the mass of the time
+// step and of the resolution rule, the body itself), a sweep as often per case. The last
+// spheres' result is kept per thread: the same spheres give the same numbers, bit for bit.
+kernels::MassProperties union_mass_properties_of(const std::vector<BodySphere>& spheres) {
+    thread_local std::vector<BodySphere> last;
+    thread_local kernels::MassProperties last_result;
+    const auto same = [&] {
+        if (last.size() != spheres.size() || last.empty()) return false;
+        for (std::size_t k = 0; k < spheres.size(); ++k)
+            if (last[k].centre != spheres[k].centre || last[k].radius != spheres[k].radius)
+                return false;
+        return true;
+    };
+    if (!same()) {
+        last_result = kernels::sphere_union_mass_properties(spheres);
+        last = spheres;
+    }
+    return last_result;
+}
+}  // namespace
+
 ClumpBody make_clump(const Scene& s) {
     const ProjectileSpec& p = s.projectile;
     const std::vector<BodySphere> spheres = shape_spheres(p);
@@ -99,7 +122,7 @@ ClumpBody make_clump(const Scene& s) {
                              "spheres of finite centres and positive radii");
     ClumpBody c;
     if (p.mass) return explicit_clump(p, spheres);
-    const kernels::MassProperties m = kernels::sphere_union_mass_properties(spheres);
+    const kernels::MassProperties m = union_mass_properties_of(spheres);
     c.mass = p.density * m.volume;
     const kernels::PrincipalAxes axes = kernels::principal_axes(p.density * m.inertia);
     c.moments = axes.moments;

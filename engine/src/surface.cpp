@@ -141,63 +141,20 @@ double wear_volume(const Surface& surface) {
 
 namespace wearsim {
 
-double surface_height_at(const Surface& surface, double x, double y) {
-    const LatticeGeometry& g = surface.lattice;
-    if (!(std::isfinite(x) && std::isfinite(y)) || !(g.spacing > 0.0)) return 0.0;
-    const double lim = static_cast<double>(LatticeGeometry::kSiteLimit) - 2.0;
-    const double ic = std::round(x / g.row_pitch);
-    if (!(std::abs(ic) < lim)) return 0.0;
-    // the nearest site is in the row nearest to x or a neighbour of it, and within one site of
-    // the nearest in its row
-    std::int64_t best_i = 0, best_j = 0;
-    double best = std::numeric_limits<double>::infinity();
-    for (auto I = static_cast<std::int64_t>(ic) - 1; I <= static_cast<std::int64_t>(ic) + 1; ++I) {
-        const double jc = std::round((y - g.shift(I)) / g.spacing);
-        if (!(std::abs(jc) < lim)) return 0.0;
-        for (auto J = static_cast<std::int64_t>(jc) - 1; J <= static_cast<std::int64_t>(jc) + 1; ++J) {
-            const double dx = x - g.x(I), dy = y - g.y(I, J), d2 = dx * dx + dy * dy;
-            if (d2 < best) best = d2, best_i = I, best_j = J;
-        }
-    }
-    if (g.bounded) {
-        if (best_i < g.row_lo || best_i > g.row_hi || best_j < g.column_lo || best_j > g.column_hi)
-            return 0.0;
-        return surface.spheres.z[static_cast<std::size_t>(g.patch_slot(best_i, best_j))];
-    }
-    const auto it = surface.slot_of_site.find(site_key(best_i, best_j));
-    return it == surface.slot_of_site.end() ? 0.0 : surface.spheres.z[static_cast<std::size_t>(it->second)];
-}
-
 double mean_surface_height(const Surface& surface, double x, double y, double radius) {
     const LatticeGeometry& g = surface.lattice;
-    if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(radius)) || !(g.spacing > 0.0))
-        return 0.0;
-    const double lim = static_cast<double>(LatticeGeometry::kSiteLimit) - 2.0;
-    const double r2 = radius * radius;
-    const double i0 = std::floor((x - radius) / g.row_pitch), i1 = std::ceil((x + radius) / g.row_pitch);
-    if (!(radius > 0.0) || !(std::abs(i0) < lim && std::abs(i1) < lim)) return surface_height_at(surface, x, y);
     double sum = 0;
     std::int64_t n = 0;
-    for (auto I = static_cast<std::int64_t>(i0); I <= static_cast<std::int64_t>(i1); ++I) {
-        const double j0 = std::floor((y - g.shift(I) - radius) / g.spacing),
-                     j1 = std::ceil((y - g.shift(I) + radius) / g.spacing);
-        if (!(std::abs(j0) < lim && std::abs(j1) < lim)) return surface_height_at(surface, x, y);
-        for (auto J = static_cast<std::int64_t>(j0); J <= static_cast<std::int64_t>(j1); ++J) {
-            const double dx = x - g.x(I), dy = y - g.y(I, J);
-            if (!(dx * dx + dy * dy < r2)) continue;
-            double z = 0.0;  // a site not stored, or off a finite patch: the flat
-            if (g.bounded) {
-                if (I >= g.row_lo && I <= g.row_hi && J >= g.column_lo && J <= g.column_hi)
-                    z = surface.spheres.z[static_cast<std::size_t>(g.patch_slot(I, J))];
-            } else if (const auto it = surface.slot_of_site.find(site_key(I, J));
-                       it != surface.slot_of_site.end()) {
-                z = surface.spheres.z[static_cast<std::size_t>(it->second)];
-            }
-            sum += z;
-            ++n;
-        }
-    }
-    return n > 0 ? sum / static_cast<double>(n) : surface_height_at(surface, x, y);
+    for_each_site_within(g, x, y, std::max(radius, g.spacing), [&](std::int64_t I, std::int64_t J) {
+        if (g.bounded) {
+            sum += surface.spheres.z[static_cast<std::size_t>(g.patch_slot(I, J))];
+        } else if (const auto it = surface.slot_of_site.find(site_key(I, J));
+                   it != surface.slot_of_site.end()) {
+            sum += surface.spheres.z[static_cast<std::size_t>(it->second)];
+        }  // (else the flat: adds 0)
+        ++n;
+    });
+    return n > 0 ? sum / static_cast<double>(n) : 0.0;
 }
 
 double crater_depth(const Surface& surface) {
@@ -263,20 +220,10 @@ void clear_contact_state(Surface& surface, std::span<const std::int32_t> changed
 }
 
 void store_sites_within(Surface& surface, double x, double y, double radius) {
-    if (!surface.unbounded() || !(radius > 0.0)) return;
-    const LatticeGeometry& g = surface.lattice;
-    const double r2 = radius * radius;
-    const auto i0 = static_cast<std::int64_t>(std::floor((x - radius) / g.row_pitch)) - 1;
-    const auto i1 = static_cast<std::int64_t>(std::ceil((x + radius) / g.row_pitch)) + 1;
-    for (std::int64_t I = i0; I <= i1; ++I) {
-        const auto j0 = static_cast<std::int64_t>(std::floor((y - radius) / g.spacing)) - 1;
-        const auto j1 = static_cast<std::int64_t>(std::ceil((y + radius) / g.spacing)) + 1;
-        for (std::int64_t J = j0; J <= j1; ++J) {
-            const double dx = x - g.x(I), dy = y - g.y(I, J);
-            if (dx * dx + dy * dy < r2 && !surface.slot_of_site.contains(site_key(I, J)))
-                surface.add_site(I, J);
-        }
-    }
+    if (!surface.unbounded()) return;
+    for_each_site_within(surface.lattice, x, y, radius, [&](std::int64_t I, std::int64_t J) {
+        if (!surface.slot_of_site.contains(site_key(I, J))) surface.add_site(I, J);
+    });
 }
 
 namespace {

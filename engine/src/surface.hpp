@@ -186,14 +186,36 @@ void find_contacts(Surface& surface, double px, double py, double pz, double rea
     for_each_sphere_within(surface, px, py, pz, reach, [&](std::int32_t i) { out.push_back(i); });
 }
 
-// The height z of the sphere whose site is nearest to (x, y) horizontally (ties: the first in
-// site order), as stored now: 0 for a site of the unbounded lattice not stored yet, and for a
-// point off a finite patch. Reads only. (The surface under an impact's aim, where an earlier
-// impact may have worn it: engine/src/impact_run.hpp.)
-double surface_height_at(const Surface& surface, double x, double y);
-// The mean height z over the lattice sites within `radius` of (x, y) horizontally, in site
-// order (a site not stored, or off a finite patch, counts as the flat, 0); with no site that
-// close, surface_height_at. Reads only. 0 exactly on a fresh flat.
+// Calls f(I, J) for every lattice site whose centre is within `radius` of (x, y) horizontally
+// (distance^2 < radius^2), in site order; on a finite patch only its sites. Nothing for a
+// non-finite point or radius, or one beyond the unbounded lattice's site range.
+template <class F>
+void for_each_site_within(const LatticeGeometry& g, double x, double y, double radius, F&& f) {
+    if (!(std::isfinite(x) && std::isfinite(y) && std::isfinite(radius)) || !(radius > 0.0))
+        return;
+    const double lim = static_cast<double>(LatticeGeometry::kSiteLimit) - 2.0;
+    const double r2 = radius * radius;
+    // rows and sites widened by one on each side: a superset, which the distance test decides
+    const double i0 = std::floor((x - radius) / g.row_pitch) - 1.0,
+                 i1 = std::ceil((x + radius) / g.row_pitch) + 1.0;
+    const double j0 = std::floor((y - radius) / g.spacing) - 1.0,
+                 j1 = std::ceil((y + radius) / g.spacing) + 1.0;
+    if (!(std::abs(i0) < lim && std::abs(i1) < lim && std::abs(j0) < lim && std::abs(j1) < lim))
+        return;
+    for (auto I = static_cast<std::int64_t>(i0); I <= static_cast<std::int64_t>(i1); ++I) {
+        if (g.bounded && (I < g.row_lo || I > g.row_hi)) continue;
+        for (auto J = static_cast<std::int64_t>(j0); J <= static_cast<std::int64_t>(j1); ++J) {
+            if (g.bounded && (J < g.column_lo || J > g.column_hi)) continue;
+            const double dx = x - g.x(I), dy = y - g.y(I, J);
+            if (dx * dx + dy * dy < r2) f(I, J);
+        }
+    }
+}
+
+// The mean height z of the sites within `radius` of (x, y) horizontally, as stored now (a site
+// of the unbounded lattice not stored yet is at the flat, 0), over a disc of at least one
+// spacing in radius, which always holds a site. Reads only; 0 exactly on a fresh flat. (The
+// surface an impact meets, where earlier impacts may have worn it: engine/src/impact_run.hpp.)
 double mean_surface_height(const Surface& surface, double x, double y, double radius);
 
 // Wear volume a_s sum_i (z0 - z_i) (Eq. 6), summed in site order (so the same on a patch and
