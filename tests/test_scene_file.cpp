@@ -17,9 +17,12 @@
 #include "paper_scenes.hpp"
 #include "temp_path.hpp"
 #include "wearsim/error.hpp"
+#include "wearsim/impact.hpp"
 #include "wearsim/output.hpp"
 #include "wearsim/scene.hpp"
 #include "wearsim/scene_file.hpp"
+#include "wearsim/scratch.hpp"
+#include "wearsim/stream.hpp"
 
 namespace {
 
@@ -888,7 +891,7 @@ fit_window = ["1 mm", "5 mm"]
 record_every = 20
 )";
     const Scene scratch = wearsim::parse_scene(text);
-    ASSERT_TRUE(scratch.is_scratch());
+    ASSERT_EQ(scratch.kind(), wearsim::SceneKind::scratch);
     expect_round_trip(scratch);
     const std::vector<std::string> echoed = keys_of(wearsim::scene_to_toml(scratch));
     for (const std::string& key : wearsim::scene_keys()) {
@@ -928,6 +931,85 @@ TEST(scene_echo, RandomValuesRoundTripExactly) {
         wearsim::validate(s);
         expect_round_trip(s);
     }
+}
+
+// Scene::kind() of every kind of scene, from its tables: the scene files of scenes/ and
+// tests/cli/, a scene built in code, and each with overrides that make it another kind.
+TEST(scene_kind, EachSceneFileHasItsKind) {
+    using wearsim::SceneKind;
+    const std::string dir = WEARSIM_SOURCE_DIR "/";
+    const std::pair<const char*, SceneKind> files[] = {
+        {"scenes/paper_fig4_normal.toml", SceneKind::impact},
+        {"scenes/paper_fig5_oblique.toml", SceneKind::impact},
+        {"scenes/fig5_oblique_auto.toml", SceneKind::impact},
+        {"scenes/paper_fig10_scratch.toml", SceneKind::scratch},
+        {"scenes/paper_fig3_shear_hardness.toml", SceneKind::scratch},
+        {"scenes/stream_fig5.toml", SceneKind::stream},
+        {"tests/cli/tiny_valid.toml", SceneKind::impact},
+        {"tests/cli/tiny_scratch.toml", SceneKind::scratch},
+        {"tests/cli/tiny_stream.toml", SceneKind::stream}};
+    for (const auto& [file, kind] : files) {
+        const Scene s = wearsim::load_scene(dir + file);
+        EXPECT_EQ(s.kind(), kind) << file;
+        EXPECT_EQ(wearsim::parse_scene(wearsim::scene_to_toml(s)).kind(), kind) << file;  // echo
+    }
+    EXPECT_EQ(Scene{}.kind(), SceneKind::impact);  // the paper's defaults: one impact
+    // the other projectiles and surfaces of an impact are impacts
+    EXPECT_EQ(wearsim::load_scene(dir + "tests/cli/tiny_valid.toml", {{"projectile.shape", "dimer"}}).kind(),
+              SceneKind::impact);
+    EXPECT_EQ(wearsim::load_scene(dir + "tests/cli/tiny_valid.toml",
+                                  {{"surface.elasticity", "half_space"}}).kind(),
+              SceneKind::impact);
+    // a [scratch] table (its loads) makes an impact file a scratch, once its [impact] is removed
+    EXPECT_EQ(with_overrides_of(kBase, {{"impact.speed", ""}, {"impact.angle", ""},
+                                        {"scratch.loads", "[\"1 kN\"]"},
+                                        {"scratch.distance", "\"1 mm\""}}).kind(),
+              SceneKind::scratch);
+    EXPECT_STREQ(wearsim::scene_kind_name(SceneKind::impact), "impact");
+    EXPECT_STREQ(wearsim::scene_kind_name(SceneKind::scratch), "scratch");
+    EXPECT_STREQ(wearsim::scene_kind_name(SceneKind::stream), "stream");
+}
+
+// A scene built in code holds what a file cannot: validate refuses tables of two kinds, and
+// a scratch without its indentation (or an indentation without a scratch).
+TEST(scene_kind, ValidateRefusesTheTablesOfTwoKinds) {
+    using wearsim::SceneKind;
+    const Scene stream = wearsim::load_scene(WEARSIM_SOURCE_DIR "/tests/cli/tiny_stream.toml");
+    const Scene scratch = wearsim::load_scene(WEARSIM_SOURCE_DIR "/tests/cli/tiny_scratch.toml");
+    ASSERT_NO_THROW(wearsim::validate(stream));
+    ASSERT_NO_THROW(wearsim::validate(scratch));
+    Scene both = stream;
+    both.indentation = scratch.indentation;
+    both.scratch = scratch.scratch;
+    EXPECT_EQ(both.kind(), SceneKind::stream);  // the stream's tables decide; validate refuses it
+    EXPECT_EQ(validate_error(both).key(), "scratch");
+    EXPECT_NE(what(validate_error(both)).find("a scene is one kind"), std::string::npos);
+    Scene no_indentation = scratch;
+    no_indentation.indentation.reset();
+    EXPECT_EQ(no_indentation.kind(), SceneKind::scratch);
+    EXPECT_EQ(validate_error(no_indentation).key(), "indentation");
+    Scene indentation_only = scratch;
+    indentation_only.scratch.reset();
+    EXPECT_EQ(indentation_only.kind(), SceneKind::impact);  // an indentation is not a kind
+    EXPECT_EQ(validate_error(indentation_only).key(), "scratch");
+}
+
+// Each protocol's entry point takes its own kind and refuses the others by name.
+TEST(scene_kind, EachRunTakesItsOwnKind) {
+    using wearsim::SceneKind;
+    const Scene impact = wearsim::load_scene(WEARSIM_SOURCE_DIR "/tests/cli/tiny_valid.toml");
+    const Scene stream = wearsim::load_scene(WEARSIM_SOURCE_DIR "/tests/cli/tiny_stream.toml");
+    const Scene scratch = wearsim::load_scene(WEARSIM_SOURCE_DIR "/tests/cli/tiny_scratch.toml");
+    EXPECT_EQ(error_of([&] { wearsim::run_impact(scratch); }).key(), "scratch");
+    EXPECT_EQ(error_of([&] { wearsim::run_impact(stream); }).key(), "stream");
+    EXPECT_EQ(error_of([&] { wearsim::run_stream(impact); }).key(), "stream");
+    EXPECT_EQ(error_of([&] { wearsim::run_stream(scratch); }).key(), "stream");
+    EXPECT_EQ(error_of([&] { wearsim::run_scratch_study(impact); }).key(), "scratch");
+    EXPECT_EQ(error_of([&] { wearsim::run_scratch_study(stream); }).key(), "scratch");
+    // impact k of a stream is an impact scene
+    const Scene first = wearsim::stream_impact_scene(stream, 1);
+    EXPECT_EQ(first.kind(), SceneKind::impact);
+    EXPECT_NO_THROW(wearsim::validate(first));
 }
 
 // surface.rows and surface.columns: both (a finite patch) or neither (the unbounded lattice,

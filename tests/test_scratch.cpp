@@ -690,7 +690,7 @@ std::string error_of(const std::vector<wearsim::Override>& o, std::string* key =
 
 TEST(ScratchScene, ParsesWithUnits) {
     const wearsim::Scene s = wearsim::parse_scene(kScratchScene);
-    ASSERT_TRUE(s.is_scratch());
+    ASSERT_EQ(s.kind(), wearsim::SceneKind::scratch);
     EXPECT_EQ(s.scratch->loads, (std::vector<double>{2000, 5000}));
     EXPECT_DOUBLE_EQ(*s.scratch->distance, 0.01);
     EXPECT_DOUBLE_EQ(*s.indentation->dt, 2e-6);

@@ -342,7 +342,7 @@ TEST(Stream, SceneFileKeysAndErrors) {
     base.replace(base.find("impacts = 30"), 12, "impacts = 40");
     base = "[run]\ndt = \"auto\"\n" + base;  // (the [stream] table last: keys are added to it)
     const Scene s = wearsim::parse_scene(base + "area = [\"4 mm\", \"2 mm\"]\n", {{"stream.seed", "9"}});
-    ASSERT_TRUE(s.is_stream());
+    ASSERT_EQ(s.kind(), wearsim::SceneKind::stream);
     EXPECT_EQ(s.stream->impacts, 40);
     EXPECT_EQ((*s.stream->area)[0], 4e-3);
     EXPECT_EQ((*s.stream->area)[1], 2e-3);

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <fstream>
+#include <stdexcept>
 #include <string>
 
 #include "files.hpp"
@@ -253,25 +254,34 @@ int run_converge_command(const ConvergeCommandOptions& o) {
     detail::prepare_output_directory(out);
     const ConvergeStudy study = run_convergence(scene, options);
     write_csv(out / "converge.csv", study);
-    if (scene.is_scratch())
-        std::printf("wearsim converge: %s (scratch, %zu loads)\n", o.scene.string().c_str(),
-                    scene.scratch->loads.size());
-    else
+    const std::string title = o.scene.stem().string() + ": error against run time";
+    const char* plots = "";
+    switch (scene.kind()) {
+    case SceneKind::impact:
         std::printf("wearsim converge: %s (%d aims per rung)\n", o.scene.string().c_str(),
                     o.aims > 0 ? o.aims : 1);
-    if (scene.is_scratch())
-        print_scratch_table(study);
-    else
         print_impact_table(study);
-    print_auto_check(scene, study);
-    if (o.plot) {
-        write_plot(out, study, o.scene.stem().string() + ": error against run time",
-                   scene.is_scratch());
-        if (!scene.is_scratch()) write_quantity_plot(out, study, o.scene.stem().string());
+        print_auto_check(scene, study);
+        if (o.plot) {
+            write_plot(out, study, title, false);
+            write_quantity_plot(out, study, o.scene.stem().string());
+            plots = ", converge.png, converge_quantities.png";
+        }
+        break;
+    case SceneKind::scratch:
+        std::printf("wearsim converge: %s (scratch, %zu loads)\n", o.scene.string().c_str(),
+                    scene.scratch->loads.size());
+        print_scratch_table(study);
+        print_auto_check(scene, study);
+        if (o.plot) {
+            write_plot(out, study, title, true);
+            plots = ", converge.png";
+        }
+        break;
+    case SceneKind::stream:  // refused by check_convergence_options
+        throw std::logic_error("wearsim converge: a stream scene");
     }
-    std::printf("  results in %s (converge.csv%s)\n", out.string().c_str(),
-                o.plot ? (scene.is_scratch() ? ", converge.png" : ", converge.png, converge_quantities.png")
-                       : "");
+    std::printf("  results in %s (converge.csv%s)\n", out.string().c_str(), plots);
     return 0;
 }
 

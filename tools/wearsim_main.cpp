@@ -247,22 +247,8 @@ int run_stream_scene(const RunOptions& opt, const wearsim::Scene& scene, const f
     return ok;
 }
 
-int run(const RunOptions& opt) {
-    std::vector<wearsim::Override> overrides;
-    for (const std::string& s : opt.sets) overrides.push_back(wearsim::parse_override(s));
-    if (opt.vtk) overrides.push_back({"output.vtk", "true"});
-    const wearsim::Scene scene = wearsim::load_scene(opt.scene, overrides);
-
-    const fs::path out = opt.out.empty() ? fs::path("wearsim_out") / opt.scene.stem() : opt.out;
-    if (opt.threads != 0 && !scene.is_stream())
-        throw wearsim::InputError("--threads", std::to_string(opt.threads),
-                                  "a stream scene (one with [stream]): an impact runs on one "
-                                  "thread, a scratch study on all cores");
-    prepare_output(out);
-    for (const std::string& w : wearsim::scene_warnings(scene))
-        std::fprintf(stderr, "wearsim: warning: %s\n", w.c_str());
-    if (scene.is_scratch()) return run_scratch_scene(opt, scene, out);
-    if (scene.is_stream()) return run_stream_scene(opt, scene, out);
+// An impact: history.csv while it runs, then surface.csv (and VTK), summary.json last.
+int run_impact_scene(const RunOptions& opt, const wearsim::Scene& scene, const fs::path& out) {
     wearsim::ImpactResult result;
     std::optional<wearsim::VtkRecorder> vtk;
     {
@@ -284,6 +270,30 @@ int run(const RunOptions& opt) {
     if (const std::string w = wearsim::resolution_warning(scene, result); !w.empty())
         std::fprintf(stderr, "wearsim: warning: %s\n", w.c_str());
     return ok;
+}
+
+int run(const RunOptions& opt) {
+    std::vector<wearsim::Override> overrides;
+    for (const std::string& s : opt.sets) overrides.push_back(wearsim::parse_override(s));
+    if (opt.vtk) overrides.push_back({"output.vtk", "true"});
+    const wearsim::Scene scene = wearsim::load_scene(opt.scene, overrides);
+
+    const fs::path out = opt.out.empty() ? fs::path("wearsim_out") / opt.scene.stem() : opt.out;
+    int (*run_scene)(const RunOptions&, const wearsim::Scene&, const fs::path&) = nullptr;
+    bool threads = false;  // --threads applies
+    switch (scene.kind()) {
+    case wearsim::SceneKind::impact: run_scene = run_impact_scene; break;
+    case wearsim::SceneKind::scratch: run_scene = run_scratch_scene; break;
+    case wearsim::SceneKind::stream: run_scene = run_stream_scene; threads = true; break;
+    }
+    if (opt.threads != 0 && !threads)
+        throw wearsim::InputError("--threads", std::to_string(opt.threads),
+                                  "a stream scene (one with [stream]): an impact runs on one "
+                                  "thread, a scratch study on all cores");
+    prepare_output(out);
+    for (const std::string& w : wearsim::scene_warnings(scene))
+        std::fprintf(stderr, "wearsim: warning: %s\n", w.c_str());
+    return run_scene(opt, scene, out);
 }
 
 int fail(Exit status, const char* what, const std::string& message) {

@@ -6,6 +6,7 @@
 #include <tbb/task_arena.h>
 
 #include <cmath>
+#include <stdexcept>
 
 #include "text.hpp"
 #include "wearsim/error.hpp"
@@ -190,7 +191,12 @@ void add_ladders(ConvergeStudy& study, const std::string& name,
                  const std::vector<std::vector<ConvergeRung>>& levels, const Scene& scene,
                  double ratio) {
     if (levels.empty()) return;  // a ladder of no rungs is left out
-    const bool scratch = scene.is_scratch();
+    bool scratch = false;  // a ladder per load
+    switch (scene.kind()) {
+    case SceneKind::impact: break;
+    case SceneKind::scratch: scratch = true; break;
+    case SceneKind::stream: throw std::logic_error("add_ladders: a stream scene");  // refused before
+    }
     const std::size_t count = scratch ? scene.scratch->loads.size() : 1;
     for (std::size_t k = 0; k < count; ++k) {
         ConvergeLadder l;
@@ -212,10 +218,19 @@ const ConvergeLadder& ConvergeStudy::ladder(const std::string& name, double load
 
 void check_convergence_options(const Scene& input, const ConvergeOptions& o) {
     validate(input);
-    if (input.is_stream())
+    switch (input.kind()) {
+    case SceneKind::impact: break;
+    case SceneKind::scratch:
+        if (o.aims > 0)
+            throw InputError("--aims", std::to_string(o.aims),
+                             "0 for a scratch scene (a scratch averages over the lattice along its "
+                             "path; its start is indentation.aim)");
+        break;
+    case SceneKind::stream:
         throw InputError("stream", "", "an impact or scratch scene: wearsim converge runs ladders "
                                        "of single runs (converge one impact of the stream: its "
                                        "mean impact as an [impact] scene)");
+    }
     // surface.sphere_radius = "auto": the ladders start from the lattice the rule chose
     const Scene scene = resolve_lattice(input);
     if (o.dt_levels < 0 || o.dt_levels > 12)
@@ -247,10 +262,6 @@ void check_convergence_options(const Scene& input, const ConvergeOptions& o) {
         }
     }
     if (o.aims < 0) throw InputError("--aims", std::to_string(o.aims), "a number >= 0");
-    if (scene.is_scratch() && o.aims > 0)
-        throw InputError("--aims", std::to_string(o.aims),
-                         "0 for a scratch scene (a scratch averages over the lattice along its "
-                         "path; its start is indentation.aim)");
 }
 
 ConvergeStudy run_convergence(const Scene& input, const ConvergeOptions& o) {
@@ -258,8 +269,12 @@ ConvergeStudy run_convergence(const Scene& input, const ConvergeOptions& o) {
     // surface.sphere_radius = "auto": the ladders start from the lattice the rule chose
     const Scene scene = resolve_lattice(input);
     auto rung = [&](const Scene& s, const std::string& ladder, int level) {
-        return s.is_scratch() ? run_scratch_rung(s, o, ladder, level)
-                              : std::vector<ConvergeRung>{run_rung(s, o, ladder, level)};
+        switch (s.kind()) {
+        case SceneKind::scratch: return run_scratch_rung(s, o, ladder, level);
+        case SceneKind::impact: break;
+        case SceneKind::stream: throw std::logic_error("run_convergence: a stream scene");  // refused
+        }
+        return std::vector<ConvergeRung>{run_rung(s, o, ladder, level)};
     };
     ConvergeStudy study;
     const double dt0 = time_step(scene);
@@ -307,8 +322,13 @@ std::vector<AutoStepCheck> check_auto_time_step(const Scene& scene, ConvergeOpti
         c.status = r.status;
         for (const ConvergeRung& x : l.rungs)
             if (x.status != "ok" && c.status == "ok") c.status = x.status;
-        c.value = s.is_scratch() ? r.wear_rate : r.wear_volume;
-        c.error = s.is_scratch() ? r.error_wear_rate : r.error_wear_volume;
+        switch (s.kind()) {  // (a stream is refused by run_convergence)
+        case SceneKind::scratch: c.value = r.wear_rate; c.error = r.error_wear_rate; break;
+        case SceneKind::impact: case SceneKind::stream:
+            c.value = r.wear_volume;
+            c.error = r.error_wear_volume;
+            break;
+        }
         c.error_lateral_force = r.error_lateral_force;
         c.observed_order = l.observed_order;
         c.richardson = l.richardson;

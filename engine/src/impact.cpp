@@ -24,10 +24,16 @@ ImpactResult run_impact(const Scene& scene, HistoryObserver* history) {
 
 ImpactResult run_impact(const Scene& input, Workspace& workspace, HistoryObserver* history) {
     validate(input);
-    if (input.is_stream())  // (its [impact] part is unset: the stream draws it per impact)
+    switch (input.kind()) {
+    case SceneKind::impact: break;
+    case SceneKind::scratch:
+        throw InputError("scratch", "", "an impact scene (no [scratch] table): a scratch scene runs "
+                                        "with wearsim::run_scratch_study");
+    case SceneKind::stream:  // (its [impact] part is unset: the stream draws it per impact)
         throw InputError("stream", "", "an impact scene (no [stream] table): a stream runs with "
                                        "wearsim::run_stream, or impact k alone with "
                                        "run_impact(stream_impact_scene(scene, k))");
+    }
     const Scene scene = resolve_lattice(input);  // r_s and d of surface.sphere_radius = "auto"
     if (!workspace.storage_) workspace.storage_ = std::make_unique<Workspace::Storage>();
     return detail::with_laws(scene, [&](const auto& laws) {

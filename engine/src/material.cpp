@@ -240,7 +240,11 @@ Scene resolve_lattice(const Scene& scene) {
 double auto_time_step(const Scene& s) {
     const ContactMaterial cm = contact_material(s);
     const auto normal = kernels::HertzNormal::from(cm.effective_modulus, cm.effective_radius);
-    return s.is_scratch() ? scratch_time_step(s, normal) : impact_time_step(s, cm, normal);
+    switch (s.kind()) {
+    case SceneKind::scratch: return scratch_time_step(s, normal);
+    case SceneKind::impact: case SceneKind::stream: break;  // (a stream's: of its scene's impact)
+    }
+    return impact_time_step(s, cm, normal);
 }
 
 double particle_mass(const Scene& s) {

@@ -239,7 +239,8 @@ void validate_scratch(const Scene& scene) {
 
 std::vector<std::string> scene_warnings(const Scene& scene) {
     std::vector<std::string> w;
-    if (scene.is_scratch() && scene.surface.shear_hardness_ratio >= scene.surface.friction) {
+    if (scene.kind() == SceneKind::scratch &&
+        scene.surface.shear_hardness_ratio >= scene.surface.friction) {
         w.push_back("surface.shear_hardness_ratio = " + number(scene.surface.shear_hardness_ratio) +
                     " is not below surface.friction = " + number(scene.surface.friction) +
                     ": scratching without indentation is then impossible (paper Sec. 3.1), "
@@ -268,10 +269,14 @@ void validate_auto_lattice(const Scene& scene) {
     finite("surface.spacing_ratio", s.spacing_ratio, "");
     require(s.spacing_ratio >= 2.0, "surface.spacing_ratio", [&] { return number(s.spacing_ratio); },
             [] { return "a ratio d / r_s >= 2 (closer spheres would overlap); the paper's is 2.4"; });
-    require(!scene.is_scratch(), "surface.sphere_radius", [] { return std::string("auto"); }, [] {
-        return std::string("a length in a scratch scene (the automatic lattice is calibrated on "
-                           "impacts: docs/accuracy.md, Automatic resolution)");
-    });
+    switch (scene.kind()) {
+    case SceneKind::impact: break;
+    case SceneKind::scratch:
+        throw InputError("surface.sphere_radius", "auto",
+                         "a length in a scratch scene (the automatic lattice is calibrated on "
+                         "impacts: docs/accuracy.md, Automatic resolution)");
+    case SceneKind::stream: break;  // refused by validate_stream, before this
+    }
     require(s.unbounded(), s.rows ? "surface.rows" : "surface.columns",
             [&] { return std::to_string(s.rows.value_or(*s.columns)); }, [] {
                 return std::string("no surface.rows or surface.columns with sphere_radius = "
@@ -387,13 +392,17 @@ static void validate_clump(const Scene& scene) {
     const bool builtin = p.shape == "dimer" || p.shape == "tetrahedron";
     require(builtin || !p.spheres.empty(), "projectile.shape", detail::quote(p.shape),
             "\"sphere\", \"dimer\", \"tetrahedron\" or a CSV file of at least one sphere");
-    require(!scene.is_scratch(), "projectile.shape", detail::quote(p.shape),
-            "\"sphere\" in a scratch scene (clumps are impact projectiles)");
+    switch (scene.kind()) {
+    case SceneKind::impact: break;
+    case SceneKind::scratch:
+        throw InputError("projectile.shape", detail::quote(p.shape),
+                         "\"sphere\" in a scratch scene (clumps are impact projectiles)");
+    case SceneKind::stream:  // (a stream's footprints bound a sphere's travel, from projectile.radius)
+        throw InputError("projectile.shape", detail::quote(p.shape),
+                         "\"sphere\" in a stream scene (streams of clumps are not supported yet)");
+    }
     require(scene.model.elasticity != SurfaceElasticity::half_space, "projectile.shape",
             detail::quote(p.shape), "\"sphere\" with surface.elasticity = \"half_space\"");
-    // (a stream's footprints bound a sphere's travel, from projectile.radius)
-    require(!scene.is_stream(), "projectile.shape", detail::quote(p.shape),
-            "\"sphere\" in a stream scene (streams of clumps are not supported yet)");
     for (double w : p.spin) finite("projectile.spin", w, "rad/s");
     if (!p.orientation_random) {
         const auto& a = p.orientation_axis;
@@ -407,7 +416,59 @@ static void validate_clump(const Scene& scene) {
     (void)detail::make_clump(scene);  // radii, mass and inertia (InputError naming the shape)
 }
 
+// The [impact] table of an impact scene.
+static void validate_impact(const Scene& scene) {
+    const ImpactSpec& im = scene.impact;
+    positive("impact.speed", im.speed, "m/s");
+    const auto angle = [&] { return degrees(im.angle); };
+    require(std::isfinite(im.angle), "impact.angle", angle, [] { return "a finite value"; });
+    // pi/2 computed another way (90 * pi / 180, ...) may be an ulp above kHalfPi: accept it.
+    require(im.angle > 0.0 && im.angle <= kHalfPi * (1.0 + 1e-12), "impact.angle", angle, [] {
+        return "an angle in (0, 90] deg from the surface plane (90 deg is normal impact)";
+    });
+    check_aim("impact.aim", im.aim, scene.surface);
+}
+
+// The [run] table.
+static void validate_run(const RunSpec& r) {
+    if (r.dt) positive("run.dt", *r.dt, "s");
+    non_negative("run.start_gap", r.start_gap, "m");
+    at_least<std::int64_t>("run.max_steps", r.max_steps, 1);
+    at_least("run.history_every", r.history_every, 1);
+    at_least("run.vtk_every", r.vtk_every, 0);
+    finite("run.tolerance", r.tolerance, "");
+    require(r.tolerance >= 1e-6 && r.tolerance <= 0.1, "run.tolerance",
+            [&] { return number(r.tolerance); },
+            [] { return "a relative error from 1e-6 to 0.1 (the target of dt = \"auto\")"; });
+    finite("run.resolution_tolerance", r.resolution_tolerance, "");
+    require(r.resolution_tolerance > 0 && r.resolution_tolerance <= 1, "run.resolution_tolerance",
+            [&] { return number(r.resolution_tolerance); },
+            [] { return "a relative error in (0, 1] (results estimated above it are flagged "
+                        "under-resolved)"; });
+}
+
+const char* scene_kind_name(SceneKind kind) {
+    switch (kind) {
+    case SceneKind::impact: return "impact";
+    case SceneKind::scratch: return "scratch";
+    case SceneKind::stream: return "stream";
+    }
+    return "?";  // (not a SceneKind)
+}
+
 void validate(const Scene& scene) {
+    // The tables of one kind, as a scene file has them (scene_file.cpp refuses the others); a
+    // scene built in code may hold any of the optionals.
+    if (scene.stream && (scene.scratch || scene.indentation))
+        throw InputError(scene.scratch ? "scratch" : "indentation", "",
+                         "no [indentation] or [scratch] table in a stream scene (one with "
+                         "[stream]): a scene is one kind");
+    if (scene.scratch && !scene.indentation)
+        throw InputError("indentation", "", "an [indentation] table in a scratch scene "
+                                            "(Scene::indentation: each scratch starts from its states)");
+    if (scene.indentation && !scene.scratch)
+        throw InputError("scratch", "", "a [scratch] table with loads: the indentation runs "
+                                        "to the scratch loads");
     const SurfaceSpec& s = scene.surface;
     positive("surface.sphere_radius", s.sphere_radius, "m");
     positive("surface.spacing", s.spacing, "m");
@@ -452,42 +513,23 @@ void validate(const Scene& scene) {
     if (p.poisson_ratio) poisson("projectile.poisson_ratio", *p.poisson_ratio);
     validate_clump(scene);
 
-    const ImpactSpec& im = scene.impact;
-    if (scene.is_stream()) {
-        validate_stream(scene);
-    } else {
-    positive("impact.speed", im.speed, "m/s");
-    const auto angle = [&] { return degrees(im.angle); };
-    require(std::isfinite(im.angle), "impact.angle", angle, [] { return "a finite value"; });
-    // pi/2 computed another way (90 * pi / 180, ...) may be an ulp above kHalfPi: accept it.
-    require(im.angle > 0.0 && im.angle <= kHalfPi * (1.0 + 1e-12), "impact.angle", angle, [] {
-        return "an angle in (0, 90] deg from the surface plane (90 deg is normal impact)";
-    });
-    check_aim("impact.aim", im.aim, scene.surface);
+    // The kind's own tables, each in file order after [projectile]: [impact] or [stream], then
+    // [run]; [run], then [indentation] and [scratch].
+    switch (scene.kind()) {
+    case SceneKind::impact: validate_impact(scene); validate_run(scene.run); break;
+    case SceneKind::scratch: validate_run(scene.run); validate_scratch(scene); break;
+    case SceneKind::stream: validate_stream(scene); validate_run(scene.run); break;
     }
-
-    const RunSpec& r = scene.run;
-    if (r.dt) positive("run.dt", *r.dt, "s");
-    non_negative("run.start_gap", r.start_gap, "m");
-    at_least<std::int64_t>("run.max_steps", r.max_steps, 1);
-    at_least("run.history_every", r.history_every, 1);
-    at_least("run.vtk_every", r.vtk_every, 0);
-    finite("run.tolerance", r.tolerance, "");
-    require(r.tolerance >= 1e-6 && r.tolerance <= 0.1, "run.tolerance",
-            [&] { return number(r.tolerance); },
-            [] { return "a relative error from 1e-6 to 0.1 (the target of dt = \"auto\")"; });
-    finite("run.resolution_tolerance", r.resolution_tolerance, "");
-    require(r.resolution_tolerance > 0 && r.resolution_tolerance <= 1, "run.resolution_tolerance",
-            [&] { return number(r.resolution_tolerance); },
-            [] { return "a relative error in (0, 1] (results estimated above it are flagged "
-                        "under-resolved)"; });
-    if (scene.is_scratch()) validate_scratch(scene);
     if (s.sphere_radius_auto) validate_auto_lattice(scene);  // (needs the rest valid)
     if (scene.model.elasticity == SurfaceElasticity::half_space) {
         const auto name = [] { return std::string("\"half_space\""); };
-        require(!scene.is_scratch(), "surface.elasticity", name, [] {
-            return std::string("\"none\" in a scratch scene (the half-space runs impacts so far)");
-        });
+        switch (scene.kind()) {
+        case SceneKind::impact: break;
+        case SceneKind::scratch:
+            throw InputError("surface.elasticity", name(),
+                             "\"none\" in a scratch scene (the half-space runs impacts so far)");
+        case SceneKind::stream: break;  // refused by validate_stream, before this
+        }
         require(scene.model.flow_rule == FlowRule::paper, "wear.flow_rule",
                 [&] { return detail::quote(model_name(kFlowRules, scene.model.flow_rule)); },
                 [] { return std::string("\"paper\" with surface.elasticity = \"half_space\" (its "

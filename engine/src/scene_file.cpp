@@ -918,8 +918,13 @@ Scene to_scene(const toml::table& root) {
 
 toml::table scene_table(const Scene& scene) {
     toml::table root;
+    bool impact_table = false;  // (a scratch's and a stream's [impact] is unset)
+    switch (scene.kind()) {
+    case SceneKind::impact: impact_table = true; break;
+    case SceneKind::scratch: case SceneKind::stream: break;
+    }
     for (const Field& f : fields()) {
-        if ((scene.is_scratch() || scene.is_stream()) && f.table() == "impact") continue;  // one or the other
+        if (!impact_table && f.table() == "impact") continue;
         const std::string table(f.table());
         if (!root.contains(table)) root.insert(table, toml::table{});
         f.conversion.get(scene, *root.get_as<toml::table>(table), std::string(f.name()));

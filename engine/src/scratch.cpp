@@ -120,8 +120,8 @@ double indentation_dt(const Scene& s) {
 
 void check_scratch_scene(const Scene& scene) {
     validate(scene);
-    if (!scene.is_scratch())
-        throw InputError("scratch", "", "a [scratch] table: this is an impact scene");
+    if (scene.kind() != SceneKind::scratch)
+        throw InputError("scratch", "", "a [scratch] table: this is not a scratch scene");
 }
 
 }  // namespace

@@ -112,7 +112,8 @@ std::array<double, 2> roughness(const std::vector<double>& z, const Surface& sur
 }  // namespace
 
 Scene stream_impact_scene(const Scene& stream_scene, std::int64_t k) {
-    if (!stream_scene.stream) throw InputError("stream", "", "a [stream] table: this is not a stream scene");
+    if (stream_scene.kind() != SceneKind::stream)
+        throw InputError("stream", "", "a [stream] table: this is not a stream scene");
     const StreamSpec& st = *stream_scene.stream;
     Scene s = stream_scene;
     s.stream.reset();
@@ -214,7 +215,7 @@ constexpr std::int64_t kWindowPerThread = 64;
 
 StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
     validate(scene);
-    if (!scene.is_stream())
+    if (scene.kind() != SceneKind::stream)
         throw InputError("stream", "", "a [stream] table: this is not a stream scene");
     const auto t0 = std::chrono::steady_clock::now();
     const StreamSpec& st = *scene.stream;

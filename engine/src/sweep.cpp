@@ -372,10 +372,13 @@ SweepPlan::SweepPlan(fs::path scene, std::vector<Override> base, std::vector<Swe
     base_spacing_ = base_scene.surface.spacing;
     scene_text_ = read_text_file(scene_path_);
     scene_template_ = std::make_shared<const SceneTemplate>(scene_text_, scene_path_.string());
-    if (base_scene.is_scratch())
+    switch (base_scene.kind()) {
+    case SceneKind::impact: stream_ = false; break;
+    case SceneKind::scratch:
         throw InputError(scene_path_.string(), "",
                          "an impact scene: a sweep runs impacts, and this scene has a [scratch] table");
-    stream_ = base_scene.is_stream();
+    case SceneKind::stream: stream_ = true; break;
+    }
     if (stream_ && aims_ > 0)
         throw InputError("--aims", std::to_string(aims_),
                          "0 for a stream scene (a stream draws its own aims: stream.area, stream.seed)");

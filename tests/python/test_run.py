@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 import wearsim
-from conftest import CLI, FIG4, FIG5, TINY, cli, read_csv, read_json
+from conftest import CLI, FIG4, FIG5, SCENES, TINY, TINY_SCRATCH, cli, read_csv, read_json
 
 
 def without_wall_time(d):
@@ -133,6 +133,19 @@ def test_scene_round_trips_and_from_dict_equals_the_file(work):
     s2 = scene.set({"impact.speed": "40 m/s"})
     assert s2.path == scene.path and s2.overrides[-1] == ("impact.speed", "40 m/s")
     assert s2["impact.speed"] == 40 and s2["impact.angle"] == scene["impact.angle"]
+
+
+def test_scene_kind_of_each_scene_type():
+    stream = wearsim.load_scene(os.path.join(SCENES, "stream_fig5.toml"))
+    for scene, kind in [(wearsim.load_scene(TINY), "impact"), (wearsim.load_scene(FIG5), "impact"),
+                        (wearsim.load_scene(TINY, set={"projectile.shape": "dimer"}), "impact"),
+                        (wearsim.load_scene(TINY_SCRATCH), "scratch"), (stream, "stream")]:
+        assert scene.kind == kind
+        assert scene.is_scratch == (kind == "scratch") and scene.is_stream == (kind == "stream")
+        assert "(%s)" % kind in repr(scene)
+        assert wearsim.Scene.from_dict(scene.to_dict()).kind == kind
+    with pytest.raises(wearsim.InputError, match="a scratch scene"):
+        wearsim.scratch_study(wearsim.load_scene(TINY))
 
 
 def test_observer_sees_every_sample_and_its_exception_stops_the_run():

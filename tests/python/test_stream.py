@@ -16,7 +16,7 @@ def test_stream_equals_the_command_lines(work):
     cli("run", STREAM, *[a for k, v in SETS.items() for a in ("--set", "%s=%s" % (k, v))],
         "--out", work)
     scene = wearsim.load_scene(STREAM, set=SETS)
-    assert scene.is_stream and not scene.is_scratch
+    assert scene.kind == "stream" and scene.is_stream and not scene.is_scratch
     r = wearsim.run(scene)
     file = read_json(os.path.join(work, "summary.json"))
     same_bits(without_wall_time(r.to_dict()["stream"]), without_wall_time(file["stream"]))

@@ -338,8 +338,7 @@ PYBIND11_MODULE(_wearsim, m) {
         .def("__eq__", [](const Scene& a, const Scene& b) { return a == b; })
         .def("to_toml", &scene_to_toml)
         .def("to_json", [](const Scene& s) { return scene_json(s).dump(); })
-        .def_property_readonly("is_scratch", &Scene::is_scratch)
-        .def_property_readonly("is_stream", &Scene::is_stream)
+        .def_property_readonly("kind", [](const Scene& s) { return scene_kind_name(s.kind()); })
         .def("warnings", &scene_warnings)
         .def("time_step", &time_step);
     m.def("load_scene", [](const fs::path& path, const std::vector<std::pair<std::string, std::string>>& sets) {

@@ -143,6 +143,17 @@ struct StreamSpec {
     bool operator==(const StreamSpec&) const = default;
 };
 
+// What a scene runs: its protocol, given by its tables. A scene with a [scratch] table is a
+// scratch (an indentation to the loads, then a scratch at constant load from each: the
+// indentation is the scratch's first half, not a scene of its own, and [indentation] without
+// [scratch] is refused); one with a [stream] table, a stream of impacts; any other, one impact.
+// Code that runs or checks a scene by its kind switches over it with no default, so that a new
+// kind is a compiler warning (-Wswitch) wherever it must be handled.
+enum class SceneKind { impact, scratch, stream };
+
+// "impact", "scratch", "stream": the kind as the scene file's table names it.
+const char* scene_kind_name(SceneKind kind);
+
 struct Scene {
     ModelSpec model;          // contact and wear laws (wearsim/models.hpp)
     ExecutionSpec execution;  // how they are computed (step loop, spin, energy bookkeeping)
@@ -150,15 +161,18 @@ struct Scene {
     ProjectileSpec projectile;
     ImpactSpec impact;
     RunSpec run;
-    // A scene with a [scratch] table is a scratch scene (indentation + scratch), else an impact.
+    // A scratch scene has both of these (validate refuses one without the other), else neither.
     std::optional<IndentationSpec> indentation;
     std::optional<ScratchSpec> scratch;
-    // A scene with a [stream] table is a stream of impacts (no [impact] table; `impact` is set
-    // per impact from the stream).
+    // A stream of impacts (no [impact] table; `impact` is set per impact from the stream).
     std::optional<StreamSpec> stream;
 
-    bool is_scratch() const { return scratch.has_value(); }
-    bool is_stream() const { return stream.has_value(); }
+    // From the tables present (validate refuses a scene with both [scratch] and [stream]).
+    SceneKind kind() const {
+        if (stream) return SceneKind::stream;
+        if (scratch) return SceneKind::scratch;
+        return SceneKind::impact;
+    }
     bool operator==(const Scene&) const = default;
 };
 

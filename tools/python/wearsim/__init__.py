@@ -153,14 +153,21 @@ class Scene:
         return list(self._set)
 
     @property
+    def kind(self):
+        """What the scene runs (wearsim::Scene::kind): "impact"; "scratch", a scene with a
+        [scratch] table (an indentation to the loads, then a scratch at each); or "stream", a
+        stream of impacts on one surface (a [stream] table; docs/streams.md)."""
+        return self._native.kind
+
+    @property
     def is_scratch(self):
-        """True for a scratch scene (a [scratch] table), False for an impact."""
-        return self._native.is_scratch
+        """kind == "scratch"."""
+        return self.kind == "scratch"
 
     @property
     def is_stream(self):
-        """True for a stream of impacts on one surface (a [stream] table; docs/streams.md)."""
-        return self._native.is_stream
+        """kind == "stream"."""
+        return self.kind == "stream"
 
     @property
     def warnings(self):
@@ -196,8 +203,7 @@ class Scene:
 
     def __repr__(self):
         where = self._path if self._path is not None else "dict"
-        kind = "scratch" if self.is_scratch else "stream" if self.is_stream else "impact"
-        return "<wearsim.Scene %s (%s)%s>" % (where, kind, "".join(
+        return "<wearsim.Scene %s (%s)%s>" % (where, self.kind, "".join(
             " %s=%s" % kv for kv in self._set) if self._path is not None else "")
 
 
@@ -492,14 +498,17 @@ def run(scene, *, history=True, observer=None, threads=None):
     scene = _scene_of(scene)
     for w in scene.warnings:
         warnings.warn(w, SceneWarning, stacklevel=2)
-    if scene.is_scratch:
+    kind = scene.kind
+    if kind == "scratch":
         if observer is not None:
             raise TypeError("observer= is for impacts; a scratch study records its curves")
         return scratch_study(scene, threads=threads)
-    if scene.is_stream:
+    if kind == "stream":
         if observer is not None:
             raise TypeError("observer= is for impacts; a stream records a row per impact (.impacts)")
         return StreamResult(scene, _wearsim.run_stream(scene._native, int(threads or 0)))
+    if kind != "impact":  # a kind this package does not know yet: wearsim::SceneKind
+        raise NotImplementedError("wearsim.run: a %s scene" % kind)
     if threads is not None:
         raise TypeError("threads= is for scratch studies and streams; an impact runs on one thread")
     if observer is not None and not callable(observer):
@@ -664,6 +673,6 @@ def scratch_study(scene, *, threads=None):
     """The study of a scratch scene (wearsim::run_scratch_study): one indentation, each load's
     scratch concurrently, the H_l fit. The GIL is released while it runs."""
     scene = _scene_of(scene)
-    if not scene.is_scratch:
+    if scene.kind != "scratch":
         raise _input_error(scene.path or "scene", "", "a scratch scene (one with a [scratch] table)")
     return ScratchStudyResult(scene, _wearsim.run_scratch_study(scene._native, _threads(threads)))
