@@ -13,6 +13,58 @@
 
 namespace wearsim::test {
 
+// How a run of the matrices ends: it finishes, or one guard stops it (RunError). The guards
+// are told apart by a phrase of their message (engine/src/impact_run.hpp, stepper.hpp,
+// half_space_stepper.hpp), so a test can require the guard it expects.
+enum class Outcome {
+    finishes,
+    edge,            // the contact reached the edge of the surface patch
+    omega_dt,        // the time step is too large for the contact stiffness
+    energy_balance,  // the energy balance is off
+    passed_through,  // the particle passed through the sphere layer
+    tunnelling,      // the particle moves more than a tenth of r_s per step
+    non_finite,      // the state became non-finite
+    max_steps,       // the step cap, run.max_steps
+    half_space_solve,  // the half-space contact problem did not converge
+    half_space_depth,  // the particle sank too deep for the elastic half-space
+    unknown,         // a RunError that is none of these
+};
+
+inline const char* outcome_name(Outcome o) {
+    switch (o) {
+    case Outcome::finishes: return "finishes";
+    case Outcome::edge: return "edge of the patch";
+    case Outcome::omega_dt: return "omega dt";
+    case Outcome::energy_balance: return "energy balance";
+    case Outcome::passed_through: return "passed through";
+    case Outcome::tunnelling: return "tunnelling";
+    case Outcome::non_finite: return "non-finite state";
+    case Outcome::max_steps: return "max_steps";
+    case Outcome::half_space_solve: return "half-space solve";
+    case Outcome::half_space_depth: return "half-space depth";
+    case Outcome::unknown: return "unknown guard";
+    }
+    return "?";
+}
+inline void PrintTo(Outcome o, std::ostream* os) { *os << outcome_name(o); }
+
+// The guard whose message `m` is.
+inline Outcome guard_of(const std::string& m) {
+    const std::pair<const char*, Outcome> guards[] = {
+        {"edge of the surface patch", Outcome::edge},
+        {"too large for the contact stiffness", Outcome::omega_dt},
+        {"energy balance is off", Outcome::energy_balance},
+        {"passed through the sphere layer", Outcome::passed_through},
+        {"more than a tenth of surface.sphere_radius", Outcome::tunnelling},
+        {"non-finite", Outcome::non_finite},
+        {"reached run.max_steps", Outcome::max_steps},
+        {"half-space contact problem did not converge", Outcome::half_space_solve},
+        {"sank too deep for the elastic half-space", Outcome::half_space_depth}};
+    for (const auto& [text, guard] : guards)
+        if (m.find(text) != std::string::npos) return guard;
+    return Outcome::unknown;
+}
+
 struct MatrixCase {
     std::string name;
     std::function<void(wearsim::Scene&)> change;  // applied to the Fig. 5 scene

@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <string>
 
 #include "paper_scenes.hpp"
 #include "wearsim/error.hpp"
@@ -214,10 +216,27 @@ TEST(Guards, AimOffThePatchIsBadInput) {
     }
 }
 
+// The step cap, and nothing else, stops the run: the Fig. 5 impact finishes with a cap of its
+// own step count, and one step less (or 100) stops it with the cap's message.
 TEST(Guards, StepCapStopsTheRun) {
     wearsim::Scene s = wearsim::test::fig5_oblique();
-    s.run.max_steps = 100;
-    EXPECT_THROW(wearsim::run_impact(s), wearsim::RunError);
+    s.run.surface_snapshot = false;
+    const std::int64_t steps = wearsim::run_impact(s).steps;
+    ASSERT_GT(steps, 100);
+    s.run.max_steps = steps;
+    EXPECT_EQ(wearsim::run_impact(s).steps, steps);
+    for (const std::int64_t cap : {steps - 1, std::int64_t{100}}) {
+        s.run.max_steps = cap;
+        try {
+            wearsim::run_impact(s);
+            ADD_FAILURE() << "run.max_steps = " << cap << ": expected RunError";
+        } catch (const wearsim::RunError& e) {
+            EXPECT_EQ(std::string(e.what()).rfind("the run reached run.max_steps = " +
+                                                      std::to_string(cap) + " steps (t = ", 0),
+                      0u)
+                << e.what();
+        }
+    }
 }
 
 TEST(AutoTimeStep, RuleOnThePaperScenes) {

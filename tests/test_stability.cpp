@@ -1,10 +1,12 @@
 // Stability matrix (issue 6): extreme scenes with dt = "auto" either finish with finite
-// results and an energy balance within 2 %, or stop with a guard's message. None may hang
-// (CTest's timeout), crash or return a non-finite number.
+// results and an energy balance within 2 %, or stop with the guard each case expects. None
+// may hang (CTest's timeout), crash or return a non-finite number.
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <functional>
+#include <map>
 #include <string>
 
 #include "stability_cases.hpp"
@@ -14,21 +16,52 @@
 namespace {
 
 using wearsim::test::MatrixCase;
+using wearsim::test::Outcome;
 
-// Guards have these messages (engine/src/stepper.hpp, impact.cpp): each names the remedy.
-bool is_guard_message(const std::string& m) {
-    for (const char* g : {"edge of the surface patch", "too large for the contact stiffness",
-                          "energy balance is off", "passed through the sphere layer",
-                          "moves ", "non-finite", "run.max_steps",
-                          "half-space contact problem did not converge",
-                          "sank too deep for the elastic half-space"})
-        if (m.find(g) != std::string::npos) return true;
-    return false;
+// How each case ends on the sphere lattice and on the elastic half-space (docs/validation.md,
+// "Stability matrix"): it finishes, or the guard named stops it. A run that a different guard
+// stops, or that finishes where a guard was expected (or the reverse), fails.
+struct Expected {
+    Outcome lattice, half_space;
+};
+const std::map<std::string, Expected>& expected_outcomes() {
+    constexpr Outcome ok = Outcome::finishes;
+    static const std::map<std::string, Expected> table = {
+        {"V_0_1", {ok, ok}},
+        {"V_1", {ok, ok}},
+        {"V_100", {ok, ok}},
+        {"V_1000", {ok, ok}},
+        {"angle_0_5", {ok, ok}},
+        {"angle_5", {ok, ok}},
+        {"angle_90", {ok, ok}},
+        {"H_10MPa", {ok, ok}},
+        {"H_50GPa", {ok, ok}},
+        {"E_1GPa", {ok, ok}},
+        {"E_10TPa", {ok, ok}},
+        {"Rp_2rs", {ok, ok}},
+        {"Rp_200rs", {Outcome::edge, Outcome::edge}},
+        {"no_friction", {ok, ok}},
+        {"no_friction_grazing", {ok, ok}},
+        {"V_1000_H_10MPa", {Outcome::max_steps, Outcome::half_space_depth}},
+        {"V_0_1_H_50GPa", {ok, ok}},
+        {"V_1000_grazing", {ok, ok}},
+        {"V_1000_E_1GPa", {Outcome::passed_through, Outcome::half_space_depth}},
+        {"V_1000_E_10TPa", {ok, ok}},
+        {"V_1000_Rp_2rs", {ok, ok}},
+        {"V_0_1_Rp_200rs", {ok, ok}},
+        {"rigid_V_1000", {ok, ok}}};
+    return table;
 }
+// Of the 23 cases, at least this many finish (the table above may not turn finishing cases
+// into expected stops unnoticed).
+constexpr int kFinishOnTheLattice = 20;
+constexpr int kFinishOnTheHalfSpace = 20;
 
 class StabilityMatrix : public ::testing::TestWithParam<MatrixCase> {};
 
-void finishes_soundly_or_stops_with_a_guard(const wearsim::Scene& s, const std::string& name) {
+// Runs the scene: a finished run must have finite results and a balance within 2 %; a stopped
+// one a guard's message. Returns how it ended.
+Outcome run_case(const wearsim::Scene& s, const std::string& name) {
     try {
         const wearsim::ImpactResult r = wearsim::run_impact(s);
         std::printf("%-22s finished: WV %.3e m^3, COR %.4f, balance %.2e, %lld steps of %.2e s, "
@@ -43,27 +76,69 @@ void finishes_soundly_or_stops_with_a_guard(const wearsim::Scene& s, const std::
         EXPECT_GE(r.wear_volume, 0.0);
         EXPECT_GT(r.cor, 0.0);
         EXPECT_LE(r.cor, 1.0 + 1e-3);
+        return Outcome::finishes;
     } catch (const wearsim::RunError& e) {
         std::printf("%-22s stopped: %s\n", name.c_str(), e.what());
-        EXPECT_TRUE(is_guard_message(e.what())) << e.what();
+        const Outcome guard = wearsim::test::guard_of(e.what());
+        EXPECT_NE(guard, Outcome::unknown) << e.what();
+        return guard;
     }
 }
 
+const Expected& expected_of(const std::string& name) {
+    static const Expected none{Outcome::unknown, Outcome::unknown};
+    const auto it = expected_outcomes().find(name);
+    if (it == expected_outcomes().end()) {
+        ADD_FAILURE() << name << ": no expected outcome (expected_outcomes)";
+        return none;
+    }
+    return it->second;
+}
+
 TEST_P(StabilityMatrix, FinishesSoundlyOrStopsWithAGuard) {
-    finishes_soundly_or_stops_with_a_guard(wearsim::test::matrix_scene(GetParam()),
-                                           GetParam().name);
+    const Outcome o = run_case(wearsim::test::matrix_scene(GetParam()), GetParam().name);
+    EXPECT_EQ(o, expected_of(GetParam().name).lattice);
 }
 
 // The same scenes on the elastic half-space (surface.elasticity = "half_space", issue 13).
 TEST_P(StabilityMatrix, OnTheHalfSpaceFinishesSoundlyOrStopsWithAGuard) {
     wearsim::Scene s = wearsim::test::matrix_scene(GetParam());
     s.model.elasticity = wearsim::SurfaceElasticity::half_space;
-    finishes_soundly_or_stops_with_a_guard(s, GetParam().name);
+    EXPECT_EQ(run_case(s, GetParam().name), expected_of(GetParam().name).half_space);
 }
 
 INSTANTIATE_TEST_SUITE_P(ExtremeScenes, StabilityMatrix,
                          ::testing::ValuesIn(wearsim::test::stability_matrix()),
                          [](const auto& info) { return info.param.name; });
+
+// Every case has its expected outcome, no other is listed, and most finish.
+TEST(StabilityGuards, EveryCaseExpectsAnOutcomeAndMostFinish) {
+    const auto cases = wearsim::test::stability_matrix();
+    EXPECT_EQ(expected_outcomes().size(), cases.size());
+    int lattice = 0, half_space = 0;
+    for (const MatrixCase& c : cases) {
+        ASSERT_EQ(expected_outcomes().count(c.name), 1u) << c.name;
+        lattice += expected_of(c.name).lattice == Outcome::finishes;
+        half_space += expected_of(c.name).half_space == Outcome::finishes;
+    }
+    EXPECT_GE(lattice, kFinishOnTheLattice);
+    EXPECT_GE(half_space, kFinishOnTheHalfSpace);
+}
+
+// The guards are told apart: each message names one.
+TEST(StabilityGuards, EachGuardMessageIsRecognised) {
+    using wearsim::test::guard_of;
+    EXPECT_EQ(guard_of("the run reached run.max_steps = 100 steps (t = 1e-06 s) before the "
+                       "particle left the surface; raise run.max_steps or check the scene"),
+              Outcome::max_steps);
+    EXPECT_EQ(guard_of("the particle moves 4.5 um per step, more than a tenth of "
+                       "surface.sphere_radius: it could pass through contacts; use a time step of "
+                       "at most 1e-9 s (or run.dt = \"auto\")"),
+              Outcome::tunnelling);
+    EXPECT_EQ(guard_of("the contact reached the edge of the surface patch at sphere (1 mm, 2 mm)"),
+              Outcome::edge);
+    EXPECT_EQ(guard_of("something else went wrong"), Outcome::unknown);
+}
 
 // A fixed dt far too large for the scene: the guards stop it and name a good one.
 TEST(StabilityGuards, ATooLargeTimeStepStopsWithTheLargestGoodOne) {
