@@ -28,7 +28,57 @@ target_compile_options(wearsim_tests PRIVATE ${WEARSIM_CODEGEN_FLAGS})  # the li
 target_compile_definitions(wearsim_tests PRIVATE
   WEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   WEARSIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
-gtest_discover_tests(wearsim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200)
+# CTest labels (README, "Tests"): every test has one of unit, integration, validation (the
+# library's tests, here), cli, sweep, vtk, python, tools, install, isa, bench, golden (the
+# others' directories); labels.every_test_has_one checks it.
+#   unit         one piece on its own: kernels, lattice, scene files, texts, closed forms (seconds)
+#   integration  runs of the engine on small cases: step loops, protocols, saved states, guards;
+#                any suite not listed below is one
+#   validation   against references and over matrices: the LAMMPS anchors, the paper's claims,
+#                the stability matrices, accuracy ladders (the slow ones; run once in CI)
+# Entries are gtest suites (Suite matches Suite.*, */Suite.* and Suite/*) or test patterns.
+set(WEARSIM_UNIT_TESTS Kernels Simd Lattice GridVsBruteForce HertzClosedForm text RigidBody
+  HalfSpace scene_units scene_file scene_overrides scene_validate scene_echo scene_output
+  scene_kind sweep_spec sweep_plan sweep_aims BadCorpus LammpsAnchorData)
+set(WEARSIM_VALIDATION_TESTS LammpsAnchor LammpsClump ScratchAnchor ScratchLoads Fig4Ratio
+  Fig5Oblique sweep_paper_claims StabilityMatrix SampledStabilityMatrix
+  AutoStepOnTheStabilityMatrix ResolutionLadder AutoTimeStep
+  HalfSpaceImpact.ElasticPlasticImpactAgainstThornton)
+# Of those, run as integration: the one matrix case that stops with the passed-through guard
+# (on the lattice) and the half-space's depth guard, which no other test reaches (milliseconds).
+set(WEARSIM_VALIDATION_EXCEPT */StabilityMatrix.*/V_1000_E_1GPa)
+function(wearsim_gtest_filter out)
+  set(patterns "")
+  foreach(p ${ARGN})
+    if(p MATCHES "[.*]")
+      list(APPEND patterns "${p}")
+    else()
+      list(APPEND patterns "${p}.*" "*/${p}.*" "${p}/*")
+    endif()
+  endforeach()
+  list(JOIN patterns ":" joined)
+  set(${out} "${joined}" PARENT_SCOPE)
+endfunction()
+wearsim_gtest_filter(unit_filter ${WEARSIM_UNIT_TESTS})
+wearsim_gtest_filter(validation_filter ${WEARSIM_VALIDATION_TESTS})
+wearsim_gtest_filter(except_filter ${WEARSIM_VALIDATION_EXCEPT})
+foreach(part unit validation integration except)
+  if(part STREQUAL "unit")
+    set(filter "${unit_filter}")
+    set(label unit)
+  elseif(part STREQUAL "validation")
+    set(filter "${validation_filter}-${except_filter}")
+    set(label validation)
+  elseif(part STREQUAL "integration")
+    set(filter "*-${unit_filter}:${validation_filter}")
+    set(label integration)
+  else()
+    set(filter "${except_filter}")
+    set(label integration)
+  endif()
+  gtest_discover_tests(wearsim_tests TEST_FILTER "${filter}" DISCOVERY_TIMEOUT 60
+    PROPERTIES LABELS ${label} TIMEOUT 1200)
+endforeach()
 
 # Command-line tests: exit status and messages of the real binary (bad input -> status 2).
 add_subdirectory(cli)
@@ -44,3 +94,9 @@ add_subdirectory(install)
 add_subdirectory(python)
 # The study tools (tools/*.py): the erosion study's angle functions and its --quick run.
 add_subdirectory(tools)
+
+# Every test has a label (the table above); a test added without one fails this.
+add_test(NAME labels.every_test_has_one
+  COMMAND ${CMAKE_COMMAND} -DCTEST=${CMAKE_CTEST_COMMAND} -DBUILD_DIR=${PROJECT_BINARY_DIR}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_labels.cmake)
+set_tests_properties(labels.every_test_has_one PROPERTIES LABELS unit TIMEOUT 60)

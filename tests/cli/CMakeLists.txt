@@ -24,6 +24,7 @@ add_test(NAME cli.run_tiny_scene_with_keys_removed
     -- $<TARGET_FILE:wearsim_cli> run ${TINY} --set surface.rows= --set surface.columns=
     --out ${WORK}/out_removed
   WORKING_DIRECTORY ${WORK})
+set_tests_properties(cli.run_tiny_scene_with_keys_removed PROPERTIES LABELS cli TIMEOUT 300)
 # wearsim_cli_test(NAME STATUS STDERR_REGEX ARGS...): `wearsim ARGS...` exits with STATUS and
 # its stderr matches STDERR_REGEX (write regexes as [=[...]=] so that CMake keeps backslashes).
 function(wearsim_cli_test name status regex)
