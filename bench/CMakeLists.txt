@@ -9,7 +9,7 @@ target_link_libraries(wearsim_bench PRIVATE wearsim::wearsim wearsim_internal be
 target_compile_options(wearsim_bench PRIVATE -Wall -Wextra ${WEARSIM_CODEGEN_FLAGS})  # the library's (WEARSIM_ARCH)
 target_compile_definitions(wearsim_bench PRIVATE WEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # scenes/
 
-# Sweep throughput on 1 and 2 threads and the speedup, a 1000-case Fig. 5 sweep (docs/performance.md, "Speed"):
+# Sweep throughput on 1 and 2 threads and the speedup, a 1000-case Fig. 5 sweep (docs/performance.md, "Sweep throughput"):
 # build/bench/wearsim_sweep_scaling [--angles N] [--aims N] [--reps N] [--keep-memory]
 add_executable(wearsim_sweep_scaling sweep_scaling.cpp)
 target_link_libraries(wearsim_sweep_scaling PRIVATE wearsim::wearsim wearsim_internal)

@@ -1,6 +1,6 @@
 // Whole impacts: the paper's Fig. 5 oblique scene and Fig. 4 normal scene (Capozza et al. 2022),
 // built in code, on one thread with a reused Workspace (what a sweep does), with each step
-// loop: Arg 0 = neighbour list (the default), 1 = reference (grid search every step).
+// loop: Arg 0 = neighbour list (the default), 1 = reference (lattice search every step).
 // Counters: steps per impact, wall time per step and per contact-step, contacts and candidate
 // spheres per step, list builds, impacts per second. The first impact (surface set-up) is
 // left out of the timing; BM_impact_fig5_cold times it with set-up.
@@ -124,7 +124,7 @@ void BM_impact_fig5_features(benchmark::State& state) {
 }
 BENCHMARK(BM_impact_fig5_features)->ArgName("variant")->DenseRange(0, 4)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
-// The spin specialisation (run.rotation, engine/src/impact.cpp) on the Fig. 4 scene, a normal
+// The spin specialisation (run.rotation, engine/src/dispatch.hpp) on the Fig. 4 scene, a normal
 // impact on a lattice sphere: 0 = "auto" (the spin left out: it stays zero by symmetry),
 // 1 = "always" (spin, torques and lever work computed).
 void BM_impact_fig4_rotation(benchmark::State& state) {

@@ -4,8 +4,8 @@
 Finds, in the step-loop instantiations (`integrate<...MindlinTangential, KeepEnergy, Spin>`) of
 BINARY (default build/bench/wearsim_bench), the innermost loops that hold at least 3 vector
 square roots, and prints their vector multiplications, additions, subtractions, square roots,
-divisions, loads/stores and blends: what bounds the Fig. 4 step (docs/performance.md, "Speed"). Needs objdump
-(binutils).
+divisions, loads/stores and blends: what bounds the Fig. 4 step (docs/performance.md, "Where a
+step's time goes"). Needs objdump (binutils).
 
   python3 bench/loop_ops.py [BINARY]
 """

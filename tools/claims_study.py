@@ -19,13 +19,13 @@ to OUT/tables.md) and draws its figures with gnuplot (PNG and its script, data i
 Default command (the one docs/resolution_study.md was made with): `python3
 tools/claims_study.py`: two sweeps, 1,264 impacts (mu_a = 0.25 at r_s = 250, 15.6, 11, 7.8,
 5.5 um; mu_a = 0.15 and 0.1 at 250, 15.6, 11, 7.8 um; 15-90 deg; and mu_a = 0.25 at 7.5, 10,
-12.5 deg at its five lattices). Measured 2026-12-16: 300 s wall on 2 cores shared with two
-other jobs, 338 s of CPU (so about 3 minutes on 2 free cores); the rung at 5.5 um is 42 % of
-it. mu_a = 0.25 gets two limits: from the three finest rungs (11, 7.8, 5.5 um; the
-headline) and from 15.6, 11, 7.8 um (the basis of the mu_a comparison; their distance is the
-"+-" of the headline table). The sweeps resume if interrupted (rerun the same command; tables
-and figures alone then take a second); remove OUT to start afresh. Needs only the wearsim
-binary, python3 and gnuplot (without gnuplot the figures are skipped with a message).
+12.5 deg at its five lattices), about 6 CPU-minutes (docs/resolution_study.md has the
+measured time); the rung at 5.5 um is the largest share. mu_a = 0.25 gets two limits: from
+the three finest rungs (11, 7.8, 5.5 um; the headline) and from 15.6, 11, 7.8 um (the basis
+of the mu_a comparison; their distance is the "+-" of the headline table). The sweeps resume
+if interrupted (rerun the same command; tables and figures alone then take a second); remove
+OUT to start afresh. Needs only the wearsim binary, python3 and gnuplot (without gnuplot the
+figures are skipped with a message).
 """
 import argparse
 import collections

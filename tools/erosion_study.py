@@ -28,8 +28,9 @@ gnuplot_figure) into --figures as erosion_*.png.
 Default command (the one docs/erosion_study.md was made with): r_s = 7.8125 um, a 2 mm
 square, 15-90 deg in 7.5 deg steps at 25 and 50 m/s, the exponent at 20-70 m/s at 45 and 90
 deg, 400 / 50 impacts per stream (paper / fine), long streams of 4000 / 400 impacts on 2 mm and
-20,000 / 400 on 12 mm / 6 mm, 3 throughput runs per thread count: about 21 minutes on 2 loaded
-vCPUs (2026-12-18; the fine lattice's 28 sweep streams are most of it).
+20,000 / 400 on 12 mm / 6 mm, 3 throughput runs per thread count: about 20 minutes on 2
+cores (docs/erosion_study.md has the measured time; the fine lattice's 28 sweep streams are
+most of it).
 
 --quick (CTest tools.erosion_study_quick, a few seconds): a coarse second lattice, three
 angles, three speeds, short streams, no throughput runs, figures into OUT/figures; it checks

@@ -12,20 +12,17 @@
 #
 # Last, a sanitizer build (build-asan: -fsanitize=address,undefined -fno-sanitize-recover=all,
 # the library, the command line and the tests) runs the whole suite but the install test (its
-# consumer is built without the sanitizers): any finding fails the run. About 7 min to build
-# and 2.5-5 min to test on 2 cores; by default with the ISA stages, SANITIZE=1 forces it,
-# SANITIZE=0 skips it.
+# consumer is built without the sanitizers): any finding fails the run. By default with the
+# ISA stages, SANITIZE=1 forces it, SANITIZE=0 skips it.
 #
 # After it, the fuzz stage (build-fuzz: clang 14 with libFuzzer, installed here by
-# install_deps.sh --fuzz): the five targets of tests/fuzz/ (scene files with overrides, sweep
-# specs and cases files, saved states, a sweep resumed from its results.csv, a stream resumed
-# from its checkpoint), each run from its
-# committed corpus for a fixed number of inputs from seed 1 (about 60 s each; FUZZ_TIME=N runs
-# N seconds each instead, which explores further but differs from run to run); a crash,
-# sanitizer finding or broken
-# property fails the run (tests/fuzz/run_fuzz.sh; docs/validation.md, "Fuzzing"). About
-# 4-5 min to build and 4 min to run; by default with the other stages, FUZZ=1 forces it,
-# FUZZ=0 skips it.
+# install_deps.sh --fuzz): the default targets of tests/fuzz/run_fuzz.sh (scene files with
+# overrides, sweep specs and cases files, saved states, a sweep resumed from its results.csv,
+# a stream resumed from its checkpoint), each run from its committed corpus for a fixed number
+# of inputs from seed 1 (FUZZ_TIME=N runs N seconds each instead, which explores further but
+# differs from run to run); a crash, sanitizer finding or broken property fails the run
+# (docs/validation.md, "Fuzzing"). By default with the other stages, FUZZ=1 forces it,
+# FUZZ=0 skips it. What each stage takes: docs/validation.md, "CI".
 # Environment: BUILD_DIR (default build), BUILD_DIR_V2, ISAS, JOBS (default: nproc), V2,
 # SANITIZE, FUZZ, FUZZ_TIME.
 set -euo pipefail
@@ -102,10 +99,10 @@ for isa in ${ISAS:-x86-64-v2 x86-64-v3}; do
   # repeats that code on more cases or is text handling: scene-file parsing (scene_*), the
   # sweeps (sweep_*, among them the 352-impact sweep_paper_claims), the dt/resolution ladders
   # (Converge), the five scratch load studies (ScratchLoads; ScratchAnchor keeps the scratch
-  # path), the sampled stability matrix (SampledStability: guards, not bits; 54 s), and the
-  # command-line and install tests (no command line is built). That halves the
-  # test time (22 s instead of 40 s, 2 cores); the build of the test binary is most of this
-  # stage's cost anyway. A new test suite runs here unless it is added to this list.
+  # path), the sampled stability matrix (SampledStability: guards, not bits, and slow), and
+  # the command-line and install tests (no command line is built). That halves the test time;
+  # the build of the test binary is most of this stage's cost anyway. A new test suite runs
+  # here unless it is added to this list.
   ctest --test-dir "$isa_dir" --output-on-failure -j2 \
     -E '^(scene_|sweep_|Converge|ScratchLoads|SampledStability)|^install'
   echo "run_tests: the $isa build and its tests took ${SECONDS} s"

@@ -20,13 +20,11 @@ namespace wearsim::detail {
 // sphere tops. Why: every sphere in contact gives elastically by about delta_f before it flows,
 // a compliance of the lattice (it scales with r_s) that the continuum limit does not have, so
 // the plastic part of the penetration, and with it the wear volume, falls short by about that
-// fraction. No fitted constant: on 9 ladders of 11 rungs (r_s from 250 um to 7.8 um, d = 2.4
-// r_s; Fig. 4; Fig. 5 at 15, 30, 45, 60 and 90 deg; 45 deg at 15 and 70 m/s and at H = 13
-// GPa), the measured distance to each ladder's Richardson limit was 0.27 to 1.02 times this
-// on the rungs with a measured error from 1 % to 50 % (0.86 to 1.02 at normal and near-normal
-// incidence, 0.27 to 0.31 at 15 deg, where it over-estimates; above 50 % it can fall short, to
-// 0.75 against 0.83). Above 1 the lattice cannot tell whether the particle wears at all:
-// capped at 1.
+// fraction. No fitted constant: on the calibration ladders (tools/resolution_study.py, the
+// ratios of measured to estimated error in docs/accuracy.md, "Resolution") it bounds the
+// measured error from above wherever that error is between 1 % and 50 %, closely near normal
+// incidence and loosely for oblique, shallow contacts; above 50 % it can fall short. Above 1
+// the lattice cannot tell whether the particle wears at all: capped at 1.
 inline constexpr const char* kResolutionRule =
     "delta_f / max_depth: the flow overlap of one sphere over the particle's deepest "
     "penetration, an upper bound on 9 calibration ladders below 50 % (docs/accuracy.md, "

@@ -218,11 +218,8 @@ void validate_scratch(const Scene& scene) {
         });
     }
     at_least("scratch.record_every", sc.record_every, 1);
-    // Measured on scene C: under a constant load the return map's large first moves kick the
-    // indenter, the balance misses by 1.5 % and WV/x changes by 12 % from dt = 1 us to 0.5 us.
-    // With `wearsim converge` on the Fig. 10 scene (30 mm, docs/accuracy.md, "Flow rules"): at 5 kN WV/x is
-    // 32 % off at 1.58 us and 0.4 % at 0.4 us (the paper's rule: 1e-4 at 1.58 us); at 21 kN the
-    // balance misses by 3.4-4.2 % at every dt from 0.8 to 0.1 us and WV/x moves by 0.5 % at 0.1 us.
+    // Under a constant load the return map's large first moves kick the indenter: its energy
+    // balance does not close and WV/x does not converge in dt (docs/accuracy.md, "Flow rules").
     require(scene.model.flow_rule == FlowRule::paper, "wear.flow_rule",
             detail::quote(model_name(kFlowRules, scene.model.flow_rule)),
             "\"paper\" in a scratch scene (\"return_map\" does not converge in the "
@@ -245,9 +242,9 @@ std::vector<std::string> scene_warnings(const Scene& scene) {
                     ": scratching without indentation is then impossible (paper Sec. 3.1), "
                     "wear needs F_z above the indentation threshold");
     }
-    // Measured on the stability matrix (V = 1000 m/s, E = 1 GPa, H = 6.6 GPa: delta_f = 13 r_s):
-    // the aim-averaged wear volume converges in dt with order 0.6 only, and the auto step is
-    // 5 % off at run.tolerance = 1e-3 (docs/accuracy.md, "dt = auto").
+    // Where delta_f exceeds r_s the particle overruns the spheres before any carries its flow
+    // force, and the wear volume converges slowly in dt: the stability matrix's V_1000_E_1GPa
+    // case (docs/accuracy.md, "The stability matrix at dt = auto").
     const double delta_f = flow_overlap(scene);
     // (the half-space's contacts have no overlap of their own: surface.elasticity)
     if (delta_f > scene.surface.sphere_radius &&
@@ -278,7 +275,8 @@ void validate_auto_lattice(const Scene& scene) {
                                    "\"auto\" (the automatic lattice is the unbounded one)");
             });
     // What the rule asks for, in contacts per step: the plastic contact's area 2 pi R_p h over
-    // a_s. Refused above 2e6 (some 10 s per step-million; hours per impact).
+    // a_s. Refused above 2e6, where an impact would take hours (docs/accuracy.md, "Automatic
+    // resolution").
     const Scene r = resolve_lattice(scene);
     const double contacts = 2.0 * std::numbers::pi * scene.projectile.radius *
                             plastic_penetration(scene) /

@@ -293,7 +293,7 @@ ScratchResult run_scratch(const Scene& scene, const SavedState& start) {
             // Under a constant load the indenter stays on the surface and the energy balance
             // closes to well under a percent; losing either means the vertical motion is not
             // resolved (velocity Verlet is stable below dt = 2/omega of the indenter on its
-            // contacts: about 15 us at 5 kN for the paper's indenter).
+            // contacts; docs/accuracy.md, "Scratch time step").
             if (sums.contacts == 0 || balance > kScratchBalanceLimit) {
                 std::ostringstream m;
                 m << "the scratch at " << newtons(start.load) << " became unstable at x = "

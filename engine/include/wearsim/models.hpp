@@ -56,7 +56,7 @@ struct ModelSpec {
 // reference is kept to check the fast one against.
 enum class StepLoop {
     neighbour_list,  // working set of a neighbour list, masked kernels (fast; the default)
-    reference,       // grid search, gather, batched kernels and scatter every step
+    reference,       // lattice search, gather, batched kernels and scatter every step
 };
 
 // Whether an impact computes the particle's spin (engine/src/dispatch.hpp).
@@ -112,9 +112,10 @@ inline constexpr std::array<RegisteredModel<SurfaceElasticity>, 2> kElasticities
 
 inline constexpr std::array<RegisteredModel<StepLoop>, 2> kStepLoops{{
     {StepLoop::neighbour_list, "neighbour_list",
-     "neighbour list with a skin and masked SIMD kernels (fast; impacts)"},
+     "neighbour list with a skin and masked SIMD kernels (fast; impacts, clumps, indentation, "
+     "scratches, streams)"},
     {StepLoop::reference, "reference",
-     "grid search and gathered contacts every step (the scalar reference, same physics)"},
+     "lattice search and gathered contacts every step (the scalar reference, same physics)"},
 }};
 
 inline constexpr std::array<RegisteredModel<Rotation>, 2> kRotations{{

@@ -121,7 +121,8 @@ void visit_history_sample(const HistorySample& s, F&& f) {
     });
 }
 
-// summary.json: wearsim_version, visit_impact_results, wall_time and the scene as run. (wear_volume, wear_volume_normal, ..., wall_time).
+// summary.json: wearsim_version, the fields of visit_impact_results, a clump's "clump" object
+// (mass properties, rebound spin, contact intervals), wall_time and the scene as run ("scene").
 std::string summary_json(const Scene& scene, const ImpactResult& result);
 void write_summary_json(const std::filesystem::path& file, const Scene& scene,
                         const ImpactResult& result);

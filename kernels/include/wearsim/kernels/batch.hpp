@@ -15,10 +15,10 @@
 // alias checks (GCC and Clang spelling).
 #define WEARSIM_RESTRICT __restrict__
 // A loop over a working set inlined into its step, whatever the compiler's inlining budget:
-// once the clump loop instantiated the masked loops too, GCC made them out-of-line calls in
-// the sphere's step, which cost the 4000-impact stream of docs/streams.md 10-55 % on one
-// thread (1.84 s -> 2.0-2.9 s; 1.82 s again with this, 2026-12-18). The arithmetic is the same
-// either way (-ffp-contract=off): results unchanged to the bit.
+// once several step loops instantiate the masked loops, GCC may make them out-of-line calls in
+// the sphere's step, which slows the step measurably (docs/performance.md, "Inlining of the
+// masked loops"). The arithmetic is the same either way (-ffp-contract=off): results unchanged
+// to the bit.
 #define WEARSIM_INLINE_LOOP [[gnu::always_inline]] inline
 // ... and that no iteration depends on another (restrict alone is lost when GCC inlines).
 #if defined(__clang__)
@@ -65,10 +65,10 @@ struct BasicContactTerms {
 };
 using ContactTerms = BasicContactTerms<double>;
 
-// Whether the particle's spin is computed (chosen once per run, engine/src/impact.cpp): NoSpin
-// leaves out the torque, the lever work and the spin's part of the contact-point velocity, for
-// a particle whose spin stays zero (a normal impact on a lattice sphere, where the lattice's
-// mirror symmetry cancels every torque).
+// Whether the particle's spin is computed (chosen once per run: spin_stays_zero, engine/src/
+// dispatch.hpp): NoSpin leaves out the torque, the lever work and the spin's part of the
+// contact-point velocity, for a particle whose spin stays zero (a normal impact on a lattice
+// sphere, where the lattice's mirror symmetry cancels every torque).
 struct WithSpin {
     static constexpr bool value = true;
 };

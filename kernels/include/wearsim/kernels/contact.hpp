@@ -78,7 +78,8 @@ using TangentialForce = BasicTangentialForce<double>;
 // section 5). With the trapezoidal work of the step's forces this closes the energy balance
 // exactly for collinear slip: input (F_old + F_new)/2 v_t dt = slip work + spring change.
 // (The spring energy lost in the reset, (|F_trial|^2 - (mu F_n)^2)/(2 k_t), would count
-// k_t (v_t dt)^2/2 too much per sliding step: 1 % of the scratch energy at 1 us.)
+// k_t (v_t dt)^2/2 too much per sliding step, a first-order error in dt of the balance:
+// docs/validation.md, "Energy balance".)
 // Because F_t = -k_t(delta) xi with the stiffness of the current overlap, a change of k_t at
 // fixed xi changes the spring energy k_t |xi|^2 / 2 with no tangential motion: the step's
 // (k_t,new - k_t,old) |xi|^2 / 2 is returned as stiffness_work, so that the energy balance can

@@ -23,11 +23,9 @@ namespace wearsim::kernels {
 // of a chain of dependent scalar adds, which would cost about 4 cycles per candidate and sum.
 // The order is fixed by this code, not by the instruction set (an SSE build does the same
 // additions two lanes at a time), so the results are the same on every machine; they differ
-// from the in-order sums of the reference loop by rounding only (tests/test_step_loops).
-// Measured per step (Fig. 5 / Fig. 4, bench_impact, when the sums were a loop of their own):
-// 8 lanes as a vector type 140-155 ns / 1.0-1.1 us; as arrays the compiler vectorises, 8 lanes
-// 170 ns / 1.3 us, 4 lanes 153-165 ns / 1.2-1.4 us, 2 lanes 160 ns / 1.23 us; 4 lanes as a
-// vector type 180 ns / 1.17 us.
+// from the in-order sums of the reference loop by rounding only (tests/test_step_loops). Eight
+// lanes as one vector type were faster than arrays the compiler vectorises and than 4 or 2
+// lanes (docs/performance.md, "Alternatives measured and not adopted").
 // Working sets are padded to a multiple of kPad (one block of kWidth lanes, a whole number of
 // registers on every instruction set) with candidates that are never in contact.
 inline constexpr std::int32_t kPad = kWidth;

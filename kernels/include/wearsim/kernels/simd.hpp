@@ -6,8 +6,8 @@
 //
 // The vector loops use DNative, one register of the instruction set the code is built for:
 // D8 with AVX-512, D4 with AVX, D2 with SSE2 (a wider type would be split into several
-// registers by the compiler, and the contact law's live values would no longer fit: an AVX2
-// build with D8 ran 1.7x slower than with D4). The sums over the candidates are always formed
+// registers by the compiler, and the contact law's live values would no longer fit: docs/
+// performance.md, "Choosing the instruction set"). The sums over the candidates are always formed
 // in 8 lanes (kWidth, kernels/masked.hpp), whatever the register width, so results do not
 // depend on it.
 #pragma once
