@@ -30,6 +30,8 @@ target_compile_definitions(wearsim_tests PRIVATE
   WEARSIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(wearsim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200)
 
+# Golden outputs of the paper scenes, both loops, clumps, half-space, stream, scratch, sweep.
+add_subdirectory(golden)
 # Command-line tests: exit status and messages of the real binary (bad input -> status 2).
 add_subdirectory(cli)
 # `wearsim sweep` and `wearsim plot` through the real binary: threads, signals, resuming, SPECs.
