@@ -80,6 +80,8 @@ foreach(part unit validation integration except)
     PROPERTIES LABELS ${label} TIMEOUT 1200)
 endforeach()
 
+# Golden outputs of the paper scenes, both loops, clumps, half-space, stream, scratch, sweep.
+add_subdirectory(golden)
 # Command-line tests: exit status and messages of the real binary (bad input -> status 2).
 add_subdirectory(cli)
 # `wearsim sweep` and `wearsim plot` through the real binary: threads, signals, resuming, SPECs.
