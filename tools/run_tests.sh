@@ -1,19 +1,28 @@
 #!/usr/bin/env bash
 # Installs the dependencies, builds wearsim (Release) and runs its tests with CTest. Extra
-# arguments go to ctest, e.g. `-L bench`, `-LE cli`, `-R install`. Runnable from any directory.
+# arguments go to ctest, e.g. `-L unit`, `-LE cli`, `-R install`. Runnable from any directory.
+# Every test has a label (README, "Tests by label"): the main build runs all of them; the
+# later builds run what their build changes, by label, so that each slow validation test runs
+# once.
 #
 # Then smaller builds for other instruction sets (ISAS, default "x86-64-v2 x86-64-v3": a
 # machine without AVX, whose vector kernels run on SSE2 registers of 2 doubles, and an AVX2
 # machine, registers of 4; the main build is -march=native, AVX-512 here), each in
 # build-<isa> (BUILD_DIR_V2 overrides the x86-64-v2 one): the library, the test binary and the
-# results tool, and a subset of the tests, including isa.agrees_with_reference, which requires
-# the build's results to be bit-identical to the main build's (tests/isa/). They run by default
-# when no ctest arguments are given (as in CI, .ci/run); V2=1 forces them, V2=0 skips them.
+# results tool, and the labels unit, integration and isa, among them isa.agrees_with_reference,
+# which requires the build's results to be bit-identical to the main build's (tests/isa/). They
+# run by default when no ctest arguments are given (as in CI, .ci/run); V2=1 forces them, V2=0
+# skips them.
 #
 # Last, a sanitizer build (build-asan: -fsanitize=address,undefined -fno-sanitize-recover=all,
-# the library, the command line and the tests) runs the whole suite but the install test (its
-# consumer is built without the sanitizers): any finding fails the run. By default with the
-# ISA stages, SANITIZE=1 forces it, SANITIZE=0 skips it.
+# the library, the command line and the tests) runs every label but validation (the long runs
+# against references and matrices, which repeat the code of the integration tests on more and
+# larger cases; the main build ran them), install (its consumer is built without the
+# sanitizers) and golden (the main build compares every output bit for bit): any finding fails
+# the run. Every engine code path still runs under the sanitizers on a small case: both step
+# loops, clumps, the half-space, scratch, streams, saved states, every guard, sweeps, converge,
+# the command line and the VTK output. By default with the ISA stages, SANITIZE=1 forces it,
+# SANITIZE=0 skips it. Stage times: docs/validation.md, "CI".
 #
 # After it, the fuzz stage (build-fuzz: clang 14 with libFuzzer, installed here by
 # install_deps.sh --fuzz): the default targets of tests/fuzz/run_fuzz.sh (scene files with
@@ -60,7 +69,7 @@ run_sanitizers() {
     "-DCMAKE_CXX_FLAGS=$flags" "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined"
   cmake --build build-asan -j"${JOBS:-$(nproc)}"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
-    ctest --test-dir build-asan --output-on-failure -j2 -E '^install'
+    ctest --test-dir build-asan --output-on-failure -j2 -LE '^(validation|install|golden)$'
   echo "run_tests: the sanitizer build and its tests took ${SECONDS} s"
 }
 
@@ -92,19 +101,11 @@ for isa in ${ISAS:-x86-64-v2 x86-64-v3}; do
     -DWEARSIM_ISA_REFERENCE="$reference"
   cmake --build "$isa_dir" -j"${JOBS:-$(nproc)}" --target wearsim_tests wearsim_isa_results
   # The instruction set changes only how the library's own loops are compiled (contact, wear,
-  # integration, search), so this build runs every test of those, about 95 of the 148 library
-  # tests (kernels, grid, Hertz closed forms, energy balance, the paper scenes, the LAMMPS
-  # impact and scratch anchors, the stability matrix and guards, determinism, saved states, the
-  # return map, the two step loops) and the comparison with the main build. It leaves out what
-  # repeats that code on more cases or is text handling: scene-file parsing (scene_*), the
-  # sweeps (sweep_*, among them the 352-impact sweep_paper_claims), the dt/resolution ladders
-  # (Converge), the five scratch load studies (ScratchLoads; ScratchAnchor keeps the scratch
-  # path), the sampled stability matrix (SampledStability: guards, not bits, and slow), and
-  # the command-line and install tests (no command line is built). That halves the test time;
-  # the build of the test binary is most of this stage's cost anyway. A new test suite runs
-  # here unless it is added to this list.
-  ctest --test-dir "$isa_dir" --output-on-failure -j2 \
-    -E '^(scene_|sweep_|Converge|ScratchLoads|SampledStability)|^install'
+  # integration, search): this build runs the tests of those pieces and of the engine on small
+  # cases (unit, integration: kernels, SIMD, both step loops, clumps, the half-space, scratch,
+  # streams, saved states, guards) and the bit-for-bit comparison with the main build (isa);
+  # the validation runs, which repeat that code on more cases, ran in the main build.
+  ctest --test-dir "$isa_dir" --output-on-failure -j2 -L '^(unit|integration|isa)$'
   echo "run_tests: the $isa build and its tests took ${SECONDS} s"
 done
 if [[ "$sanitize" == 1 ]]; then run_sanitizers; fi
