@@ -1,7 +1,7 @@
 // The sampled stability matrix (issue 15, part 3): impact scenes drawn by a seeded sampler over
 // the whole range the engine accepts, each with dt = "auto". Every scene either finishes with
 // finite results and an energy balance within 2 %, or stops with a guard's message (RunError,
-// naming the remedy); none crashes, hangs or returns a non-finite number. Each of the first 60
+// naming the remedy); none crashes, hangs or returns a non-finite number. Each of the 200
 // scenes has the outcome it is expected to have (kExpected: finishing, or the guard named), and
 // at least three quarters of any size finish. The run prints the table of outcomes by guard.
 //
@@ -35,14 +35,16 @@ namespace {
 
 using wearsim::test::Outcome;
 
-// How scene k of the first 60 ends (a Release build; docs/validation.md, "The sampled
-// matrix"), one letter per scene: f finishes, e edge of the patch, m max_steps, b energy
-// balance, c over the CPU-time bound (the test stops it); a capital letter is a slow scene
-// (more than a quarter of the bound here) that may also go over the bound on a slower machine.
-// #35 needs some 240 s; #55 11 s (max_steps); every other scene less than 3 s.
+// How scene k ends (a Release build; docs/validation.md, "The sampled matrix"), one letter per
+// scene: f finishes, e edge of the patch, m max_steps, b energy balance, c over the CPU-time
+// bound (the test stops it); a capital letter is a slow scene (more than a quarter of the bound
+// here) that may also go over the bound on a slower machine. #35 needs some 240 s; #113 19 s,
+// #55 and #117 11 s, #197 8 s, #126 7 s; every other scene less than 4 s.
 constexpr std::string_view kExpected =
-    "ffffffffffffffffffffffffffffeffefffcfffffmfffbfeffemfffMfbfm";
-// Of any number of scenes, at least this fraction finishes (49 of the first 60).
+    "ffffffffffffffffffffffffffffeffefffcfffffmfffbfeffemfffMfbfmffffffffbfffffffffff"
+    "ffffffffefffmfffffmefffffefffffffFfffMffffffffMffmfmfmfffffffffffffffffffemfmffm"
+    "mffffeffmfeffffffffffffffffmeffmfffffMef";
+// Of any number of scenes, at least this fraction finishes (49 of the first 60, 165 of 200).
 constexpr double kLeastFinishing = 0.75;
 
 // SplitMix64 (Steele, Lea, Flood 2014): a fixed, portable stream, unlike the standard
@@ -87,7 +89,7 @@ wearsim::Scene sampled_scene(std::uint64_t k, std::string& label) {
                     rng.between(0.0, 0.5) * s.surface.spacing};
     s.run.dt.reset();
     s.run.max_steps = 2'000'000;
-    s.run.history_every = 1000;  // the wall-clock check's period
+    s.run.history_every = 1000;  // the CPU-time check's period
     s.run.surface_snapshot = false;
     char buf[256];
     std::snprintf(buf, sizeof buf,
