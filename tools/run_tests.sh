@@ -64,8 +64,11 @@ run_sanitizers() {
   # no Python module: an instrumented extension does not load into Debian's interpreter; no
   # MPI sweeps: OpenMPI itself is not instrumented, and the stage keeps its time (the MPI
   # sweep code is tested in the main build)
+  # Debian's python3, as tools/build.sh: the VTK checks need its python3-vtk9, and the study
+  # tools' tests are only added with Python3_EXECUTABLE in the cache (another python3 first on
+  # PATH left both out, and VTK output unchecked by the sanitizers)
   cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DWEARSIM_BUILD_BENCH=OFF \
-    -DWEARSIM_BUILD_PYTHON=OFF -DWEARSIM_MPI=OFF \
+    -DWEARSIM_BUILD_PYTHON=OFF -DWEARSIM_MPI=OFF -DPython3_EXECUTABLE=/usr/bin/python3 \
     "-DCMAKE_CXX_FLAGS=$flags" "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined"
   cmake --build build-asan -j"${JOBS:-$(nproc)}"
   ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=print_stacktrace=1 \
