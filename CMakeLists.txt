@@ -59,7 +59,7 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(tomlplusplus 3 REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(TBB REQUIRED)
-# FFTW (libfftw3-dev): the elastic half-space's convolutions (engine/src/half_space.cpp). Debian
+# FFTW (libfftw3-dev): the elastic half-space's convolutions (engine/src/lattice/half_space.cpp). Debian
 # ships no CMake package for it, so the library and header are found directly.
 find_library(WEARSIM_FFTW3_LIBRARY NAMES fftw3 REQUIRED)
 find_path(WEARSIM_FFTW3_INCLUDE_DIR fftw3.h REQUIRED)
@@ -82,26 +82,26 @@ target_compile_options(wearsim_kernels INTERFACE
 
 # ---- the library: engine (data layout, protocols, scene files, output) + kernels ----------
 add_library(wearsim STATIC
-  engine/src/scene.cpp
-  engine/src/material.cpp
-  engine/src/surface.cpp
-  engine/src/neighbour_list.cpp
-  engine/src/impact.cpp
-  engine/src/clump.cpp
-  engine/src/scene_file.cpp
-  engine/src/output.cpp
-  engine/src/vtk.cpp
-  engine/src/sweep.cpp
-  engine/src/sweep_spec.cpp
-  engine/src/sweep_table.cpp
-  engine/src/converge.cpp
-  engine/src/scratch.cpp
-  engine/src/scratch_output.cpp
-  engine/src/state.cpp
-  engine/src/stream.cpp
-  engine/src/stream_output.cpp
-  engine/src/stream_state.cpp
-  engine/src/half_space.cpp)
+  engine/src/model/scene.cpp
+  engine/src/model/material.cpp
+  engine/src/lattice/surface.cpp
+  engine/src/lattice/neighbour_list.cpp
+  engine/src/protocols/impact.cpp
+  engine/src/model/clump.cpp
+  engine/src/io/scene_file.cpp
+  engine/src/io/output.cpp
+  engine/src/io/vtk.cpp
+  engine/src/studies/sweep.cpp
+  engine/src/studies/sweep_spec.cpp
+  engine/src/studies/sweep_table.cpp
+  engine/src/studies/converge.cpp
+  engine/src/protocols/scratch.cpp
+  engine/src/io/scratch_output.cpp
+  engine/src/state/state.cpp
+  engine/src/protocols/stream.cpp
+  engine/src/io/stream_output.cpp
+  engine/src/protocols/stream_state.cpp
+  engine/src/lattice/half_space.cpp)
 add_library(wearsim::wearsim ALIAS wearsim)
 target_include_directories(wearsim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/engine/include>
@@ -116,6 +116,9 @@ target_link_libraries(wearsim
   PRIVATE wearsim_kernels tomlplusplus::tomlplusplus TBB::tbb ${WEARSIM_FFTW3_LIBRARY}
           $<BUILD_INTERFACE:Eigen3::Eigen> $<BUILD_INTERFACE:nlohmann_json::nlohmann_json>)
 target_include_directories(wearsim PRIVATE ${WEARSIM_FFTW3_INCLUDE_DIR})
+# The engine's sources include each other root-qualified (#include "step/stepper.hpp"),
+# relative to engine/src.
+target_include_directories(wearsim PRIVATE $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/engine/src>)
 target_compile_definitions(wearsim PRIVATE WEARSIM_VERSION="${PROJECT_VERSION}")
 target_compile_options(wearsim PRIVATE -Wall -Wextra -Wpedantic)
 # Value-safe flags that let the contact and wear loops vectorise (kernels/batch.hpp): sqrt

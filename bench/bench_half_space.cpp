@@ -1,4 +1,4 @@
-// The elastic half-space (surface.elasticity = "half_space"; engine/src/half_space.hpp): the
+// The elastic half-space (surface.elasticity = "half_space"; engine/src/lattice/half_space.hpp): the
 // cost of one step's contact problem against the contact count, and a whole Fig. 5 impact with
 // and without the half-space (issue 13's goal: at r_s = 31 um at most 20x the impact without).
 //   build/bench/wearsim_bench --benchmark_filter=half_space --benchmark_repetitions=3
@@ -20,7 +20,7 @@
 #include <wearsim/scene.hpp>
 
 #include "bench_scenes.hpp"
-#include "half_space.hpp"
+#include "lattice/half_space.hpp"
 #include "wearsim/kernels/wear.hpp"
 
 namespace {

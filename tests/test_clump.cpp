@@ -1,4 +1,4 @@
-// Clump projectiles (engine/src/clump.hpp, docs/model.md section 8): a one-sphere clump is the
+// Clump projectiles (engine/src/model/clump.hpp, docs/model.md section 8): a one-sphere clump is the
 // sphere; the LAMMPS anchor's four clump impacts (shared/anchors/lammps/clump, copied into
 // tests/data/lammps_anchor_clump.csv); symmetries of the shapes; the orientation conventions.
 #include <gtest/gtest.h>
@@ -19,8 +19,8 @@
 #include <string>
 #include <vector>
 
-#include "clump.hpp"
-#include "impact_run.hpp"
+#include "model/clump.hpp"
+#include "protocols/impact_run.hpp"
 #include "anchor_table.hpp"
 #include "paper_scenes.hpp"
 #include "temp_path.hpp"
@@ -240,7 +240,7 @@ TEST(Clump, FastLoopAgreesWithTheReferenceOffSymmetry) {
     expect_loops_agree(cube, "cube of 8, no energy balance");
 }
 
-// The fast loop's slots are fixed by the lattice sites (engine/src/neighbour_list.hpp), so its
+// The fast loop's slots are fixed by the lattice sites (engine/src/lattice/neighbour_list.hpp), so its
 // numbers do not depend on when or around which point the list was built: a skin 5x smaller (a
 // list rebuilt every few steps, its springs carried over each time) or 8x larger gives the
 // same run bit for bit, and so does a larger patch around the same crater.

@@ -22,7 +22,7 @@ TEST(Converge, TimeStepLadderOfTheFig4SceneIsFirstOrder) {
     s.run.dt.reset();
     // dt0 = 9.3 ns: a coarse, fast ladder (from 8.4 ns, tolerance 1e-2, the differences of the
     // three finest rungs are not monotone: the wear volume jitters with dt by a few 1e-4 as
-    // flow decisions move between steps, engine/src/material.cpp)
+    // flow decisions move between steps, engine/src/model/material.cpp)
     s.run.tolerance = 1e-2 / 0.9;
     wearsim::ConvergeOptions o;
     o.dt_levels = 4;
@@ -131,7 +131,7 @@ INSTANTIATE_TEST_SUITE_P(ExtremeScenes, AutoStepOnTheStabilityMatrix,
                          ::testing::ValuesIn(wearsim::test::stability_matrix()),
                          [](const auto& info) { return info.param.name; });
 
-// The impact rule's flow constant c (engine/src/material.cpp, impact_flow_error_constant):
+// The impact rule's flow constant c (engine/src/model/material.cpp, impact_flow_error_constant):
 // exactly 1 on every scene of the paper's lattice, so their automatic steps are today's
 // tol delta_f / V bit for bit; max(0.8 sin^2(theta), 0.1) where the lattice resolves the
 // contact (N >= 30 spheres across the plastic contact), linear in N from N = 20.
@@ -229,7 +229,7 @@ wearsim::Scene fig10_short(double distance, std::array<double, 2> window) {
 }
 
 TEST(AutoTimeStep, ScratchRule) {
-    // dt = min(tol delta_f / (0.1 V_x), 0.25 / omega_F) (engine/src/material.cpp)
+    // dt = min(tol delta_f / (0.1 V_x), 0.25 / omega_F) (engine/src/model/material.cpp)
     wearsim::Scene s = fig10_short(10e-3, {5e-3, 10e-3});
     EXPECT_NEAR(wearsim::flow_overlap(s), 37.7e-6, 0.1e-6);
     EXPECT_NEAR(wearsim::auto_time_step(s), 1.584e-6, 0.002e-6);  // 21 kN: the omega term

@@ -8,7 +8,7 @@
 #include <random>
 #include <vector>
 
-#include "surface.hpp"
+#include "lattice/surface.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// The elastic half-space (issue 13; kernels/half_space.hpp, engine/src/half_space.hpp) against
+// The elastic half-space (issue 13; kernels/half_space.hpp, engine/src/lattice/half_space.hpp) against
 // closed forms: the disc load's deflection, the influence tables against a direct sum, and the
 // quasi-static contact of a rigid sphere pressed into the half-space against Hertz.
 #include <gtest/gtest.h>
@@ -10,7 +10,7 @@
 #include <numbers>
 #include <vector>
 
-#include "half_space.hpp"
+#include "lattice/half_space.hpp"
 #include "paper_scenes.hpp"
 #include "wearsim/kernels/half_space.hpp"
 #include "wearsim/kernels/wear.hpp"
@@ -230,7 +230,7 @@ TEST(HalfSpace, WarmStartConvergesFaster) {
 
 }  // namespace
 
-// ---- impacts on the half-space (engine/src/half_space_stepper.hpp) --------------------------
+// ---- impacts on the half-space (engine/src/step/half_space_stepper.hpp) --------------------------
 
 #include <fstream>
 #include <iterator>

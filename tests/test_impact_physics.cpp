@@ -79,7 +79,7 @@ TEST(HertzClosedForm, ObliqueFrictionlessReboundMirrorsTheApproach) {
 //  - upper: a flowing sphere carries F_z > a_i H >= a_s H, so H WV <= E_wear <= E_0 (exact);
 //  - lower: H WV / E_wear = 1 / (mean of F_z/(a_s H)) and F_z/(a_s H) exceeds 1 only by the
 //    effective-area factor a_i/a_s = r/(r - h) <= r/(r - h_max) (Eq. A.1) and the explicit
-//    rule's per-step overshoot 1.5 V dt/delta_f (< 2 % at 10 ns, engine/src/material.cpp);
+//    rule's per-step overshoot 1.5 V dt/delta_f (< 2 % at 10 ns, engine/src/model/material.cpp);
 //    and E_wear >= E_0 (1 - COR^2 - 0.01): after separation no strain energy is left, friction
 //    is nil in a normal impact and the balance closes to 1 %.
 // So ratio >= (1 - COR^2 - 0.01) / (1.02 r/(r - h_max)): about 0.8-0.9 here, and < 1.
@@ -221,7 +221,7 @@ TEST(Guards, StepCapStopsTheRun) {
 }
 
 TEST(AutoTimeStep, RuleOnThePaperScenes) {
-    // dt = min(t_c/1000, tol delta_f/V, 0.05 r_s/V) (engine/src/material.cpp)
+    // dt = min(t_c/1000, tol delta_f/V, 0.05 r_s/V) (engine/src/model/material.cpp)
     wearsim::Scene a = wearsim::test::fig4_normal(), b = wearsim::test::fig5_oblique();
     EXPECT_NEAR(wearsim::auto_time_step(a), 0.838e-9, 0.01e-9);
     EXPECT_NEAR(wearsim::auto_time_step(b), 2.71e-9, 0.01e-9);

@@ -1,7 +1,7 @@
 // ARCHITECTURE.md's recipe for a new contact or wear law, proved on a law that exists only in
 // this file: a Hooke normal law F_n = k delta. It is not in the registry (wearsim/models.hpp)
 // and no engine file knows it; it runs in both step loops through the engine's own impact run
-// (engine/src/impact_run.hpp run_impact_with, which engine/src/dispatch.hpp with_laws calls
+// (engine/src/protocols/impact_run.hpp run_impact_with, which engine/src/step/dispatch.hpp with_laws calls
 // for the registered laws).
 //
 // The check is the closed form of a linear spring: a particle that hits one sphere head on,
@@ -16,7 +16,7 @@
 #include <memory>
 #include <numbers>
 
-#include "impact_run.hpp"
+#include "protocols/impact_run.hpp"
 #include "wearsim/impact.hpp"
 #include "wearsim/kernels/simd.hpp"
 #include "wearsim/kernels/wear.hpp"

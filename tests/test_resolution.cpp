@@ -1,5 +1,5 @@
 // The resolution measures of every impact result (wearsim/results.hpp Resolution) and the
-// error rule behind estimated_error (engine/src/resolution.hpp, docs/accuracy.md,
+// error rule behind estimated_error (engine/src/model/resolution.hpp, docs/accuracy.md,
 // "Resolution"): consistency on single runs, and on resolution ladders the measured distance
 // to the ladder's Richardson limit against the estimate.
 #include <gtest/gtest.h>
@@ -10,8 +10,8 @@
 #include <vector>
 
 #include "paper_scenes.hpp"
-#include "impact_run.hpp"
-#include "resolution.hpp"
+#include "protocols/impact_run.hpp"
+#include "model/resolution.hpp"
 #include "wearsim/impact.hpp"
 #include "wearsim/sweep.hpp"
 

@@ -13,7 +13,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "resolution.hpp"
+#include "model/resolution.hpp"
 #include "wearsim/error.hpp"
 #include "wearsim/scene_file.hpp"
 #include "wearsim/scratch.hpp"
@@ -226,7 +226,7 @@ TEST_F(ScratchLoads, EnergyBalanceWithExternalWork) {
 }
 
 // The study's result does not depend on the thread count.
-// The resolution object of a scratch (engine/src/resolution.hpp scratch_resolution_of): the
+// The resolution object of a scratch (engine/src/model/resolution.hpp scratch_resolution_of): the
 // groove's width in spacings, its depth in r_s, no estimated error (no rule holds for
 // scratches yet) and the flag below 60 spheres across; wider grooves at higher loads.
 TEST_F(ScratchLoads, ResolutionIsReportedAndFlagged) {
@@ -265,7 +265,7 @@ TEST(ScratchStudy, OneThreadEqualsTwo) {
 
 // Save, load and continue is bit-identical to not stopping, in either step loop: the fast
 // loop's list is built anew around the loaded state, so this also checks that its sums do not
-// depend on the list (slots by lattice site, engine/src/neighbour_list.hpp).
+// depend on the list (slots by lattice site, engine/src/lattice/neighbour_list.hpp).
 class SavedState : public ::testing::TestWithParam<wearsim::StepLoop> {};
 
 TEST_P(SavedState, ContinuingAnIndentationIsBitIdentical) {

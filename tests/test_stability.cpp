@@ -15,7 +15,7 @@ namespace {
 
 using wearsim::test::MatrixCase;
 
-// Guards have these messages (engine/src/stepper.hpp, impact.cpp): each names the remedy.
+// Guards have these messages (engine/src/step/stepper.hpp, impact.cpp): each names the remedy.
 bool is_guard_message(const std::string& m) {
     for (const char* g : {"edge of the surface patch", "too large for the contact stiffness",
                           "energy balance is off", "passed through the sphere layer",

@@ -86,7 +86,7 @@ wearsim::Scene sampled_scene(std::uint64_t k, std::string& label) {
     return s;
 }
 
-// The guard a RunError comes from, by its message (engine/src/impact_run.hpp, stepper.hpp).
+// The guard a RunError comes from, by its message (engine/src/protocols/impact_run.hpp, stepper.hpp).
 std::string guard_of(const std::string& m) {
     const std::pair<const char*, const char*> guards[] = {
         {"edge of the surface patch", "edge of the patch"},

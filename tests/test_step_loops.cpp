@@ -29,7 +29,7 @@
 
 #include <unistd.h>
 
-#include "impact_run.hpp"
+#include "protocols/impact_run.hpp"
 #include "paper_scenes.hpp"
 #include "wearsim/error.hpp"
 #include "wearsim/impact.hpp"

@@ -1,4 +1,4 @@
-// The stream protocol (engine/src/stream.cpp, docs/streams.md): its first impact is the single
+// The stream protocol (engine/src/protocols/stream.cpp, docs/streams.md): its first impact is the single
 // impact bit for bit, impacts far apart add up, the surface carries from impact to impact, the
 // steady-state rule, the roughness and the scene keys.
 #include <gtest/gtest.h>
@@ -15,7 +15,7 @@
 #include "wearsim/scene_file.hpp"
 #include "wearsim/stream.hpp"
 #include "wearsim/sweep.hpp"
-#include "sweep_table.hpp"
+#include "studies/sweep_table.hpp"
 
 namespace {
 

@@ -1,4 +1,4 @@
-// The engine's CSV number format (engine/src/text.hpp append_csv) is printf's %.17g, which
+// The engine's CSV number format (engine/src/util/text.hpp append_csv) is printf's %.17g, which
 // every output file documents; the helper writes it with std::to_chars. This compares the two
 // texts on special values and on 200,000 doubles: random bit patterns (every exponent,
 // subnormals, NaNs) and random values of the magnitudes the outputs hold.
@@ -13,7 +13,7 @@
 #include <random>
 #include <string>
 
-#include "text.hpp"
+#include "util/text.hpp"
 
 namespace {
 

@@ -7,7 +7,7 @@
 #include <fstream>
 #include <string>
 
-#include "files.hpp"
+#include "util/files.hpp"
 #include "sweep_commands.hpp"
 #include "wearsim/converge.hpp"
 #include "wearsim/error.hpp"

@@ -13,7 +13,7 @@ every rung's measured constant is
 
 Then the engine's own dt = "auto" on the same aims: the rule's c (dt_ref / dt_auto), the error
 of its 8-aim mean against the ladder's limit, and which term of the min() sets it
-(docs/accuracy.md, "dt = auto on fine lattices"; engine/src/material.cpp,
+(docs/accuracy.md, "dt = auto on fine lattices"; engine/src/model/material.cpp,
 impact_flow_error_constant). Prints one row per rung and a summary per ladder; appends to
 dt_study.csv in --out.
 
@@ -120,7 +120,7 @@ def override(vals, sets):
 
 
 def time_step_terms(v, rs):
-    """The three terms of impact_time_step (engine/src/material.cpp) with c = 1, tol = 1e-3,
+    """The three terms of impact_time_step (engine/src/model/material.cpp) with c = 1, tol = 1e-3,
     and delta_f, for lattice r_s, d = 2.4 r_s."""
     d = 2.4 * rs
     E, nu = v["surface.youngs_modulus"], v["surface.poisson_ratio"]
@@ -156,7 +156,7 @@ def worst_aims(out):
 
 def spheres_across(v, rs):
     """N = 2 a / d, a = min(sqrt(2 R_p h), R_p) with the plastic penetration
-    h = V sin(theta) sqrt(m / (2 pi R_p H)) (engine/src/material.cpp)."""
+    h = V sin(theta) sqrt(m / (2 pi R_p H)) (engine/src/model/material.cpp)."""
     Rp = v["projectile.radius"]
     m = v["projectile.density"] * 4.0 / 3.0 * math.pi * Rp ** 3
     h = (v["impact.speed"] * math.sin(v.get("impact.angle", math.pi / 2))

@@ -19,7 +19,7 @@
 #include <vector>
 
 #include "sweep_commands.hpp"
-#include "sweep_table.hpp"
+#include "studies/sweep_table.hpp"
 #include "wearsim/error.hpp"
 #include "wearsim/scene.hpp"
 #include "wearsim/scene_file.hpp"

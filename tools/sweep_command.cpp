@@ -15,7 +15,7 @@
 
 #include "stop_on_signals.hpp"
 #include "sweep_commands.hpp"
-#include "sweep_table.hpp"
+#include "studies/sweep_table.hpp"
 #include "wearsim/error.hpp"
 
 namespace wearsim::cli {

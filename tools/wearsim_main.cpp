@@ -41,7 +41,7 @@
 #include "wearsim/scratch_output.hpp"
 #include "wearsim/vtk.hpp"
 #include "wearsim/stream.hpp"
-#include "files.hpp"
+#include "util/files.hpp"
 #include "stop_on_signals.hpp"
 #include "sweep_commands.hpp"
 

@@ -1,4 +1,4 @@
-// Clump shape files (projectile.shape = a CSV file; engine/src/clump.cpp read_clump_csv). The
+// Clump shape files (projectile.shape = a CSV file; engine/src/model/clump.cpp read_clump_csv). The
 // input is the file's text. It is either refused with InputError naming projectile.shape, or
 // gives spheres of finite centres and positive finite radii whose clump (mass properties,
 // principal frame, initial orientation) is finite, with the centre of mass at the origin.
@@ -8,8 +8,8 @@
 #include <cstdint>
 #include <string>
 
-#include "clump.hpp"
-#include "clump_file.hpp"
+#include "model/clump.hpp"
+#include "model/clump_file.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
     const std::string text(reinterpret_cast<const char*>(data), size);

@@ -5,7 +5,7 @@
 // case exactly once, in order, each row with every column, an "ok" row's results numbers.
 #include "resume_plan.hpp"
 
-#include "sweep_table.hpp"  // split_csv_line (engine/src, internal)
+#include "studies/sweep_table.hpp"  // split_csv_line (engine/src, internal)
 
 #include <charconv>
 #include <cstdint>

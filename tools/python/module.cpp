@@ -23,8 +23,8 @@
 
 #include "wearsim/wearsim.hpp"
 #include "stop_on_signals.hpp"
-#include "summary_json.hpp"
-#include "sweep_table.hpp"
+#include "io/summary_json.hpp"
+#include "studies/sweep_table.hpp"
 
 #ifndef WEARSIM_VERSION
 #error "WEARSIM_VERSION (the project version) must be defined: see tools/python/CMakeLists.txt"
@@ -357,7 +357,7 @@ PYBIND11_MODULE(_wearsim, m) {
     m.def("input_error_message", [](const std::string& key, const std::string& value, const std::string& expected) {
         return std::string(InputError(key, value, expected).what());
     });
-    // the command line's handling of --out, and its whole-file writer (engine/src/files.hpp)
+    // the command line's handling of --out, and its whole-file writer (engine/src/util/files.hpp)
     m.def("prepare_output_directory", [](const fs::path& dir) { detail::prepare_output_directory(dir); });
     m.def("write_text_file", [](const fs::path& file, const std::string& text) { detail::write_text_file(file, text); });
 

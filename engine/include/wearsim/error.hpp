@@ -40,7 +40,7 @@ public:
 // A file could not be written (or a file the engine wrote, such as a saved state, could not be
 // read back): no permission, disk full, a directory in the way. The message names the file and
 // the system's reason. The command line maps it to exit status 3, as a run that stopped: the
-// output files are written so that none is left half written (engine/src/files.hpp), and the
+// output files are written so that none is left half written (engine/src/util/files.hpp), and the
 // same command run again (with room on the disk) redoes the run or resumes the sweep. (A scene
 // or cases file that cannot be read is bad input: InputError.)
 class IoError : public std::runtime_error {

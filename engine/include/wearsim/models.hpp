@@ -1,7 +1,7 @@
 // The model registry: every choice a scene can make by name, one table per axis, with the
 // name it has in scene files. Physics (ModelSpec: the normal law, the tangential law, the flow
 // rule) and execution (ExecutionSpec: how the same physics is computed) are kept apart. The
-// engine dispatches on these enums once per run, in one place (engine/src/dispatch.hpp), and
+// engine dispatches on these enums once per run, in one place (engine/src/step/dispatch.hpp), and
 // instantiates its step loops for the chosen evaluator types.
 #pragma once
 
@@ -31,7 +31,7 @@ enum class FlowRule {
 };
 
 // The surface's elastic response beyond each sphere's own contact (docs/model.md, "Elastic
-// surface"; engine/src/half_space_stepper.hpp).
+// surface"; engine/src/step/half_space_stepper.hpp).
 enum class SurfaceElasticity {
     none,        // the spheres do not interact (the paper's model)
     half_space,  // the spheres are the boundary elements of an elastic half-space of modulus E*
@@ -49,8 +49,8 @@ struct ModelSpec {
 
 // ---- execution: the same physics, computed one way or another -----------------------------------
 
-// Step loop of an impact, an indentation or a scratch (engine/src/list_stepper.hpp,
-// engine/src/stepper.hpp). Per contact both compute the same numbers; their sums over contacts
+// Step loop of an impact, an indentation or a scratch (engine/src/step/list_stepper.hpp,
+// engine/src/step/stepper.hpp). Per contact both compute the same numbers; their sums over contacts
 // are ordered differently, so whole runs agree to rounding (~1e-16 relative in impacts,
 // tests/test_step_loops.cpp; 1e-10 or better in scratches, tests/test_scratch.cpp). The
 // reference is kept to check the fast one against.
@@ -59,7 +59,7 @@ enum class StepLoop {
     reference,       // grid search, gather, batched kernels and scatter every step
 };
 
-// Whether an impact computes the particle's spin (engine/src/dispatch.hpp).
+// Whether an impact computes the particle's spin (engine/src/step/dispatch.hpp).
 enum class Rotation {
     automatic,  // left out where it stays zero by symmetry: a normal impact on a lattice sphere
     always,     // computed in every impact (to check the above against)

@@ -117,7 +117,7 @@ struct ScratchSpec {
     std::optional<double> distance;   // [m] (exactly one of distance and duration)
     std::optional<double> duration;   // [s]
     // Range of travelled distance [m] over which the steady wear rate is fitted; empty: the
-    // steady part is detected (engine/src/scratch.cpp, steady_window).
+    // steady part is detected (engine/src/protocols/scratch.cpp, steady_window).
     std::optional<std::array<double, 2>> fit_window;
     int record_every = 100;           // one scratch_<load>.csv row every N steps
     bool operator==(const ScratchSpec&) const = default;

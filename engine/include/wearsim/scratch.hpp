@@ -19,7 +19,7 @@ namespace wearsim {
 // bookkeeping), serialised. Continuing from it is bit-identical to not having stopped.
 struct SavedState {
     double load = 0;                  // F_z at the step it was taken [N]
-    std::vector<std::uint8_t> bytes;  // versioned binary image (engine/src/state.cpp)
+    std::vector<std::uint8_t> bytes;  // versioned binary image (engine/src/state/state.cpp)
 };
 void write_state(const std::filesystem::path& file, const SavedState& state);
 SavedState read_state(const std::filesystem::path& file);  // RunError on a bad file
@@ -75,7 +75,7 @@ struct ScratchResult {
     double contact_area = 0;              // A_z: mean contacts x a_s (Sec. 3.1) [m^2]
     double wear_volume_added = 0;         // during the scratch [m^3]
     double energy_balance_error = 0;      // |imbalance| / max(E_0, W_ext), worst step
-    // How well the lattice resolves the groove over the fit window (engine/src/resolution.hpp
+    // How well the lattice resolves the groove over the fit window (engine/src/model/resolution.hpp
     // scratch_resolution_of; docs/accuracy.md, "Resolution of a scratch"); the error is of WV/x
     Resolution resolution;
     std::int64_t steps = 0;

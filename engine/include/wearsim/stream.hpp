@@ -135,7 +135,7 @@ struct StreamOptions {
 // a right answer (naming the impact).
 StreamResult run_stream(const Scene& scene, const StreamOptions& options = {});
 
-// ---- result files (engine/src/stream_output.cpp) ---------------------------------------------
+// ---- result files (engine/src/io/stream_output.cpp) ---------------------------------------------
 
 // stream.csv, one row per impact, streamed as the stream goes on (a log like history.csv):
 // impact, aim_x, aim_y, speed, angle_deg, radius, mass, wear_volume, wear_volume_normal,

@@ -12,11 +12,11 @@
 #include <nlohmann/json.hpp>
 
 #include "wearsim/models.hpp"
-#include "clump.hpp"
-#include "files.hpp"
-#include "scene_echo.hpp"
-#include "summary_json.hpp"
-#include "text.hpp"
+#include "model/clump.hpp"
+#include "util/files.hpp"
+#include "io/scene_echo.hpp"
+#include "io/summary_json.hpp"
+#include "util/text.hpp"
 
 namespace wearsim {
 
@@ -73,7 +73,7 @@ Json json_of(const toml::node& n) {
 
 }  // namespace
 
-// The scene as run, generated from the scene-key registry (engine/src/scene_echo.hpp): the
+// The scene as run, generated from the scene-key registry (engine/src/io/scene_echo.hpp): the
 // same keys and values as a scene file, in SI; it loads back to the same scene.
 Json scene_json(const Scene& scene) { return json_of(scene_table(scene)); }
 

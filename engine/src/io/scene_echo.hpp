@@ -1,7 +1,7 @@
 // The scene echo (internal): a Scene as the TOML table a scene file would hold, generated from
-// the key registry that also parses scene files (engine/src/scene_file.cpp), so every key is
+// the key registry that also parses scene files (engine/src/io/scene_file.cpp), so every key is
 // echoed and the echo loads back to the same Scene (tests/test_scene_file.cpp). summary.json's
-// "scene" object is this table (engine/src/output.cpp).
+// "scene" object is this table (engine/src/io/output.cpp).
 #pragma once
 
 #include <toml++/toml.h>

@@ -23,9 +23,9 @@
 
 #include "wearsim/error.hpp"
 #include "wearsim/models.hpp"
-#include "clump_file.hpp"
-#include "scene_echo.hpp"
-#include "text.hpp"
+#include "model/clump_file.hpp"
+#include "io/scene_echo.hpp"
+#include "util/text.hpp"
 
 namespace wearsim {
 
@@ -371,7 +371,7 @@ struct SceneDirectory {
 };
 
 // projectile.shape: "sphere", "dimer", "tetrahedron", or a CSV file of sphere centres and
-// radii (engine/src/clump_file.hpp), read here into ProjectileSpec::spheres; the scene keeps
+// radii (engine/src/model/clump_file.hpp), read here into ProjectileSpec::spheres; the scene keeps
 // the file's absolute path, so that its echo (summary.json) reads the same file anywhere.
 Conversion projectile_shape() {
     static const std::string what =

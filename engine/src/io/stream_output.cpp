@@ -7,9 +7,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "files.hpp"
-#include "summary_json.hpp"
-#include "text.hpp"
+#include "util/files.hpp"
+#include "io/summary_json.hpp"
+#include "util/text.hpp"
 #include "wearsim/error.hpp"
 #include "wearsim/stream.hpp"
 

@@ -1,5 +1,5 @@
-// JSON pieces shared by the summaries of impacts (engine/src/output.cpp) and scratch studies
-// (engine/src/scratch_output.cpp). Internal.
+// JSON pieces shared by the summaries of impacts (engine/src/io/output.cpp) and scratch studies
+// (engine/src/io/scratch_output.cpp). Internal.
 #pragma once
 
 #include <nlohmann/json.hpp>
@@ -9,7 +9,7 @@
 
 namespace wearsim {
 
-// The "scene" object of summary.json: every scene key as run, in SI (engine/src/scene_echo.hpp).
+// The "scene" object of summary.json: every scene key as run, in SI (engine/src/io/scene_echo.hpp).
 nlohmann::ordered_json scene_json(const Scene& scene);
 
 // The "resolution" object of an impact's summary and of each scratch of a scratch study.

@@ -9,9 +9,9 @@
 #include <string_view>
 #include <system_error>
 
-#include "clump.hpp"
-#include "files.hpp"
-#include "text.hpp"
+#include "model/clump.hpp"
+#include "util/files.hpp"
+#include "util/text.hpp"
 
 namespace wearsim {
 

@@ -1,5 +1,5 @@
 // The elastic half-space on sets of lattice sites and its contact problem (half_space.hpp).
-#include "half_space.hpp"
+#include "lattice/half_space.hpp"
 
 #include <fftw3.h>
 

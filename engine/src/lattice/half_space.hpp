@@ -28,7 +28,7 @@
 #include <cstdint>
 #include <vector>
 
-#include "surface.hpp"
+#include "lattice/surface.hpp"
 
 namespace wearsim {
 

@@ -1,5 +1,5 @@
-// The fast step loop's working set (engine/src/neighbour_list.hpp).
-#include "neighbour_list.hpp"
+// The fast step loop's working set (engine/src/lattice/neighbour_list.hpp).
+#include "lattice/neighbour_list.hpp"
 
 #include <algorithm>
 #include <array>

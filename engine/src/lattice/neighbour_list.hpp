@@ -24,7 +24,7 @@
 #include <new>
 #include <vector>
 
-#include "surface.hpp"
+#include "lattice/surface.hpp"
 
 namespace wearsim::detail {
 

@@ -1,5 +1,5 @@
 // Surface lattice and its storage (data layout: surface.hpp).
-#include "surface.hpp"
+#include "lattice/surface.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -9,7 +9,7 @@
 
 #include <unistd.h>
 
-#include "text.hpp"
+#include "util/text.hpp"
 #include "wearsim/error.hpp"
 
 #include "wearsim/kernels/wear.hpp"

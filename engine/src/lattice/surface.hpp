@@ -215,7 +215,7 @@ void for_each_site_within(const LatticeGeometry& g, double x, double y, double r
 // The mean height z of the sites within `radius` of (x, y) horizontally, as stored now (a site
 // of the unbounded lattice not stored yet is at the flat, 0), over a disc of at least one
 // spacing in radius, which always holds a site. Reads only; 0 exactly on a fresh flat. (The
-// surface an impact meets, where earlier impacts may have worn it: engine/src/impact_run.hpp.)
+// surface an impact meets, where earlier impacts may have worn it: engine/src/protocols/impact_run.hpp.)
 double mean_surface_height(const Surface& surface, double x, double y, double radius);
 
 // Wear volume a_s sum_i (z0 - z_i) (Eq. 6), summed in site order (so the same on a patch and

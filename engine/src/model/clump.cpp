@@ -1,13 +1,13 @@
-// Clump shapes, their mass properties and the CSV shape format (engine/src/clump.hpp).
-#include "clump.hpp"
+// Clump shapes, their mass properties and the CSV shape format (engine/src/model/clump.hpp).
+#include "model/clump.hpp"
 
 #include <cmath>
 #include <numbers>
 #include <sstream>
 
-#include "text.hpp"
+#include "util/text.hpp"
 #include "wearsim/error.hpp"
-#include "random.hpp"
+#include "util/random.hpp"
 
 namespace wearsim::detail {
 

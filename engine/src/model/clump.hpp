@@ -2,9 +2,9 @@
 // surface. ClumpBody is the shape (spheres in the principal frame, mass, principal moments,
 // initial orientation); RigidClump its motion (kernels/rigid_body.hpp), which both of its step
 // loops share; ClumpStepper the reference-style loop (run.step_loop = "reference"), the
-// reference loop's sequence (engine/src/stepper.hpp) over every (clump sphere, surface sphere)
+// reference loop's sequence (engine/src/step/stepper.hpp) over every (clump sphere, surface sphere)
 // pair with the one per-contact function (kernels/batch.hpp contact_forces) and flow rule
-// (flow_increments). The fast loop is engine/src/clump_list_stepper.hpp. Internal.
+// (flow_increments). The fast loop is engine/src/step/clump_list_stepper.hpp. Internal.
 #pragma once
 
 #include <Eigen/Geometry>
@@ -12,8 +12,8 @@
 #include <string>
 #include <vector>
 
-#include "clump_file.hpp"
-#include "stepper.hpp"
+#include "model/clump_file.hpp"
+#include "step/stepper.hpp"
 #include "wearsim/kernels/rigid_body.hpp"
 #include "wearsim/scene.hpp"
 
@@ -51,10 +51,10 @@ inline double touch_height(const Scene& s) {
 }
 
 // The rigid-body motion of a clump, which both of its step loops (ClumpStepper here, the fast
-// ClumpListStepper of engine/src/clump_list_stepper.hpp) share: the state q, L besides the
+// ClumpListStepper of engine/src/step/clump_list_stepper.hpp) share: the state q, L besides the
 // particle's x, v, w; velocity Verlet on (x, v) and L with the NO_SQUISH free rotation of q
 // (kernels/rigid_body.hpp); the clump spheres' centres x_k = x_c + R(q) b_k and velocities; and
-// the hooks integrate() (engine/src/impact_run.hpp) asks a clump's loop for.
+// the hooks integrate() (engine/src/protocols/impact_run.hpp) asks a clump's loop for.
 class RigidClump {
 public:
     // The clump replaces the sphere that integrate() set up: its mass, its bounding radius (the
@@ -78,7 +78,7 @@ public:
 
     std::size_t spheres() const { return body_.radius.size(); }
 
-    // The clump's hooks in integrate() (engine/src/impact_run.hpp):
+    // The clump's hooks in integrate() (engine/src/protocols/impact_run.hpp):
     // the depth of its lowest point below the sphere tops now [m]
     double depth() const { return rs_ - lowest_; }
     // no contact is possible any more once the bounding sphere is above every sphere top (no
@@ -167,7 +167,7 @@ public:
 
     double reach() const { return reach_.front(); }
 
-    // One step (engine/src/stepper.hpp's sequence; FreeMotion's velocity Verlet becomes the
+    // One step (engine/src/step/stepper.hpp's sequence; FreeMotion's velocity Verlet becomes the
     // rigid body's: kicks on v and L, drift of x, NO_SQUISH free rotation of q).
     template <class Motion>
     StepSums step(Motion&, double dt) {

@@ -1,4 +1,4 @@
-// The clump CSV shape format (engine/src/clump.cpp), for the scene reader. Internal.
+// The clump CSV shape format (engine/src/model/clump.cpp), for the scene reader. Internal.
 #pragma once
 
 #include <array>

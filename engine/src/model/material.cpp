@@ -8,7 +8,7 @@
 #include "wearsim/kernels/contact.hpp"
 #include "wearsim/kernels/wear.hpp"
 #include "wearsim/scene.hpp"
-#include "clump.hpp"
+#include "model/clump.hpp"
 
 namespace wearsim {
 
@@ -115,7 +115,7 @@ namespace {
 //    impacts near the flow threshold are not controlled this way (flow decisions jump with
 //    dt): docs/accuracy.md, "dt = auto";
 //  - and a step moves the particle by at most 0.05 r_s, half of what the tunnelling guard of
-//    the impact protocol allows (engine/src/impact.cpp).
+//    the impact protocol allows (engine/src/protocols/impact.cpp).
 // At the default tolerance this gives 0.84 ns for the Fig. 4 scene (set by delta_f) and
 // 2.7 ns for Fig. 5 (set by delta_f).
 // On a lattice that resolves the contact, c is smaller: impact_flow_error_constant below.
@@ -124,7 +124,7 @@ double impact_time_step(const Scene& s, const ContactMaterial& cm,
     const double mass = particle_mass(s);
     const double speed = s.impact.speed;
     if (s.model.elasticity == SurfaceElasticity::half_space) {
-        // The half-space (engine/src/half_space_stepper.hpp): no contact has an overlap of its
+        // The half-space (engine/src/step/half_space_stepper.hpp): no contact has an overlap of its
         // own, so there is no delta_f term (a sphere at its cap moves exactly as far as keeps it
         // on the particle: no overshoot); t_c is the Hertz contact time of the particle on the
         // half-space (R* = R_p), the elastic bound of the contact's duration. And a step moves
@@ -160,7 +160,7 @@ double impact_time_step(const Scene& s, const ContactMaterial& cm,
 //    us); c_s = 0.1 keeps a margin of 1.6 over that envelope;
 //  - omega_F = sqrt(K / m) is the angular frequency of the indenter (mass m) on its contacts at
 //    the largest scratch load F, velocity Verlet's stability scale (stable below omega dt = 2;
-//    the step's guard stops a run at omega dt = 0.6, engine/src/stepper.hpp). The contacts
+//    the step's guard stops a run at omega dt = 0.6, engine/src/step/stepper.hpp). The contacts
 //    of a flowing indenter carry at most their flow force a_s H each, at the overlap delta_f,
 //    where the Hertz stiffness is 3/2 F_i / delta_f; so K ~ 3/2 F / delta(min(F, a_s H)), with
 //    delta(f) = (f / (4/3 E* sqrt(R*)))^(2/3) (below the flow force: one contact carrying F).
@@ -197,7 +197,7 @@ double plastic_penetration(const Scene& s) {
 }
 
 // The rule of docs/accuracy.md, "Automatic resolution": the resolution estimate of a run is
-// delta_f / max_depth (engine/src/resolution.hpp), and max_depth >= h (the elastic sinking
+// delta_f / max_depth (engine/src/model/resolution.hpp), and max_depth >= h (the elastic sinking
 // only adds to the plastic penetration), so delta_f(r_s) = tol h keeps it within tol. The
 // estimate itself was 0.86-1.02 of the measured error near normal incidence (0.95-0.97 at 45
 // deg) on the calibration ladders, and an 8-aim mean carries a few % of aim noise, so the rule
@@ -244,7 +244,7 @@ double auto_time_step(const Scene& s) {
 }
 
 double particle_mass(const Scene& s) {
-    // a clump's: projectile.mass, or density times the union's volume (engine/src/clump.cpp)
+    // a clump's: projectile.mass, or density times the union's volume (engine/src/model/clump.cpp)
     if (detail::is_clump(s)) return detail::make_clump(s).mass;
     return s.projectile.density * 4.0 / 3.0 * kPi * std::pow(s.projectile.radius, 3);
 }

@@ -15,8 +15,8 @@
 
 #include "wearsim/error.hpp"
 #include "wearsim/scene.hpp"
-#include "clump.hpp"
-#include "text.hpp"
+#include "model/clump.hpp"
+#include "util/text.hpp"
 
 namespace wearsim {
 
@@ -319,7 +319,7 @@ static void validate_mass_properties(const ProjectileSpec& p) {
         require(std::isfinite(i) && i > 0.0, "projectile.principal_moments", moments,
                 [] { return std::string("three finite moments > 0"); });
     const double lo = std::min({I[0], I[1], I[2]}), hi = std::max({I[0], I[1], I[2]});
-    // (the union's own check, engine/src/clump.cpp: a body this thin spins without bound)
+    // (the union's own check, engine/src/model/clump.cpp: a body this thin spins without bound)
     require(lo > 1e-9 * hi, "projectile.principal_moments", moments, [] {
         return std::string("a non-degenerate body: the smallest moment above 1e-9 of the largest");
     });
@@ -361,7 +361,7 @@ static void validate_mass_properties(const ProjectileSpec& p) {
     });
 }
 
-// A clump projectile (engine/src/clump.hpp): its shape, orientation and spin; only the impact
+// A clump projectile (engine/src/model/clump.hpp): its shape, orientation and spin; only the impact
 // protocol on the sphere lattice moves one.
 static void validate_clump(const Scene& scene) {
     const ProjectileSpec& p = scene.projectile;

@@ -1,10 +1,10 @@
 // Impact protocol (docs/model.md sections 4 and 5; paper Secs. 4.1, 4.2, 4.4): a free particle
 // hits the surface; the run ends when it has left all contacts and moves away. The run is
-// engine/src/impact_run.hpp, the step engine/src/stepper.hpp and list_stepper.hpp.
+// engine/src/protocols/impact_run.hpp, the step engine/src/step/stepper.hpp and list_stepper.hpp.
 #include "wearsim/impact.hpp"
 
-#include "impact_run.hpp"
-#include "text.hpp"
+#include "protocols/impact_run.hpp"
+#include "util/text.hpp"
 
 namespace wearsim {
 

@@ -1,6 +1,6 @@
-// The impact protocol's run, as a template on the scene's laws (engine/src/stepper.hpp
+// The impact protocol's run, as a template on the scene's laws (engine/src/step/stepper.hpp
 // ContactLaws), so that a law that is not in the registry (a test's, say) runs through the
-// same code: run_impact (engine/src/impact.cpp) is with_laws(scene, ...) around
+// same code: run_impact (engine/src/protocols/impact.cpp) is with_laws(scene, ...) around
 // run_impact_with. Internal to the engine.
 #pragma once
 
@@ -12,16 +12,16 @@
 #include <optional>
 #include <sstream>
 
-#include "clump.hpp"
-#include "clump_list_stepper.hpp"
-#include "dispatch.hpp"
-#include "half_space_stepper.hpp"
-#include "list_stepper.hpp"
-#include "resolution.hpp"
-#include "stepper.hpp"
+#include "model/clump.hpp"
+#include "step/clump_list_stepper.hpp"
+#include "step/dispatch.hpp"
+#include "step/half_space_stepper.hpp"
+#include "step/list_stepper.hpp"
+#include "model/resolution.hpp"
+#include "step/stepper.hpp"
 #include "wearsim/error.hpp"
 #include "wearsim/impact.hpp"
-#include "surface.hpp"
+#include "lattice/surface.hpp"
 
 namespace wearsim::detail {
 
@@ -32,7 +32,7 @@ inline constexpr double kImpactBalanceLimit = 0.02;
 // One impact with the step loop that make_stepper(run_state) builds (stepper.hpp or
 // list_stepper.hpp); `touched`, when given, lists the only spheres that can have changed.
 // `max_travel`: the run stops (RunError) when the particle's centre gets further than this
-// horizontally from the aim point (a stream's footprint, engine/src/stream.cpp).
+// horizontally from the aim point (a stream's footprint, engine/src/protocols/stream.cpp).
 template <class MakeStepper>
 ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_stepper,
                        std::vector<std::int32_t>* touched, HistoryObserver* history,
@@ -261,7 +261,7 @@ inline bool same_lattice(const SurfaceSpec& a, const SurfaceSpec& b) {
 // The two halves of a protocol's use of a thread's storage: reset_surface() makes it hold the
 // scene's lattice at t = 0 (built, or reset: only the spheres the runs since the last reset can
 // have changed); impact_on_surface() runs one impact on the surface as it is, fresh or as
-// earlier impacts left it (a stream, engine/src/stream.cpp). run_impact_with is the two.
+// earlier impacts left it (a stream, engine/src/protocols/stream.cpp). run_impact_with is the two.
 inline void reset_surface(const Scene& scene, std::unique_ptr<ImpactStorage>& storage) {
     if (!storage || !storage->surface_made || !same_lattice(storage->lattice, scene.surface)) {
         const double skin = storage ? storage->skin_per_sphere_radius : kSkinPerSphereRadius;
@@ -285,7 +285,7 @@ inline void reset_surface(const Scene& scene, std::unique_ptr<ImpactStorage>& st
 // crater; its springs and flags are as the last step left them. The run reads and writes only
 // spheres within R_p + r_s + r_s/4 of the particle's path, and stores new spheres of the
 // unbounded lattice only there (so impacts far apart may run at once on one surface when
-// those spheres are stored before: engine/src/stream.cpp).
+// those spheres are stored before: engine/src/protocols/stream.cpp).
 template <class Laws>
 ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuffers& loops,
                                double skin_per_sphere_radius, const Laws& laws,
@@ -308,7 +308,7 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
         loops.list->radius = r + skin;  // this particle's
         return *loops.list;
     };
-    // The fast loop (engine/src/list_stepper.hpp).
+    // The fast loop (engine/src/step/list_stepper.hpp).
     const auto fast = [&](auto energy, auto spin) {
         NeighbourList& list = list_for(reach);
         auto make = [&](RunState& st) {
@@ -333,8 +333,8 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
         return *loops.buffers;
     };
     // A clump (docs/model.md section 8): every (clump sphere, surface sphere) pair, in the fast
-    // loop (engine/src/clump_list_stepper.hpp: one list around the centre of mass, of radius
-    // R_b + r_s + skin) or the reference-style one (engine/src/clump.hpp). The spin is always
+    // loop (engine/src/step/clump_list_stepper.hpp: one list around the centre of mass, of radius
+    // R_b + r_s + skin) or the reference-style one (engine/src/model/clump.hpp). The spin is always
     // computed: a clump's torques need not cancel by symmetry.
     if (is_clump(scene)) {
         const ClumpBody body = make_clump(scene);
@@ -360,13 +360,13 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
         };
         return with_impact_loop(scene, laws, fast_clump, reference_clump, no_half_space);
     }
-    // The reference loop (engine/src/stepper.hpp): grid search, gather, batched kernels.
+    // The reference loop (engine/src/step/stepper.hpp): grid search, gather, batched kernels.
     const auto reference = [&]() {
         ContactBuffers& b = buffers();
         auto make = [&](RunState& st) { return Stepper<Laws>(scene, surface, laws, st, b); };
         return integrate(scene, surface, make, nullptr, history, max_travel);
     };
-    // surface.elasticity = "half_space" (engine/src/half_space_stepper.hpp).
+    // surface.elasticity = "half_space" (engine/src/step/half_space_stepper.hpp).
     // Its tangential spring takes k_t at the Hertz overlap of the contact's force, so it needs
     // the Hertz law (the only registered one).
     const auto half_space = [&]() -> ImpactResult {

@@ -1,6 +1,6 @@
 // Indentation and scratch protocols (docs/model.md sections 4 and 5; paper Secs. 3, 3.1, 4.3).
-// Both run the step loop of run.step_loop (the fast loop of engine/src/list_stepper.hpp by
-// default, or the reference loop of engine/src/stepper.hpp) with their own Motion: indentation
+// Both run the step loop of run.step_loop (the fast loop of engine/src/step/list_stepper.hpp by
+// default, or the reference loop of engine/src/step/stepper.hpp) with their own Motion: indentation
 // prescribes the whole velocity (LAMMPS fix move linear), the scratch prescribes x, fixes y and
 // leaves z free under the constant load (fix move variable + fix addforce). The indenter never
 // rotates.
@@ -17,12 +17,12 @@
 #include <optional>
 #include <sstream>
 
-#include "state.hpp"
-#include "dispatch.hpp"
-#include "list_stepper.hpp"
-#include "resolution.hpp"
-#include "stepper.hpp"
-#include "text.hpp"
+#include "state/state.hpp"
+#include "step/dispatch.hpp"
+#include "step/list_stepper.hpp"
+#include "model/resolution.hpp"
+#include "step/stepper.hpp"
+#include "util/text.hpp"
 #include "wearsim/error.hpp"
 
 namespace wearsim {

@@ -1,5 +1,5 @@
 // Stream protocol (docs/streams.md): the impacts of a [stream] scene in sequence on one
-// surface. Each impact is the impact protocol (engine/src/impact_run.hpp impact_on_surface)
+// surface. Each impact is the impact protocol (engine/src/protocols/impact_run.hpp impact_on_surface)
 // on the surface as the impacts before it left it; between impacts the contact state is
 // cleared (surface.hpp clear_contact_state). Draws are counter-based (random.hpp): impact k's
 // aim, speed, angle and radius depend on the seed and k only.
@@ -26,11 +26,11 @@
 #include <numbers>
 #include <string>
 
-#include "impact_run.hpp"
-#include "files.hpp"
-#include "random.hpp"
-#include "stream_state.hpp"
-#include "text.hpp"
+#include "protocols/impact_run.hpp"
+#include "util/files.hpp"
+#include "util/random.hpp"
+#include "protocols/stream_state.hpp"
+#include "util/text.hpp"
 #include "wearsim/error.hpp"
 
 namespace wearsim {

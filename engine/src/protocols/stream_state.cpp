@@ -1,11 +1,11 @@
 // A stream's checkpoint image (stream_state.hpp); the surface inside it is a saved state of
 // state.cpp, the bytes written and read by binary_image.hpp.
-#include "stream_state.hpp"
+#include "protocols/stream_state.hpp"
 
 #include <string_view>
 
-#include "binary_image.hpp"
-#include "state.hpp"
+#include "state/binary_image.hpp"
+#include "state/state.hpp"
 #include "wearsim/scene_file.hpp"
 
 namespace wearsim::detail {

@@ -5,7 +5,7 @@
 #include <filesystem>
 #include <vector>
 
-#include "surface.hpp"
+#include "lattice/surface.hpp"
 #include "wearsim/stream.hpp"
 
 namespace wearsim::detail {

@@ -7,10 +7,10 @@
 // before it. Doubles are stored as their bytes, so a loaded state continues
 // bit for bit in the loop that saved it; in the other loop it agrees to rounding (the order
 // of the sums, tests/test_scratch.cpp).
-#include "state.hpp"
+#include "state/state.hpp"
 
-#include "binary_image.hpp"
-#include "files.hpp"
+#include "state/binary_image.hpp"
+#include "util/files.hpp"
 
 #include <cmath>
 #include <cstdlib>

@@ -1,7 +1,7 @@
 // Saving and loading the full state of a run (internal; the public side is SavedState).
 #pragma once
 
-#include "stepper.hpp"
+#include "step/stepper.hpp"
 #include "wearsim/scratch.hpp"
 
 namespace wearsim::detail {

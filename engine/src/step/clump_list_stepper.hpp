@@ -1,5 +1,5 @@
 // The fast step loop of a clump (run.step_loop = "neighbour_list", the default; docs/model.md
-// section 8): ClumpStepper's sequence (engine/src/clump.hpp) on the working set of one
+// section 8): ClumpStepper's sequence (engine/src/model/clump.hpp) on the working set of one
 // neighbour list around the centre of mass, with the masked kernels of kernels/masked.hpp, as
 // ListStepper (list_stepper.hpp) runs a sphere. Per (clump sphere, surface sphere) pair it
 // computes the reference loop's numbers (the same per-contact functions, and per surface sphere
@@ -32,8 +32,8 @@
 #include <utility>
 #include <vector>
 
-#include "clump.hpp"
-#include "list_stepper.hpp"
+#include "model/clump.hpp"
+#include "step/list_stepper.hpp"
 
 namespace wearsim::detail {
 

@@ -15,7 +15,7 @@
 #include <numbers>
 #include <type_traits>
 
-#include "stepper.hpp"
+#include "step/stepper.hpp"
 #include "wearsim/kernels/masked.hpp"
 #include "wearsim/models.hpp"
 #include "wearsim/scene.hpp"
@@ -97,7 +97,7 @@ inline bool spin_stays_zero(const Scene& scene) {
 // The step loop of an impact: fast(Energy, Spin) runs the neighbour-list loop with the
 // compile-time features the scene allows (kernels/masked.hpp KeepEnergy/DropEnergy,
 // kernels/batch.hpp WithSpin/NoSpin), reference() the reference loop (run.step_loop),
-// half_space() the loop of surface.elasticity = "half_space" (engine/src/half_space_stepper.hpp).
+// half_space() the loop of surface.elasticity = "half_space" (engine/src/step/half_space_stepper.hpp).
 template <class Laws, class Fast, class Reference, class HalfSpace>
 decltype(auto) with_impact_loop(const Scene& scene, const Laws&, Fast&& fast,
                                 Reference&& reference, HalfSpace&& half_space) {
@@ -113,7 +113,7 @@ decltype(auto) with_impact_loop(const Scene& scene, const Laws&, Fast&& fast,
     return with_energy(kernels::WithSpin{});
 }
 
-// The step loop of an indentation or a scratch (engine/src/scratch.cpp): fast(Energy, Spin,
+// The step loop of an indentation or a scratch (engine/src/protocols/scratch.cpp): fast(Energy, Spin,
 // Areas) runs the neighbour-list loop, reference() the reference loop (run.step_loop). The
 // fast loop keeps the energy (a scratch's stability guard is its balance: scratch scenes
 // require run.energy_balance), leaves out the spin (the indenter never rotates: w = 0, so the

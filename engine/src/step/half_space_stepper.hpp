@@ -42,8 +42,8 @@
 #include <string>
 #include <vector>
 
-#include "half_space.hpp"
-#include "stepper.hpp"
+#include "lattice/half_space.hpp"
+#include "step/stepper.hpp"
 #include "wearsim/kernels/half_space.hpp"
 
 namespace wearsim::detail {

@@ -1,6 +1,6 @@
 // The fast step loop (run.step_loop = "neighbour_list", the default for impacts, indentation
-// and scratch): the step of engine/src/stepper.hpp, same order of operations and same
-// arithmetic, on the working set of a neighbour list (engine/src/neighbour_list.hpp) with the
+// and scratch): the step of engine/src/step/stepper.hpp, same order of operations and same
+// arithmetic, on the working set of a neighbour list (engine/src/lattice/neighbour_list.hpp) with the
 // masked kernels of kernels/masked.hpp instead of a grid search, a gather and a scatter per
 // step. Per contact it computes the same numbers as the reference loop (the same functions);
 // its sums over the contacts are formed in kernels::kWidth = 8 lanes (kernels/masked.hpp), so
@@ -9,7 +9,7 @@
 // and instruction set.
 //
 // Templated, like Stepper, on the scene's laws (ContactLaws), and on what a scene does not
-// need, left out at compile time (engine/src/dispatch.hpp chooses, once per run):
+// need, left out at compile time (engine/src/step/dispatch.hpp chooses, once per run):
 //  - Tangential = NoTangential: no spring, torque or spin terms (kernels/batch.hpp);
 //  - Energy = DropEnergy: no strain, slip, stiffness or lever energy (run.energy_balance =
 //    false);
@@ -24,8 +24,8 @@
 #include <algorithm>
 #include <vector>
 
-#include "neighbour_list.hpp"
-#include "stepper.hpp"
+#include "lattice/neighbour_list.hpp"
+#include "step/stepper.hpp"
 #include "wearsim/kernels/masked.hpp"
 
 namespace wearsim::detail {

@@ -25,13 +25,13 @@
 #include <type_traits>
 #include <vector>
 
-#include "text.hpp"
+#include "util/text.hpp"
 #include "wearsim/error.hpp"
 #include "wearsim/kernels/batch.hpp"
 #include "wearsim/kernels/energy.hpp"
 #include "wearsim/results.hpp"
 #include "wearsim/scene.hpp"
-#include "surface.hpp"
+#include "lattice/surface.hpp"
 
 namespace wearsim::detail {
 
@@ -113,7 +113,7 @@ constexpr double kMaxOmegaDt = 0.6;
 // Everything besides the surface arrays that a run needs to go on exactly where it was: the
 // particle, the step counter, the energy bookkeeping and (the reference loop's) how many
 // contacts' wear is still to be applied: the first `pending` entries of the contact buffers.
-// Saved and loaded by engine/src/state.cpp, with the loop's PendingWear.
+// Saved and loaded by engine/src/state/state.cpp, with the loop's PendingWear.
 struct RunState {
     Particle particle;
     std::int64_t step = 0;
@@ -127,7 +127,7 @@ struct RunState {
 };
 
 // The wear a run still has to apply in step 1 of its next step, as either step loop gives it
-// for a saved state (engine/src/state.cpp) and continues from it (resume): the spheres of the
+// for a saved state (engine/src/state/state.cpp) and continues from it (resume): the spheres of the
 // last step's contacts, in the loop's order (reference: contact order; fast: lattice-site
 // order), with their moves; the work of each move, which the reference loop adds one by one
 // (empty from the fast loop, which keeps only the sum); and the sums of the moves and their
@@ -348,7 +348,7 @@ void begin_step(Surface& surface, ContactBuffers& cb, RunState& state, Motion& m
 
 // The scene's contact and wear laws as evaluator types (kernels/contact.hpp, kernels/wear.hpp):
 // the one thing the step loops are templated on besides the motion and the execution
-// features. engine/src/dispatch.hpp builds them from the registry (wearsim/models.hpp).
+// features. engine/src/step/dispatch.hpp builds them from the registry (wearsim/models.hpp).
 template <class Normal, class Tangential, class Flow>
 struct ContactLaws {
     Normal normal;          // force, stiffness, strain_energy of the overlap (HertzNormal)

@@ -7,7 +7,7 @@
 
 #include <cmath>
 
-#include "text.hpp"
+#include "util/text.hpp"
 #include "wearsim/error.hpp"
 #include "wearsim/impact.hpp"
 #include "wearsim/scratch.hpp"

@@ -27,10 +27,10 @@
 #include "wearsim/error.hpp"
 #include "wearsim/impact.hpp"
 #include "wearsim/output.hpp"
-#include "clump.hpp"
-#include "files.hpp"
-#include "sweep_table.hpp"
-#include "text.hpp"
+#include "model/clump.hpp"
+#include "util/files.hpp"
+#include "studies/sweep_table.hpp"
+#include "util/text.hpp"
 
 namespace wearsim {
 
@@ -463,7 +463,7 @@ std::vector<Override> SweepPlan::case_overrides(std::size_t id) const {
 }
 
 std::array<double, 4> SweepPlan::orientation_of(std::size_t id) const {
-    ProjectileSpec p;  // the draw of engine/src/clump.cpp scene_orientation
+    ProjectileSpec p;  // the draw of engine/src/model/clump.cpp scene_orientation
     p.orientation_random = true;
     p.orientation_seed = seed_;
     p.orientation_index = id % samples_per_point();

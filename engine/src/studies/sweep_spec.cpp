@@ -10,10 +10,10 @@
 #include <system_error>
 
 #include "wearsim/error.hpp"
-#include "random.hpp"
-#include "sweep_table.hpp"
-#include "random.hpp"
-#include "text.hpp"
+#include "util/random.hpp"
+#include "studies/sweep_table.hpp"
+#include "util/random.hpp"
+#include "util/text.hpp"
 
 namespace wearsim {
 
@@ -189,7 +189,7 @@ std::vector<SweepValue> parse_list(std::string_view spec, const std::string& arg
     return values;
 }
 
-using detail::splitmix64;  // engine/src/random.hpp
+using detail::splitmix64;  // engine/src/util/random.hpp
 using detail::unit_interval;
 
 }  // namespace

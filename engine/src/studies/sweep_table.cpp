@@ -1,5 +1,5 @@
 // The tables of a sweep as text (sweep_table.hpp): CSV, file helpers, the table reader.
-#include "sweep_table.hpp"
+#include "studies/sweep_table.hpp"
 
 #include <algorithm>
 #include <cerrno>
@@ -11,7 +11,7 @@
 #include <system_error>
 
 #include "wearsim/error.hpp"
-#include "text.hpp"
+#include "util/text.hpp"
 
 namespace wearsim {
 

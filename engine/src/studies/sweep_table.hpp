@@ -1,7 +1,7 @@
 // The tables of a sweep as text (internal: engine/src, the wearsim_internal target, never
 // installed): CSV fields and lines, the files results.csv and points.csv are written through,
 // and SweepTable, the reader of a written table (`wearsim plot`, `wearsim sweep`'s messages,
-// the tests). engine/src/sweep.cpp writes the tables, sweep_spec.cpp reads a --cases file.
+// the tests). engine/src/studies/sweep.cpp writes the tables, sweep_spec.cpp reads a --cases file.
 #pragma once
 
 #include <cerrno>
@@ -15,8 +15,8 @@
 #include <sys/types.h>
 #include <vector>
 
-#include "files.hpp"
-#include "text.hpp"
+#include "util/files.hpp"
+#include "util/text.hpp"
 
 namespace wearsim {
 

@@ -65,7 +65,7 @@ struct BasicContactTerms {
 };
 using ContactTerms = BasicContactTerms<double>;
 
-// Whether the particle's spin is computed (chosen once per run, engine/src/impact.cpp): NoSpin
+// Whether the particle's spin is computed (chosen once per run, engine/src/protocols/impact.cpp): NoSpin
 // leaves out the torque, the lever work and the spin's part of the contact-point velocity, for
 // a particle whose spin stays zero (a normal impact on a lattice sphere, where the lattice's
 // mirror symmetry cancels every torque).

@@ -46,7 +46,7 @@ struct HertzNormal {
     template <class V>
     V force(V delta) const { return coeff * delta * vsqrt(delta); }
     // dF_n/d(delta) = 3/2 coeff sqrt(delta): the contact's spring constant now, which sets the
-    // stable time step (engine/src/stepper.hpp).
+    // stable time step (engine/src/step/stepper.hpp).
     template <class V>
     V stiffness(V delta) const { return 1.5 * coeff * vsqrt(delta); }
     // integral of F_n d(delta) = 2/5 coeff delta^(5/2) = 8/15 E* sqrt(R*) delta^(5/2) (Sec. 4.4).

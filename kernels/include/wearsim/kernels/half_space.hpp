@@ -10,7 +10,7 @@
 // 1/E* = (1 - nu_s^2)/E_s + (1 - nu_p^2)/E_p, so that a rigid-shaped punch reproduces Hertz
 // with that E* (both bodies deform as half-spaces in Hertz theory).
 //
-// Pure, stateless functions; the engine tabulates them once per lattice (engine/src/half_space.hpp).
+// Pure, stateless functions; the engine tabulates them once per lattice (engine/src/lattice/half_space.hpp).
 #pragma once
 
 #include <cmath>
@@ -40,7 +40,7 @@ inline double disc_load_deflection(double s, double c, double e_star) {
 }
 
 // The normal law of a contact on the half-space: its force is not a function of an overlap but
-// the load the half-space solution gave it (engine/src/half_space_stepper.hpp), so it is fixed
+// the load the half-space solution gave it (engine/src/step/half_space_stepper.hpp), so it is fixed
 // per contact; the contact law (batch.hpp contact_terms) takes it as its normal law for the
 // force's direction, the tangential spring and the torque. Its strain energy is the contact's
 // share of the half-space's elastic energy, 1/2 P u; its stiffness is not used (the step loop

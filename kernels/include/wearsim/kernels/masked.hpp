@@ -1,5 +1,5 @@
 // Masked kernels: the per-contact laws of batch.hpp evaluated over all candidate spheres near
-// the particle (a neighbour list's working set, engine/src/neighbour_list.hpp), with the
+// the particle (a neighbour list's working set, engine/src/lattice/neighbour_list.hpp), with the
 // contact test in the same loop. The loops take one register of candidates at a time as one
 // vector value (simd.hpp DNative: 8 with AVX-512, 4 with AVX, 2 with SSE2); lanes that are not
 // in contact compute a throw-away value that a select replaces with zero, so there are no
@@ -88,7 +88,7 @@ struct ContactSums {
     double strain_normal = 0, strain_tangential = 0, slip_work = 0, stiffness_work = 0,
            lever_work = 0;          // [J]
     // Largest (x_p - x_i)^2 + (y_p - y_i)^2 over the contacts [m^2]: the contact patch's
-    // extent (the resolution measures, engine/src/impact_run.hpp); a max, so order-free.
+    // extent (the resolution measures, engine/src/protocols/impact_run.hpp); a max, so order-free.
     double patch_radius2 = 0;
 };
 
@@ -202,7 +202,7 @@ struct NoAreas {
 // as flow_increments (batch.hpp) where contact[k] = 1, and dz = 0, flags unchanged off contact;
 // the spheres' accumulated wear is updated, the flowing contacts counted and the moves summed
 // in the same loop, and with WithAreas the areas a_i (Eq. A.1) of the contacts too, as the
-// reference loop sums them (engine/src/stepper.hpp, step 5).
+// reference loop sums them (engine/src/step/stepper.hpp, step 5).
 struct FlowSums {
     std::int64_t vertical = 0, lateral = 0;  // contacts with iV, iL
     double dz_normal = 0, dz_scratch = 0;    // sums of dz iV, dz_x iL [m]
