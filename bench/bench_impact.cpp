@@ -185,7 +185,7 @@ BENCHMARK(BM_impact_fig5_cold)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 // Clumps (docs/model.md section 8, issue 16): the cost per step and per contact-step (a contact
 // is a (clump sphere, surface sphere) pair) against the number K of clump spheres, in the fast
-// loop (engine/src/step/clump_list_stepper.hpp) and the reference-style one (engine/src/model/clump.hpp).
+// loop (engine/src/step/clump_list_stepper.hpp) and the reference-style one (engine/src/step/clump_stepper.hpp).
 // Fig. 4's material and impact (8 g/cm^3, H = 1.7 GPa, 45 m/s normal, dt = 10 ns) with
 // R_k = 2 mm.
 //   Arg shape: 0 sphere (the sphere's own loop), 1 a one-sphere clump (K = 1 in the clump

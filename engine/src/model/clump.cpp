@@ -5,13 +5,15 @@
 #include <numbers>
 #include <sstream>
 
+#include "model/clump_file.hpp"
+#include "util/random.hpp"
 #include "util/text.hpp"
 #include "wearsim/error.hpp"
-#include "util/random.hpp"
 
 namespace wearsim::detail {
 
 using kernels::BodySphere;
+using Vec3 = Eigen::Vector3d;
 
 std::vector<BodySphere> shape_spheres(const ProjectileSpec& p) {
     const double R = p.radius;

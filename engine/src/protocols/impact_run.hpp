@@ -12,7 +12,7 @@
 #include <optional>
 #include <sstream>
 
-#include "model/clump.hpp"
+#include "step/clump_stepper.hpp"
 #include "step/clump_list_stepper.hpp"
 #include "step/dispatch.hpp"
 #include "step/half_space_stepper.hpp"
@@ -334,7 +334,7 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
     };
     // A clump (docs/model.md section 8): every (clump sphere, surface sphere) pair, in the fast
     // loop (engine/src/step/clump_list_stepper.hpp: one list around the centre of mass, of radius
-    // R_b + r_s + skin) or the reference-style one (engine/src/model/clump.hpp). The spin is always
+    // R_b + r_s + skin) or the reference-style one (engine/src/step/clump_stepper.hpp). The spin is always
     // computed: a clump's torques need not cancel by symmetry.
     if (is_clump(scene)) {
         const ClumpBody body = make_clump(scene);

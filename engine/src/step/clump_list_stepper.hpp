@@ -1,5 +1,5 @@
 // The fast step loop of a clump (run.step_loop = "neighbour_list", the default; docs/model.md
-// section 8): ClumpStepper's sequence (engine/src/model/clump.hpp) on the working set of one
+// section 8): ClumpStepper's sequence (engine/src/step/clump_stepper.hpp) on the working set of one
 // neighbour list around the centre of mass, with the masked kernels of kernels/masked.hpp, as
 // ListStepper (list_stepper.hpp) runs a sphere. Per (clump sphere, surface sphere) pair it
 // computes the reference loop's numbers (the same per-contact functions, and per surface sphere
@@ -32,7 +32,7 @@
 #include <utility>
 #include <vector>
 
-#include "model/clump.hpp"
+#include "step/clump_stepper.hpp"
 #include "step/list_stepper.hpp"
 
 namespace wearsim::detail {
