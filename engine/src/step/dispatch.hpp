@@ -15,7 +15,7 @@
 #include <numbers>
 #include <type_traits>
 
-#include "step/stepper.hpp"
+#include "step/laws.hpp"
 #include "wearsim/kernels/masked.hpp"
 #include "wearsim/models.hpp"
 #include "wearsim/scene.hpp"

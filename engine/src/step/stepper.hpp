@@ -32,6 +32,7 @@
 #include "wearsim/results.hpp"
 #include "wearsim/scene.hpp"
 #include "lattice/surface.hpp"
+#include "step/laws.hpp"
 
 namespace wearsim::detail {
 
@@ -345,16 +346,6 @@ void begin_step(Surface& surface, ContactBuffers& cb, RunState& state, Motion& m
     find_contacts(surface, p.x.x(), p.x.y(), p.x.z(), reach, cb.sphere);
     if (cb.last_touch.size() < sp.size()) cb.last_touch.resize(sp.size(), -1);  // unbounded
 }
-
-// The scene's contact and wear laws as evaluator types (kernels/contact.hpp, kernels/wear.hpp):
-// the one thing the step loops are templated on besides the motion and the execution
-// features. engine/src/step/dispatch.hpp builds them from the registry (wearsim/models.hpp).
-template <class Normal, class Tangential, class Flow>
-struct ContactLaws {
-    Normal normal;          // force, stiffness, strain_energy of the overlap (HertzNormal)
-    Tangential tangential;  // update, has_force (MindlinTangential, NoTangential)
-    Flow flow;              // increment<Lateral> (PaperFlow, ReturnMapFlow)
-};
 
 // The scene's constants of the wear law, as both step loops use them.
 struct StepConstants {
