@@ -90,6 +90,7 @@ add_library(wearsim STATIC
   engine/src/model/clump.cpp
   engine/src/io/scene_file.cpp
   engine/src/io/output.cpp
+  engine/src/io/snapshot.cpp
   engine/src/io/vtk.cpp
   engine/src/studies/sweep.cpp
   engine/src/studies/sweep_spec.cpp

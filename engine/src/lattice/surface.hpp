@@ -16,7 +16,6 @@
 #include <unordered_map>
 #include <vector>
 
-#include "wearsim/results.hpp"
 #include "wearsim/scene.hpp"
 
 namespace wearsim {
@@ -247,14 +246,7 @@ void clear_contact_state(Surface& surface, std::span<const std::int32_t> changed
 // Searches that stay in that disc then store nothing, so that they may run at once.
 void store_sites_within(Surface& surface, double x, double y, double radius);
 
-// The snapshot of the spheres `slots` only (any order; written in site order).
-SurfaceSnapshot snapshot(const Surface& surface, std::vector<std::int32_t> slots);
-
 // The stored spheres' slots in site order (the storage order of a finite patch).
 std::vector<std::int32_t> site_order(const Surface& surface);
-
-// The surface for output: a finite patch in lattice order (row-major), the unbounded lattice's
-// stored spheres (those a search reached) in site order.
-SurfaceSnapshot snapshot(const Surface& surface);
 
 }  // namespace wearsim

@@ -21,6 +21,7 @@
 #include "step/stepper.hpp"
 #include "wearsim/error.hpp"
 #include "wearsim/impact.hpp"
+#include "io/snapshot.hpp"
 #include "lattice/surface.hpp"
 
 namespace wearsim::detail {

@@ -26,6 +26,7 @@
 #include <numbers>
 #include <string>
 
+#include "io/snapshot.hpp"
 #include "protocols/impact_run.hpp"
 #include "util/files.hpp"
 #include "util/random.hpp"
