@@ -6,6 +6,8 @@
 //     scene_to_toml (scene_file.hpp)
 //   run_impact, Workspace (impact.hpp) one impact -> ImpactResult (results.hpp)
 //   run_scratch_study (scratch.hpp)    indentation, then scratches at constant loads
+//   SavedState, read_state, write_state  a run's state at one step, to go on from
+//     (saved_state.hpp)
 //   run_stream (stream.hpp)            a stream of impacts on one evolving surface (erosion)
 //   run_sweep (sweep.hpp)              many cases of one scene, on all cores, resumable
 //   run_convergence (converge.hpp)     time-step and resolution ladders with Richardson limits
@@ -21,6 +23,7 @@
 #include "wearsim/models.hpp"
 #include "wearsim/output.hpp"
 #include "wearsim/results.hpp"
+#include "wearsim/saved_state.hpp"
 #include "wearsim/scene.hpp"
 #include "wearsim/scene_file.hpp"
 #include "wearsim/scratch.hpp"

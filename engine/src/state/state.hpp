@@ -2,7 +2,7 @@
 #pragma once
 
 #include "step/stepper.hpp"
-#include "wearsim/scratch.hpp"
+#include "wearsim/saved_state.hpp"
 
 namespace wearsim::detail {
 
