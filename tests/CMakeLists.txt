@@ -30,6 +30,8 @@ target_compile_definitions(wearsim_tests PRIVATE
   WEARSIM_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data")
 gtest_discover_tests(wearsim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200)
 
+# The include order of the layers (tests/layering/layers.toml): no include runs back up.
+add_subdirectory(layering)
 # Command-line tests: exit status and messages of the real binary (bad input -> status 2).
 add_subdirectory(cli)
 # `wearsim sweep` and `wearsim plot` through the real binary: threads, signals, resuming, SPECs.

@@ -25,6 +25,7 @@
 #include "stop_on_signals.hpp"
 #include "io/summary_json.hpp"
 #include "studies/sweep_table.hpp"
+#include "util/files.hpp"
 
 #ifndef WEARSIM_VERSION
 #error "WEARSIM_VERSION (the project version) must be defined: see tools/python/CMakeLists.txt"
