@@ -1,4 +1,4 @@
-// The impact protocol's run, as a template on the scene's laws (engine/src/step/stepper.hpp
+// The impact protocol's run, as a template on the scene's laws (engine/src/step/laws.hpp
 // ContactLaws), so that a law that is not in the registry (a test's, say) runs through the
 // same code: run_impact (engine/src/protocols/impact.cpp) is with_laws(scene, ...) around
 // run_impact_with. Internal to the engine.
