@@ -32,6 +32,8 @@ gtest_discover_tests(wearsim_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 1200)
 
 # The include order of the layers (tests/layering/layers.toml): no include runs back up.
 add_subdirectory(layering)
+# Golden outputs of the paper scenes, both loops, clumps, half-space, stream, scratch, sweep.
+add_subdirectory(golden)
 # Command-line tests: exit status and messages of the real binary (bad input -> status 2).
 add_subdirectory(cli)
 # `wearsim sweep` and `wearsim plot` through the real binary: threads, signals, resuming, SPECs.

@@ -282,7 +282,7 @@ TEST(StepLoops, SpinIsLeftOutOnlyWhereItStaysZero) {
 namespace {
 
 // The fast loop puts every sphere at the slot of its lattice site (engine/src/
-// neighbour_list.hpp), so its sums receive the same terms in the same order whatever list
+// lattice/neighbour_list.hpp), so its sums receive the same terms in the same order whatever list
 // holds them: a skin 5x smaller (a list rebuilt every few steps) or 8x larger, and a larger
 // patch around the same crater, give the same numbers bit for bit.
 wearsim::ImpactResult run_fast_with_skin(const wearsim::Scene& s, double skin_per_rs) {
