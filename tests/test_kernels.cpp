@@ -59,6 +59,32 @@ TEST(Kernels, HertzStrainEnergyIsTheIntegralOfTheForce) {
                 1e-12 * hertz.strain_energy(d));
 }
 
+// What the engine asks a normal law once per run (dt = "auto", the resolution rule, the
+// half-space): the overlap at a force, the contact time of a head-on impact on one sphere, and
+// the tangent stiffness over the secant F / delta.
+TEST(Kernels, HertzAnswersTheOncePerRunQuestions) {
+    const double estar = 1.1e11, rstar = 2.3e-4;
+    const auto hertz = k::HertzNormal::from(estar, rstar);
+    const double d = 3e-5;
+    EXPECT_NEAR(hertz.overlap_at(hertz.force(d)), d, 1e-14 * d);
+    EXPECT_NEAR(hertz.stiffness_over_secant(d), hertz.stiffness(d) * d / hertz.force(d), 1e-14);
+    // delta_max: the strain energy takes the whole kinetic energy m V^2 / 2
+    const double m = 1e-3, v = 10;
+    const double dmax = hertz.max_overlap(m, v);
+    EXPECT_NEAR(hertz.strain_energy(dmax), 0.5 * m * v * v, 1e-13 * m * v * v);
+    // t_c = 2 int_0^dmax d(delta) / v(delta), v^2 = V^2 - 2 U(delta) / m: with delta = dmax
+    // (1 - u^2), (dmax / V) 2 int_0^1 2u du / sqrt(1 - (1 - u^2)^(5/2)), a smooth integrand
+    // (Simpson's rule, 2000 intervals)
+    const auto g = [](double u) {
+        return u > 0 ? 2 * u / std::sqrt(1 - std::pow(1 - u * u, 2.5)) : 2 / std::sqrt(2.5);
+    };
+    const int n = 2000;
+    double sum = g(0) + g(1);
+    for (int i = 1; i < n; ++i) sum += (i % 2 ? 4 : 2) * g(static_cast<double>(i) / n);
+    const double t_c = dmax / v * 2 * sum / (3.0 * n);
+    EXPECT_NEAR(hertz.contact_time(m, v), t_c, 1e-4 * t_c);  // 2.9432 to its 5 digits
+}
+
 TEST(Kernels, MindlinCoulombCapAndSlipWork) {
     const k::MindlinTangential m{1e9, 0.5};  // k_t = 1e9 sqrt(delta)
     const double delta = 1e-4, fn = 100.0, kt = 1e9 * std::sqrt(delta);  // kt = 1e7 N/m

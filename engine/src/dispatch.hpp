@@ -1,9 +1,11 @@
 // All dispatch from a scene's registered choices (wearsim/models.hpp) to the types the step
-// loops are instantiated for, once per run. Nothing else in the engine switches on a model or
-// an execution enum: a new law is a case here (and a row of the registry), never an edit of a
-// step loop.
+// loops are instantiated for, once per run: a new law is a case here (and a row of the
+// registry), never an edit of a step loop. A normal law that a program brings (a test's) is
+// an entry of the LawRegistry it instantiates the dispatch with (ARCHITECTURE.md, "Adding a
+// contact or wear law").
 //
 //   with_laws(scene, f)           f(ContactLaws<Normal, Tangential, Flow>{...})  the physics
+//   with_laws<LawRegistry<Entry...>>(scene, f)   the same, knowing the normal laws Entry...
 //   with_impact_loop(scene, laws, fast, reference)
 //                                 fast(Energy, Spin) or reference()            the execution
 //   with_scratch_loop(scene, fast, reference)
@@ -15,7 +17,9 @@
 #include <numbers>
 #include <type_traits>
 
+#include "normal_laws.hpp"
 #include "stepper.hpp"
+#include "text.hpp"
 #include "wearsim/kernels/masked.hpp"
 #include "wearsim/models.hpp"
 #include "wearsim/scene.hpp"
@@ -24,14 +28,28 @@ namespace wearsim::detail {
 
 // ---- physics: the registry's laws as evaluators --------------------------------------------------
 
-// contact.normal (docs/model.md section 2).
-template <class F>
+// The extension point: the normal laws a run's dispatch knows beyond the registry's own
+// (normal_laws.hpp LibraryNormalLaws), as entries of laws registered by the program that
+// instantiates the run with this list (register_normal_law<Entry>; tests/test_new_law.cpp).
+// The library's runs use LawRegistry<>: a registered name is refused there.
+template <class... ExtraNormal>
+struct LawRegistry {};
+
+template <class... Library, class... Extra>
+NormalLawList<Library..., Extra...> normal_laws_of(NormalLawList<Library...>, LawRegistry<Extra...>);
+
+// contact.normal (docs/model.md section 2): one of the registry's own laws, or of Registry's.
+template <class Registry = LawRegistry<>, class F>
 decltype(auto) with_normal_law(const Scene& scene, F&& f) {
     const ContactMaterial cm = contact_material(scene);
-    switch (scene.model.normal) {
-        case NormalLaw::hertz: break;
-    }
-    return f(kernels::HertzNormal::from(cm.effective_modulus, cm.effective_radius));
+    using R = decltype(f(HertzLaw::make(scene, cm)));
+    using Laws = decltype(normal_laws_of(LibraryNormalLaws{}, Registry{}));
+    return with_listed_normal_law<R>(scene, cm, f, Laws{}, [&]() -> R {
+        throw InputError("contact.normal", quote(normal_law_name(scene.model.normal)),
+                         "a normal law of this run's dispatch (a law registered by a program "
+                         "runs through the entry points it instantiates with a LawRegistry "
+                         "that lists it, engine/src/dispatch.hpp)");
+    });
 }
 
 // contact.tangential (docs/model.md section 2). A Mindlin contact with mu = 0 is frictionless
@@ -63,9 +81,9 @@ decltype(auto) with_flow_rule(const Scene& scene, F&& f) {
 
 // Calls f(laws) with the scene's laws: each combination is its own instantiation of the step
 // loop that f runs.
-template <class F>
+template <class Registry = LawRegistry<>, class F>
 decltype(auto) with_laws(const Scene& scene, F&& f) {
-    return with_normal_law(scene, [&](const auto& normal) {
+    return with_normal_law<Registry>(scene, [&](const auto& normal) {
         return with_tangential_law(scene, [&](const auto& tangential) {
             return with_flow_rule(scene, [&](const auto& flow) {
                 using Laws = ContactLaws<std::decay_t<decltype(normal)>,

@@ -18,7 +18,7 @@
 //      loads. A sphere with P_i = 0 is not in contact (the half-space under its neighbours'
 //      loads has lowered it out of reach). The contact law (kernels/batch.hpp contact_terms)
 //      then runs with the prescribed normal force P_i / n_z along the contact normal, so the
-//      tangential spring (its k_t at the Hertz overlap that would carry that force), the torque
+//      tangential spring (its k_t at the normal law's overlap for that force), the torque
 //      and the energies are the paper's;
 //   4. the particle's second half step;
 //   5. the wear: a sphere at its cap is deeper in the particle than the half-space lets it be,
@@ -184,7 +184,7 @@ public:
             cb_.last_touch[i] = state_.step;
             // The contact as the contact law sees it: along the normal from the deflected
             // sphere (z_i - u) to the particle, the force F_n = P / n_z (its vertical part
-            // exactly P); the overlap the Hertz law would need for F_n sets the tangential
+            // exactly P); the overlap the normal law would need for F_n sets the tangential
             // spring's k_t and the torque's arm, through the contact distance the law is given
             // (reach = |d| + delta), so that the force keeps the direction of the geometry: a
             // direction tilted by the overlap would let the horizontal force work on the
@@ -195,7 +195,7 @@ public:
             const double dist = std::sqrt(s2 + dz_deflected * dz_deflected);
             const double fn = P * dist / dz_deflected;
             kernels::ParticleKinematics kin_c = kin;
-            kin_c.reach = dist + std::pow(fn / laws_.normal.coeff, 2.0 / 3.0);
+            kin_c.reach = dist + laws_.normal.overlap_at(fn);
             const kernels::PrescribedNormal normal{fn, 0.5 * P * u};
             double xi_x = sp.xi_x[i], xi_y = sp.xi_y[i], xi_z = sp.xi_z[i], kt = sp.kt[i];
             const kernels::ContactTerms t = kernels::contact_terms(

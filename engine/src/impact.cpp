@@ -28,11 +28,8 @@ ImpactResult run_impact(const Scene& input, Workspace& workspace, HistoryObserve
         throw InputError("stream", "", "an impact scene (no [stream] table): a stream runs with "
                                        "wearsim::run_stream, or impact k alone with "
                                        "run_impact(stream_impact_scene(scene, k))");
-    const Scene scene = resolve_lattice(input);  // r_s and d of surface.sphere_radius = "auto"
     if (!workspace.storage_) workspace.storage_ = std::make_unique<Workspace::Storage>();
-    return detail::with_laws(scene, [&](const auto& laws) {
-        return detail::run_impact_with(scene, workspace.storage_->impact, laws, history);
-    });
+    return detail::run_impact_in(input, workspace.storage_->impact, history);
 }
 
 std::string resolution_warning(const Scene& scene, const ImpactResult& result) {

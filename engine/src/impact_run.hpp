@@ -1,7 +1,7 @@
 // The impact protocol's run, as a template on the scene's laws (engine/src/stepper.hpp
-// ContactLaws), so that a law that is not in the registry (a test's, say) runs through the
-// same code: run_impact (engine/src/impact.cpp) is with_laws(scene, ...) around
-// run_impact_with. Internal to the engine.
+// ContactLaws), and its entry run_impact_in on the dispatch's registry, so that a law that
+// is not in the library's registry (a test's, say) runs through the same code: run_impact
+// (engine/src/impact.cpp) is run_impact_in<LawRegistry<>>. Internal to the engine.
 #pragma once
 
 #include <algorithm>
@@ -367,19 +367,12 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
         return integrate(scene, surface, make, nullptr, history, max_travel);
     };
     // surface.elasticity = "half_space" (engine/src/half_space_stepper.hpp).
-    // Its tangential spring takes k_t at the Hertz overlap of the contact's force, so it needs
-    // the Hertz law (the only registered one).
     const auto half_space = [&]() -> ImpactResult {
-        if constexpr (std::is_same_v<decltype(Laws::normal), kernels::HertzNormal>) {
-            ContactBuffers& b = buffers();
-            auto make = [&](RunState& st) {
-                return HalfSpaceStepper<Laws>(scene, surface, laws, st, b);
-            };
-            return integrate(scene, surface, make, nullptr, history, max_travel);
-        } else {
-            throw InputError("surface.elasticity", "\"half_space\"",
-                             "a scene with the Hertz normal law (contact.normal = \"hertz\")");
-        }
+        ContactBuffers& b = buffers();
+        auto make = [&](RunState& st) {
+            return HalfSpaceStepper<Laws>(scene, surface, laws, st, b);
+        };
+        return integrate(scene, surface, make, nullptr, history, max_travel);
     };
     return with_impact_loop(scene, laws, fast, reference, half_space);
 }
@@ -393,6 +386,18 @@ ImpactResult run_impact_with(const Scene& scene, std::unique_ptr<ImpactStorage>&
     ++storage->impacts_since_reset;
     return impact_on_surface(scene, storage->surface, storage->loops,
                              storage->skin_per_sphere_radius, laws, history);
+}
+
+// One impact of a validated impact scene (run_impact, engine/src/impact.cpp): its lattice
+// made explicit and its laws chosen by the dispatch of Registry (dispatch.hpp LawRegistry: the
+// library's LawRegistry<>, or a program's that lists its own normal laws).
+template <class Registry = LawRegistry<>>
+ImpactResult run_impact_in(const Scene& input, std::unique_ptr<ImpactStorage>& storage,
+                           HistoryObserver* history) {
+    const Scene scene = resolve_lattice(input);  // r_s and d of surface.sphere_radius = "auto"
+    return with_laws<Registry>(scene, [&](const auto& laws) {
+        return run_impact_with(scene, storage, laws, history);
+    });
 }
 
 }  // namespace wearsim::detail

@@ -9,6 +9,7 @@
 #include "wearsim/kernels/wear.hpp"
 #include "wearsim/scene.hpp"
 #include "clump.hpp"
+#include "normal_laws.hpp"
 
 namespace wearsim {
 
@@ -37,11 +38,6 @@ namespace {
 // a_s H: the force at which the paper's rule starts to move a sphere of the flat surface.
 double flow_force(const Scene& s) {
     return kernels::lattice_area_per_sphere(s.surface.spacing) * s.surface.hardness;
-}
-// delta(f) = (f / (4/3 E* sqrt(R*)))^(2/3): the Hertz overlap of one contact carrying f;
-// delta_f = delta(a_s H), the flow overlap.
-double hertz_overlap(double force, const kernels::HertzNormal& normal) {
-    return std::pow(force / normal.coeff, 2.0 / 3.0);
 }
 
 }  // namespace
@@ -119,8 +115,8 @@ namespace {
 // At the default tolerance this gives 0.84 ns for the Fig. 4 scene (set by delta_f) and
 // 2.7 ns for Fig. 5 (set by delta_f).
 // On a lattice that resolves the contact, c is smaller: impact_flow_error_constant below.
-double impact_time_step(const Scene& s, const ContactMaterial& cm,
-                        const kernels::HertzNormal& normal) {
+template <class Normal>
+double impact_time_step(const Scene& s, const ContactMaterial& cm, const Normal& normal) {
     const double mass = particle_mass(s);
     const double speed = s.impact.speed;
     if (s.model.elasticity == SurfaceElasticity::half_space) {
@@ -138,15 +134,15 @@ double impact_time_step(const Scene& s, const ContactMaterial& cm,
         const double deflection_at_cap =
             2.0 * kernels::cell_disc_radius(s.surface.spacing) * s.surface.hardness /
             cm.effective_modulus;
-        const double t_half_space = kernels::hertz_contact_time(mass, speed, cm.effective_modulus,
-                                                                s.projectile.radius);
+        const double t_half_space =
+            kernels::HertzNormal::from(cm.effective_modulus, s.projectile.radius)
+                .contact_time(mass, speed);
         return std::min({t_half_space / 1000.0, 0.05 * s.surface.sphere_radius / speed,
                          deflection_at_cap / speed});
     }
-    const double t_contact = kernels::hertz_contact_time(mass, speed, cm.effective_modulus,
-                                                         cm.effective_radius);
+    const double t_contact = normal.contact_time(mass, speed);
     const double c = impact_flow_error_constant(s);
-    return std::min({t_contact / 1000.0, s.run.tolerance / c * hertz_overlap(flow_force(s), normal) / speed,
+    return std::min({t_contact / 1000.0, s.run.tolerance / c * normal.overlap_at(flow_force(s)) / speed,
                      0.05 * s.surface.sphere_radius / speed});
 }
 
@@ -173,12 +169,14 @@ double impact_time_step(const Scene& s, const ContactMaterial& cm,
 // WV/x is the fit over a window; the errors above are for a given scratch.fit_window. A
 // detected window (steady_window) can start elsewhere at another dt, and WV/x moves with it
 // (the 2 mm indenter of tests/cli/tiny_scratch.toml: 2.7e-3 at 300 N, 4.8e-4 with a window).
-double scratch_time_step(const Scene& s, const kernels::HertzNormal& normal) {
-    const double delta_f = hertz_overlap(flow_force(s), normal);
+template <class Normal>
+double scratch_time_step(const Scene& s, const Normal& normal) {
+    const double delta_f = normal.overlap_at(flow_force(s));
     double load = 0;
     for (double l : s.scratch->loads) load = std::max(load, l);
-    const double overlap = hertz_overlap(std::min(load, flow_force(s)), normal);
-    const double omega = std::sqrt(1.5 * load / overlap / particle_mass(s));
+    const double overlap = normal.overlap_at(std::min(load, flow_force(s)));
+    const double omega =
+        std::sqrt(normal.stiffness_over_secant(overlap) * load / overlap / particle_mass(s));
     constexpr double c_s = 0.1;
     return std::min(s.run.tolerance / c_s * delta_f / s.scratch->speed, 0.25 / omega);
 }
@@ -186,9 +184,9 @@ double scratch_time_step(const Scene& s, const kernels::HertzNormal& normal) {
 }  // namespace
 
 double flow_overlap(const Scene& s) {
-    const ContactMaterial cm = contact_material(s);
-    return hertz_overlap(flow_force(s),
-                         kernels::HertzNormal::from(cm.effective_modulus, cm.effective_radius));
+    return detail::with_normal_evaluator(s, contact_material(s), [&](const auto& normal) {
+        return normal.overlap_at(flow_force(s));
+    });
 }
 
 double plastic_penetration(const Scene& s) {
@@ -239,8 +237,9 @@ Scene resolve_lattice(const Scene& scene) {
 // dt = "auto" (docs/accuracy.md, "dt = auto"): impact_time_step or scratch_time_step above.
 double auto_time_step(const Scene& s) {
     const ContactMaterial cm = contact_material(s);
-    const auto normal = kernels::HertzNormal::from(cm.effective_modulus, cm.effective_radius);
-    return s.is_scratch() ? scratch_time_step(s, normal) : impact_time_step(s, cm, normal);
+    return detail::with_normal_evaluator(s, cm, [&](const auto& normal) {
+        return s.is_scratch() ? scratch_time_step(s, normal) : impact_time_step(s, cm, normal);
+    });
 }
 
 double particle_mass(const Scene& s) {

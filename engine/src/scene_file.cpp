@@ -24,6 +24,7 @@
 #include "wearsim/error.hpp"
 #include "wearsim/models.hpp"
 #include "clump_file.hpp"
+#include "normal_laws.hpp"
 #include "scene_echo.hpp"
 #include "text.hpp"
 
@@ -652,6 +653,35 @@ Conversion model_of(Part Scene::*part, Model Part::*member,
             }};
 }
 
+// contact.normal: a name of the registry's table or of a law a program registered since
+// (normal_laws.hpp register_normal_law), which the echo writes back.
+Conversion normal_law_of() {
+    const auto what = [] {
+        std::string w = "one of:";
+        bool first = true;
+        const auto row = [&](std::string_view name, std::string_view description) {
+            w += first ? " " : "; ";
+            first = false;
+            w += quote(name);
+            w += " - ";
+            w += description;
+        };
+        for (const auto& m : kNormalLaws) row(m.name, m.description);
+        detail::for_each_registered_normal_law(
+            [&](const detail::RegisteredNormalLaw& r) { row(r.name, r.description); });
+        return w;
+    };
+    return {what(), [=](Scene& s, const toml::node& n, std::string_view key) {
+                const auto* name = n.as_string();
+                const auto law = name ? detail::find_normal_law(trim(name->get())) : std::nullopt;
+                if (!law) throw InputError(std::string(key), render(n), what());
+                s.model.normal = *law;
+            },
+            [](const Scene& s, toml::table& t, const std::string& name) {
+                put(t, name, detail::normal_law_name(s.model.normal));
+            }};
+}
+
 // Every key of a scene file, in file order. Defaults of the optional keys: scene.hpp and
 // models.hpp (the paper's model).
 const std::vector<Field>& fields() {
@@ -712,7 +742,7 @@ const std::vector<Field>& fields() {
         {"stream.angle_sd", optional, spec_quantity(&S::stream, &StreamSpec::angle_sd, D::angle)},
         {"stream.radius_sd", optional, spec_quantity(&S::stream, &StreamSpec::radius_sd, D::length)},
         {"stream.seed", optional, spec_integer(&S::stream, &StreamSpec::seed)},
-        {"contact.normal", optional, model_of(&S::model, &ModelSpec::normal, kNormalLaws)},
+        {"contact.normal", optional, normal_law_of()},
         {"contact.tangential", optional, model_of(&S::model, &ModelSpec::tangential, kTangentialLaws)},
         {"wear.flow_rule", optional, model_of(&S::model, &ModelSpec::flow_rule, kFlowRules)},
         {"run.step_loop", optional, model_of(&S::execution, &ExecutionSpec::step_loop, kStepLoops)},

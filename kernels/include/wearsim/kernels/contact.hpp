@@ -37,11 +37,19 @@ inline double effective_shear_modulus(double e_s, double nu_s, double e_p, doubl
 }
 
 // Hertz normal force F_n = 4/3 E* sqrt(R*) delta^(3/2), no damping.
+//
+// A normal law provides, beside the force and its derivatives the step loops call, what the
+// engine asks of it once per run (engine/src/material.cpp: dt = "auto", the resolution rule,
+// the automatic lattice; the elastic half-space's contacts): overlap_at(F), the overlap at
+// which one contact carries F; contact_time(m, V), its duration for a particle of mass m that
+// hits one fixed sphere head on at V; stiffness_over_secant(delta), the tangent stiffness over
+// F/delta, by which a load carried by contacts at delta stiffens them.
 struct HertzNormal {
-    double coeff;  // 4/3 E* sqrt(R*) [N m^-3/2]
+    double coeff;        // 4/3 E* sqrt(R*) [N m^-3/2]
+    double e_sqrt_r;     // E* sqrt(R*), for contact_time (its rounding, not coeff's 4/3 of it)
 
     static HertzNormal from(double e_star, double r_star) {
-        return {4.0 / 3.0 * e_star * std::sqrt(r_star)};
+        return {4.0 / 3.0 * e_star * std::sqrt(r_star), e_star * std::sqrt(r_star)};
     }
     template <class V>
     V force(V delta) const { return coeff * delta * vsqrt(delta); }
@@ -54,6 +62,19 @@ struct HertzNormal {
     V strain_energy(V delta) const {
         return 0.4 * coeff * delta * delta * vsqrt(delta);
     }
+
+    // delta(F) = (F / (4/3 E* sqrt(R*)))^(2/3).
+    double overlap_at(double force) const { return std::pow(force / coeff, 2.0 / 3.0); }
+    // A head-on elastic impact on one fixed sphere (docs/model.md section 6): delta_max =
+    // (15 m V^2 / (16 E* sqrt(R*)))^(2/5), t_c = 2.9432 delta_max / V.
+    double max_overlap(double mass, double speed) const {
+        return std::pow(15.0 * mass * speed * speed / (16.0 * e_sqrt_r), 0.4);
+    }
+    double contact_time(double mass, double speed) const {
+        return 2.9432 * max_overlap(mass, speed) / speed;
+    }
+    // k delta / F = 3/2 at every overlap (F ~ delta^(3/2)).
+    double stiffness_over_secant(double) const { return 1.5; }
 };
 
 // Tangential force of one contact after a step, and the energy the step's slip dissipated.
@@ -158,15 +179,5 @@ struct NoTangential {
         return {z, z, z, z, z, z, z};
     }
 };
-
-// Closed forms of a head-on elastic Hertz impact of a sphere of mass m at speed V on a fixed
-// sphere (docs/model.md section 6): delta_max = (15 m V^2 / (16 E* sqrt(R*)))^(2/5),
-// t_c = 2.9432 delta_max / V, F_max = 4/3 E* sqrt(R*) delta_max^(3/2).
-inline double hertz_max_overlap(double mass, double speed, double e_star, double r_star) {
-    return std::pow(15.0 * mass * speed * speed / (16.0 * e_star * std::sqrt(r_star)), 0.4);
-}
-inline double hertz_contact_time(double mass, double speed, double e_star, double r_star) {
-    return 2.9432 * hertz_max_overlap(mass, speed, e_star, r_star) / speed;
-}
 
 }  // namespace wearsim::kernels
