@@ -14,8 +14,8 @@
 namespace wearsim::test {
 
 // How a run of the matrices ends: it finishes, or one guard stops it (RunError). The guards
-// are told apart by a phrase of their message (engine/src/impact_run.hpp, stepper.hpp,
-// half_space_stepper.hpp), so a test can require the guard it expects.
+// are told apart by a phrase of their message (engine/src/protocols/impact_run.hpp, step/stepper.hpp,
+// step/half_space_stepper.hpp), so a test can require the guard it expects.
 enum class Outcome {
     finishes,
     edge,            // the contact reached the edge of the surface patch
