@@ -32,7 +32,7 @@
 #include <utility>
 #include <vector>
 
-#include "clump.hpp"
+#include "bodies.hpp"
 #include "list_stepper.hpp"
 
 namespace wearsim::detail {
@@ -54,7 +54,7 @@ public:
     }
 
     template <class Motion>
-    StepSums step(Motion&, double dt) {
+    StepSums step(Motion& motion, double dt) {
         static_assert(Motion::dynamic, "a clump moves freely (impact protocol only)");
         Particle& p = state_.particle;
         ++state_.step;
@@ -64,7 +64,7 @@ public:
         // loop leaves them on spheres that no clump sphere touched)
         if (touched_) apply_list_wear(list_, state_, pending_, dt);
         // 2. first half: kicks, drift, free rotation
-        first_half(dt);
+        first_half(motion, dt);
         StepSums sums;
         // The pass of a clump sphere that had no contact in the last step (no spring to clear)
         // and has no candidate within its reach would find nothing and change nothing: it is
@@ -98,7 +98,7 @@ public:
         }
         sums.omega_dt = checked_omega_dt<Motion>(sums, p.mass, dt, state_.step);
         // 4. second half
-        second_half(dt);
+        second_half(motion, dt);
         // 5. wear at t_{n+1}
         pending_ = any_pass ? flow_passes(sums, dt) : PendingSums{};
         touched_ = sums.contacts > 0;
@@ -184,7 +184,7 @@ private:
             if (kernels::masked_clump_share(np, L.contact.data(), pass(kKStar), pass(kShare), k) == 0)
                 continue;  // no sphere's k*: the pass would add zeros
             const kernels::WearStep ws =
-                wear_step(centre_velocity(u), dt, reach_[u], a_s, hardness_, shear_hardness_);
+                wear_step(full_step_velocity(u), dt, reach_[u], a_s, hardness_, shear_hardness_);
             const kernels::CandidateWear w{
                 L.x.data(), L.y.data(), pass(kShare), L.fx.data(), L.fy.data(), L.fz.data(),
                 L.gap.data(), pass(kDzNormal), pass(kDzScratch), L.flow_vertical.data(),

@@ -12,11 +12,13 @@
 #include <optional>
 #include <sstream>
 
+#include "bodies.hpp"
 #include "clump.hpp"
 #include "clump_list_stepper.hpp"
 #include "dispatch.hpp"
 #include "half_space_stepper.hpp"
 #include "list_stepper.hpp"
+#include "reference_driver.hpp"
 #include "resolution.hpp"
 #include "stepper.hpp"
 #include "wearsim/error.hpp"
@@ -349,7 +351,7 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
         const auto reference_clump = [&] {
             loops.all_touched = true;
             auto make = [&](RunState& st) {
-                return ClumpStepper<Laws>(scene, surface, laws, st, body);
+                return ReferenceDriver<Laws, RigidClump>(scene, surface, laws, st, nullptr, body);
             };
             return integrate(scene, surface, make, nullptr, history, max_travel);
         };
@@ -360,10 +362,13 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
         };
         return with_impact_loop(scene, laws, fast_clump, reference_clump, no_half_space);
     }
-    // The reference loop (engine/src/stepper.hpp): grid search, gather, batched kernels.
+    // The reference driver (engine/src/reference_driver.hpp): grid search, gather, batched
+    // kernels.
     const auto reference = [&]() {
         ContactBuffers& b = buffers();
-        auto make = [&](RunState& st) { return Stepper<Laws>(scene, surface, laws, st, b); };
+        auto make = [&](RunState& st) {
+            return ReferenceDriver<Laws, SphereBody>(scene, surface, laws, st, &b);
+        };
         return integrate(scene, surface, make, nullptr, history, max_travel);
     };
     // surface.elasticity = "half_space" (engine/src/half_space_stepper.hpp).

@@ -21,6 +21,7 @@
 #include "dispatch.hpp"
 #include "list_stepper.hpp"
 #include "resolution.hpp"
+#include "reference_driver.hpp"
 #include "stepper.hpp"
 #include "text.hpp"
 #include "wearsim/error.hpp"
@@ -75,7 +76,8 @@ auto with_stepper(const Scene& scene, Run& run, const detail::PendingWear* pendi
         const auto reference = [&] {
             run.buffers.emplace(static_cast<std::size_t>(run.surface.max_within(reach)),
                                 spheres);
-            detail::Stepper<Laws> stepper(scene, run.surface, laws, run.state, *run.buffers);
+            detail::ReferenceDriver<Laws, detail::SphereBody> stepper(scene, run.surface, laws,
+                                                                      run.state, &*run.buffers);
             if (pending) stepper.resume(*pending);
             return body(stepper);
         };

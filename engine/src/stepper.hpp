@@ -1,20 +1,8 @@
-// The reference step loop of every protocol (impact, indentation, scratch; run.step_loop =
-// "reference"), against which the fast loop (list_stepper.hpp) is checked: internal to the
-// engine.
-//
-// Time stepping is LAMMPS's velocity Verlet with the wear update of the paper's `fix move`
-// (docs/model.md section 4, "Time stepping"). Step n -> n+1:
-//   1. each sphere that the wear evaluation of step n made flow moves down by its dz_i(t_n)
-//      and has the velocity -dz_i/dt, which the contact law sees;
-//   2. the particle's first half step (Motion: free velocity Verlet, prescribed velocity, or
-//      prescribed x with z free under a load);
-//   3. contact forces at t_{n+1}: find_contacts -> gather -> kernels -> scatter; the springs of
-//      contacts that opened are cleared;
-//   4. the particle's second half step, and the external work of the step;
-//   5. wear evaluation (Eqs. 4-9) from the forces, positions and full-step velocity at t_{n+1};
-//      its displacements are applied in step 1 of the next step.
-// Stepper is a template on the scene's laws (ContactLaws: normal, tangential, flow rule), and
-// its step on the protocol's Motion, so that each scene's loop carries only what it needs.
+// What every step driver shares (engine/src/reference_driver.hpp, step_driver.hpp): the
+// particle, a run's state and a step's sums, the per-contact buffers of the reference driver,
+// the protocols' Motion policies, the scene's laws (ContactLaws), and the pieces of the step
+// (the wear step's inputs, the bookkeeping, the guards) that both drivers compute alike.
+// Internal to the engine. The step sequence itself is in the drivers.
 #pragma once
 
 #include <Eigen/Core>
@@ -106,12 +94,12 @@ struct StepSums {
     double patch_radius2 = 0;  // max over the contacts of (x_p - x_i)^2 + (y_p - y_i)^2 [m^2]
 };
 
-// Largest omega dt a run may take (see Stepper::step): about 10 steps per oscillation period,
+// Largest omega dt a run may take (checked_omega_dt): about 10 steps per oscillation period,
 // where velocity Verlet's energy error is still at the percent level.
 constexpr double kMaxOmegaDt = 0.6;
 
 // Everything besides the surface arrays that a run needs to go on exactly where it was: the
-// particle, the step counter, the energy bookkeeping and (the reference loop's) how many
+// particle, the step counter, the energy bookkeeping and (the reference driver's) how many
 // contacts' wear is still to be applied: the first `pending` entries of the contact buffers.
 // Saved and loaded by engine/src/state.cpp, with the loop's PendingWear.
 struct RunState {
@@ -129,9 +117,9 @@ struct RunState {
 // The wear a run still has to apply in step 1 of its next step, as either step loop gives it
 // for a saved state (engine/src/state.cpp) and continues from it (resume): the spheres of the
 // last step's contacts, in the loop's order (reference: contact order; fast: lattice-site
-// order), with their moves; the work of each move, which the reference loop adds one by one
+// order), with their moves; the work of each move, which the reference driver adds one by one
 // (empty from the fast loop, which keeps only the sum); and the sums of the moves and their
-// work, which the fast loop adds at once (its lane sums; the reference loop's are in contact
+// work, which the fast driver adds at once (its lane sums; the reference driver's are in contact
 // order).
 struct PendingWear {
     std::vector<std::int32_t> sphere;          // surface index
@@ -145,7 +133,7 @@ struct PendingWear {
                    "; reduce the time step (now " + shortest_number(dt) + " s)");
 }
 
-// The end of a step in both loops: the energy terms at t_{n+1} (the contact sums only where
+// The end of a step in both drivers: the energy terms at t_{n+1} (the contact sums only where
 // the loop kept them) and the non-finite guard.
 template <bool KeepEnergy>
 inline void end_of_step(RunState& state, const StepSums& sums, double dt) {
@@ -181,7 +169,7 @@ inline std::string format_position(double x, double y) {
     return s.str();
 }
 
-// The guards' messages, shared by both step loops (this one and list_stepper.hpp).
+// The guards' messages, shared by both drivers.
 [[noreturn]] inline void throw_edge_contact(double x, double y) {
     throw RunError("the contact reached the edge of the surface patch at sphere " +
                    format_position(x, y) +
@@ -199,7 +187,7 @@ inline std::string format_position(double x, double y) {
 }
 
 // omega dt = sqrt(sum k_n / m) dt of the particle on its contacts, and the stability guard on it
-// (both loops): a step with dynamic motion stops above kMaxOmegaDt.
+// (both drivers): a step with dynamic motion stops above kMaxOmegaDt.
 template <class Motion>
 inline double checked_omega_dt(const StepSums& sums, double mass, double dt, std::int64_t step) {
     const double omega_dt = std::sqrt(sums.stiffness / mass) * dt;
@@ -230,12 +218,12 @@ inline void add_contact_sums(StepSums& sums, const ContactBuffers& cb, std::int3
     sums.lever_work += cb.lever_work[c];
 }
 
-// Step 1 of the reference and half-space loops: the wear displacements decided at the end of
-// the last step, the first `state.pending` entries of the buffers, applied in contact order
-// (Eq. 9), with the flow rule's work of each move (Eqs. 21, 22).
-inline void apply_pending_wear(SurfaceArrays& sp, const ContactBuffers& cb, RunState& state,
-                               double dt) {
-    for (std::int64_t c = 0; c < state.pending; ++c) {
+// Step 1 of the reference driver: the wear displacements decided at the end of the last step,
+// the first `pending` entries of the buffers, applied in contact order (Eq. 9), with the flow
+// rule's work of each move (Eqs. 21, 22).
+inline void apply_pending_wear(SurfaceArrays& sp, const ContactBuffers& cb, std::int64_t pending,
+                               RunState& state, double dt) {
+    for (std::int64_t c = 0; c < pending; ++c) {
         const std::int32_t i = cb.sphere[c];
         const double dz = cb.dz_normal[c] + cb.dz_scratch[c];
         sp.z[i] -= dz;
@@ -338,7 +326,7 @@ void begin_step(Surface& surface, ContactBuffers& cb, RunState& state, Motion& m
     Particle& p = state.particle;
     ++state.step;
     state.time += dt;
-    apply_pending_wear(sp, cb, state, dt);  // 1. (Eq. 9)
+    apply_pending_wear(sp, cb, state.pending, state, dt);  // 1. (Eq. 9)
     motion.first_half(p, dt);               // 2.
     std::swap(cb.sphere, cb.previous);      // 3. contacts at t_{n+1}
     cb.sphere.clear();
@@ -356,7 +344,7 @@ struct ContactLaws {
     Flow flow;              // increment<Lateral> (PaperFlow, ReturnMapFlow)
 };
 
-// The scene's constants of the wear law, as both step loops use them.
+// The scene's constants of the wear law, as both drivers use them.
 struct StepConstants {
     double reach;           // r = R_p + r_s: contact distance
     double hardness;        // H
@@ -365,125 +353,6 @@ struct StepConstants {
         : reach(scene.projectile.radius + scene.surface.sphere_radius),
           hardness(scene.surface.hardness),
           shear_hardness(scene.surface.shear_hardness_ratio * scene.surface.hardness) {}
-};
-
-template <class Laws>
-class Stepper {
-public:
-    Stepper(const Scene& scene, Surface& surface, const Laws& laws, RunState& state,
-            ContactBuffers& buffers)
-        : k_(scene), laws_(laws), surface_(surface), state_(state), cb_(buffers) {}
-
-    double reach() const { return k_.reach; }
-
-    template <class Motion>
-    StepSums step(Motion& motion, double dt) {
-        SurfaceArrays& sp = surface_.spheres;
-        Particle& p = state_.particle;
-        const double a_s = surface_.area_per_sphere;
-        // 1. apply the wear displacements decided at the end of the last step, 2. first half
-        // step of the particle, 3. contacts and forces at t_{n+1}
-        begin_step(surface_, cb_, state_, motion, dt, k_.reach);
-        StepSums sums;
-        const auto nc = static_cast<std::int32_t>(cb_.sphere.size());
-        sums.candidates = nc;  // (the grid search's tests are not counted)
-        sums.contacts = nc;
-        for (std::int32_t c = 0; c < nc; ++c) {  // gather
-            const std::int32_t i = cb_.sphere[c];
-            cb_.dx[c] = p.x.x() - sp.x[i];
-            cb_.dy[c] = p.x.y() - sp.y[i];
-            cb_.dz[c] = p.x.z() - sp.z[i];
-            cb_.sphere_vz[c] = sp.vz[i];
-            cb_.xi_x[c] = sp.xi_x[i];
-            cb_.xi_y[c] = sp.xi_y[i];
-            cb_.xi_z[c] = sp.xi_z[i];
-            cb_.kt[c] = sp.kt[i];
-            cb_.last_touch[i] = state_.step;
-            if (sp.on_edge[i]) throw_edge_contact(sp.x[i], sp.y[i]);
-            sums.patch_radius2 = kernels::vmax(sums.patch_radius2,
-                                               cb_.dx[c] * cb_.dx[c] + cb_.dy[c] * cb_.dy[c]);
-        }
-        const kernels::ParticleKinematics kin{
-            p.radius, k_.reach, {p.v.x(), p.v.y(), p.v.z()}, {p.w.x(), p.w.y(), p.w.z()}};
-        kernels::contact_forces(cb_.contact_batch(), nc, laws_.normal, laws_.tangential, kin, dt);
-        Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
-        for (std::int32_t c = 0; c < nc; ++c) {  // scatter the springs, sum in contact order
-            const std::int32_t i = cb_.sphere[c];
-            sp.xi_x[i] = cb_.xi_x[c];
-            sp.xi_y[i] = cb_.xi_y[c];
-            sp.xi_z[i] = cb_.xi_z[c];
-            sp.kt[i] = cb_.kt[c];
-            force += Vec3(cb_.fx[c], cb_.fy[c], cb_.fz[c]);
-            torque += Vec3(cb_.tx[c], cb_.ty[c], cb_.tz[c]);
-            add_contact_sums(sums, cb_, c);
-        }
-        clear_opened_contacts(sp, cb_, state_.step);
-        p.f = force;
-        p.torque = torque;
-
-        // The particle on its contacts is a spring-mass system of angular frequency
-        // omega = sqrt(sum k_n / m); velocity Verlet is stable for omega dt < 2 and accurate
-        // only well below it.
-        sums.omega_dt = checked_omega_dt<Motion>(sums, p.mass, dt, state_.step);
-
-        // 4. second half step and the external work of the step
-        state_.energy.external_work += motion.second_half(p, dt);
-
-        // 5. wear evaluation at t_{n+1} (Eqs. 4-9)
-        const kernels::WearStep ws =
-            wear_step(p.v, dt, k_.reach, a_s, k_.hardness, k_.shear_hardness);
-        // the flow rule reads x_p - x_i from dx, dy, dz: the positions of the force pass
-        kernels::flow_increments<true>(cb_.wear_batch(), nc, ws, laws_.flow, laws_.normal);
-        for (std::int32_t c = 0; c < nc; ++c) record_wear(sp, cb_, c, state_, sums, a_s, k_.reach);
-        state_.pending = nc;
-
-        end_of_step<true>(state_, sums, dt);
-        return sums;
-    }
-
-    void finish() {}  // the surface arrays are always complete
-    std::int64_t list_builds() const { return 0; }
-
-    // The wear still to apply (PendingWear): the last step's contacts in contact order.
-    PendingWear pending_wear() const {
-        PendingWear w;
-        const auto n = static_cast<std::ptrdiff_t>(state_.pending);
-        w.sphere.assign(cb_.sphere.begin(), cb_.sphere.begin() + n);
-        w.dz_normal.assign(cb_.dz_normal.begin(), cb_.dz_normal.begin() + n);
-        w.dz_scratch.assign(cb_.dz_scratch.begin(), cb_.dz_scratch.begin() + n);
-        w.work.assign(cb_.dz_work.begin(), cb_.dz_work.begin() + n);
-        for (std::ptrdiff_t c = 0; c < n; ++c) {
-            w.normal += w.dz_normal[c];
-            w.scratch += w.dz_scratch[c];
-            w.work_sum += w.work[c];
-        }
-        return w;
-    }
-    // Goes on from a saved state's pending wear (either loop's): step 1 applies it. From the
-    // fast loop there is no work per contact: the first contact carries the sum.
-    void resume(const PendingWear& w) {
-        const std::size_t n = w.sphere.size();
-        if (n > cb_.capacity())
-            throw RunError("saved state: it holds more contacts than the indenter can have");
-        cb_.sphere.assign(w.sphere.begin(), w.sphere.end());
-        for (std::size_t c = 0; c < n; ++c) {
-            cb_.dz_normal[c] = w.dz_normal[c];
-            cb_.dz_scratch[c] = w.dz_scratch[c];
-            cb_.dz_work[c] = !w.work.empty() ? w.work[c] : c == 0 ? w.work_sum : 0.0;
-        }
-        state_.pending = static_cast<std::int64_t>(n);
-    }
-
-    // |E - E_0 - W_ext - W_model| / max(E_0, W_ext) now (docs/model.md section 5), W_model the
-    // contact law's own sources (stiffness and lever work).
-    double balance_error() const { return detail::balance_error(state_); }
-
-private:
-    const StepConstants k_;
-    const Laws laws_;
-    Surface& surface_;
-    RunState& state_;
-    ContactBuffers& cb_;
 };
 
 }  // namespace wearsim::detail

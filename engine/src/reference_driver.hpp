@@ -1,0 +1,375 @@
+// The reference step driver (run.step_loop = "reference"): the step sequence of docs/model.md
+// section 4, written once for every body and surface response, in its plainest form (a grid
+// search, a gather, the batched kernels, a scatter, sums in contact order). It is the oracle
+// that the fast driver (engine/src/step_driver.hpp) is checked against (tests/test_step_loops,
+// test_clump, test_scratch), and the driver of the elastic half-space, whose contact problem is
+// solved on the gathered contact set (engine/src/half_space_response.hpp). Internal.
+//
+// Time stepping is LAMMPS's velocity Verlet with the wear update of the paper's `fix move`.
+// Step n -> n+1:
+//   1. each sphere that the wear evaluation of step n made flow moves down by its dz_i(t_n)
+//      and has the velocity -dz_i/dt, which the contact law sees;
+//   2. the body's first half step (bodies.hpp: the sphere's Motion, or the rigid clump's);
+//   3. contact forces at t_{n+1} (the Response); the springs of contacts that opened are
+//      cleared;
+//   4. the body's second half step, and the external work of the step;
+//   5. wear evaluation (Eqs. 4-9) from the forces, positions and full-step velocity at t_{n+1}
+//      (the Response); its displacements are applied in step 1 of the next step.
+//
+// ReferenceDriver<Laws, Body, Response>: Laws the scene's ContactLaws (stepper.hpp), Body a
+// policy of bodies.hpp (SphereBody, RigidClump), Response<Laws, Body> the surface's answer to
+// the body: LocalContacts here (each contact its own Hertz-Mindlin spring), or HalfSpace
+// (half_space_response.hpp).
+#pragma once
+
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "bodies.hpp"
+#include "stepper.hpp"
+#include "surface.hpp"
+
+namespace wearsim::detail {
+
+// The tangential springs of one clump sphere (or of the sphere: the surface's own), as views
+// indexed by surface sphere (taken after a search: the stores may grow in one).
+struct SpringViews {
+    double *xi_x, *xi_y, *xi_z, *kt;
+};
+inline SpringViews surface_springs(SurfaceArrays& sp) {
+    return {sp.xi_x.data(), sp.xi_y.data(), sp.xi_z.data(), sp.kt.data()};
+}
+
+// The surface's local response: each (body sphere k, surface sphere i) pair closer than r_k is a
+// contact of the scene's laws with its own spring; the wear of surface sphere i comes from the
+// total force of the body on it and the geometry and velocity of its k* (the body sphere of
+// largest overlap, ties the lowest k; docs/model.md section 8). A single body (the sphere) has
+// no fold: its contacts are their own wear inputs.
+template <class Laws, class Body>
+class LocalContacts {
+    static constexpr bool kSingle = Body::single;
+
+public:
+    // `buffers`: the thread's buffers for a single body (kept from run to run); a clump's are
+    // its own, per clump sphere.
+    LocalContacts(const Scene& scene, Surface& surface, const Laws& laws, RunState& state,
+                  const Body& body, ContactBuffers* buffers)
+        : k_(scene), laws_(laws), surface_(surface), state_(state), body_(body) {
+        if constexpr (kSingle) {
+            force_.push_back(buffers);
+            wear_.push_back(buffers);
+        } else {
+            const std::size_t K = body.spheres();
+            const std::size_t n = surface.spheres.size();
+            own_.reserve(2 * K);  // (no reallocation: force_ and wear_ point into it)
+            for (std::size_t k = 0; k < K; ++k) {
+                const auto cap = static_cast<std::size_t>(surface.max_within(body.reach(k)));
+                force_.push_back(&own_.emplace_back(cap, n));
+                wear_.push_back(&own_.emplace_back(cap, n));
+                spring_.emplace_back();
+                for (auto& column : spring_.back()) column.assign(n, 0.0);
+                pending_.push_back(0);
+            }
+        }
+    }
+
+    // Step 1: the wear displacements decided at the end of the last step (Eq. 9), body sphere
+    // by body sphere (k* of each surface sphere) in contact order.
+    void apply_pending_wear(double dt) {
+        for (std::size_t k = 0; k < body_.spheres(); ++k)
+            detail::apply_pending_wear(surface_.spheres, *wear_[k],
+                                       kSingle ? state_.pending : pending_[k], state_, dt);
+    }
+
+    // Step 3: contacts, forces and springs at t_{n+1}, body sphere by body sphere: the force
+    // and torque on the body, the step's contact sums, and (a clump) each surface sphere's
+    // total force and k*.
+    void contacts(StepSums& sums, double dt) {
+        SurfaceArrays& sp = surface_.spheres;
+        Particle& p = state_.particle;
+        const std::size_t K = body_.spheres();
+        Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+        bool clear = false;
+        if constexpr (!kSingle) {
+            if (any_touch_.size() < sp.size()) grow(sp.size());
+            std::swap(touched_, touched_before_);
+            touched_.clear();
+            // Above the sphere tops with its bounding sphere, no clump sphere can touch (z_k -
+            // z_i >= z_c - |b_k| > r_s + R_k): the search is left out, as it would find nothing
+            // (the free flight until the run ends).
+            clear = body_.clear_of_surface();
+        }
+        for (std::size_t k = 0; k < K; ++k) {
+            ContactBuffers& cb = *force_[k];
+            const Vec3& xk = body_.centre(k);
+            const double reach = body_.reach(k);
+            std::swap(cb.sphere, cb.previous);
+            cb.sphere.clear();
+            if (!clear) find_contacts(surface_, xk.x(), xk.y(), xk.z(), reach, cb.sphere);
+            if (cb.last_touch.size() < sp.size()) grow(sp.size());  // unbounded lattice
+            const SpringViews h = springs(k);
+            const auto nc = static_cast<std::int32_t>(cb.sphere.size());
+            sums.candidates += nc;  // (the grid search's tests are not counted)
+            sums.contacts += nc;
+            for (std::int32_t c = 0; c < nc; ++c) {  // gather
+                const std::int32_t i = cb.sphere[c];
+                cb.dx[c] = xk.x() - sp.x[i];
+                cb.dy[c] = xk.y() - sp.y[i];
+                cb.dz[c] = xk.z() - sp.z[i];
+                cb.sphere_vz[c] = sp.vz[i];
+                cb.xi_x[c] = h.xi_x[i];
+                cb.xi_y[c] = h.xi_y[i];
+                cb.xi_z[c] = h.xi_z[i];
+                cb.kt[c] = h.kt[i];
+                cb.last_touch[i] = state_.step;
+                if (sp.on_edge[i]) throw_edge_contact(sp.x[i], sp.y[i]);
+                sums.patch_radius2 = kernels::vmax(sums.patch_radius2,
+                                                   cb.dx[c] * cb.dx[c] + cb.dy[c] * cb.dy[c]);
+            }
+            const Vec3& vk = body_.velocity(k);
+            const kernels::ParticleKinematics kin{body_.radius(k), reach,
+                                                  {vk.x(), vk.y(), vk.z()},
+                                                  {p.w.x(), p.w.y(), p.w.z()}};
+            kernels::contact_forces(cb.contact_batch(), nc, laws_.normal, laws_.tangential, kin,
+                                    dt);
+            Vec3 fk = Vec3::Zero();
+            for (std::int32_t c = 0; c < nc; ++c) {  // scatter the springs, sum in contact order
+                const std::int32_t i = cb.sphere[c];
+                h.xi_x[i] = cb.xi_x[c];
+                h.xi_y[i] = cb.xi_y[c];
+                h.xi_z[i] = cb.xi_z[c];
+                h.kt[i] = cb.kt[c];
+                const Vec3 f(cb.fx[c], cb.fy[c], cb.fz[c]);
+                if constexpr (kSingle)
+                    force += f;
+                else
+                    fk += f;
+                torque += Vec3(cb.tx[c], cb.ty[c], cb.tz[c]);
+                add_contact_sums(sums, cb, c);
+                if constexpr (!kSingle) fold(cb, c, k, reach);
+            }
+            if constexpr (!kSingle) {
+                force += fk;
+                // (x_k - x_c) x F_k: the arm of the normal and tangential force at the centre
+                torque += (xk - p.x).cross(fk);
+            }
+            // springs of pairs (k, i) that opened
+            for (const std::int32_t j : cb.previous)
+                if (cb.last_touch[j] != state_.step)
+                    h.xi_x[j] = h.xi_y[j] = h.xi_z[j] = h.kt[j] = 0.0;
+        }
+        // the spheres that the body no longer touches no longer move
+        if constexpr (kSingle) {
+            const ContactBuffers& cb = *force_[0];
+            for (const std::int32_t j : cb.previous)
+                if (cb.last_touch[j] != state_.step) sp.vz[j] = 0.0;
+        } else {
+            for (const std::int32_t j : touched_before_)
+                if (any_touch_[j] != state_.step) sp.vz[j] = 0.0;
+        }
+        p.f = force;
+        p.torque = torque;
+    }
+
+    // Step 5: the flow rule at t_{n+1} (Eqs. 4-9), one pass per body sphere k over the surface
+    // spheres whose k* it is, with k's gap, reach and full-step velocity; its bookkeeping.
+    void wear(StepSums& sums, double dt) {
+        SurfaceArrays& sp = surface_.spheres;
+        const double a_s = surface_.area_per_sphere;
+        const std::size_t K = body_.spheres();
+        if constexpr (!kSingle) {  // each touched surface sphere i with the total force on it
+            for (std::size_t k = 0; k < K; ++k) wear_[k]->sphere.clear();
+            for (const std::int32_t i : touched_) {
+                const auto k = static_cast<std::size_t>(best_k_[i]);
+                ContactBuffers& w = *wear_[k];
+                const Vec3& xk = body_.centre(k);
+                const auto c = w.sphere.size();
+                w.sphere.push_back(i);
+                w.fx[c] = total_[3 * i];
+                w.fy[c] = total_[3 * i + 1];
+                w.fz[c] = total_[3 * i + 2];
+                w.dx[c] = xk.x() - sp.x[i];
+                w.dy[c] = xk.y() - sp.y[i];
+                w.dz[c] = xk.z() - sp.z[i];
+            }
+        }
+        std::int64_t pending = 0;
+        for (std::size_t k = 0; k < K; ++k) {
+            ContactBuffers& w = *wear_[k];
+            const auto nw = static_cast<std::int32_t>(w.sphere.size());
+            const double reach = body_.reach(k);
+            const kernels::WearStep ws = wear_step(body_.full_step_velocity(k), dt, reach, a_s,
+                                                   k_.hardness, k_.shear_hardness);
+            // the flow rule reads x_k - x_i from dx, dy, dz: the positions of the force pass
+            kernels::flow_increments<true>(w.wear_batch(), nw, ws, laws_.flow, laws_.normal);
+            for (std::int32_t c = 0; c < nw; ++c) record_wear(sp, w, c, state_, sums, a_s, reach);
+            if constexpr (!kSingle) pending_[k] = nw;
+            pending += nw;
+        }
+        state_.pending = pending;
+    }
+
+    // The wear still to apply (PendingWear) of a single body: the last step's contacts in
+    // contact order.
+    PendingWear pending_wear() const
+        requires kSingle
+    {
+        const ContactBuffers& cb = *wear_[0];
+        PendingWear w;
+        const auto n = static_cast<std::ptrdiff_t>(state_.pending);
+        w.sphere.assign(cb.sphere.begin(), cb.sphere.begin() + n);
+        w.dz_normal.assign(cb.dz_normal.begin(), cb.dz_normal.begin() + n);
+        w.dz_scratch.assign(cb.dz_scratch.begin(), cb.dz_scratch.begin() + n);
+        w.work.assign(cb.dz_work.begin(), cb.dz_work.begin() + n);
+        for (std::ptrdiff_t c = 0; c < n; ++c) {
+            w.normal += w.dz_normal[c];
+            w.scratch += w.dz_scratch[c];
+            w.work_sum += w.work[c];
+        }
+        return w;
+    }
+    // Goes on from a saved state's pending wear (either driver's): step 1 applies it. From the
+    // fast driver there is no work per contact: the first contact carries the sum.
+    void resume(const PendingWear& w)
+        requires kSingle
+    {
+        ContactBuffers& cb = *wear_[0];
+        const std::size_t n = w.sphere.size();
+        if (n > cb.capacity())
+            throw RunError("saved state: it holds more contacts than the indenter can have");
+        cb.sphere.assign(w.sphere.begin(), w.sphere.end());
+        for (std::size_t c = 0; c < n; ++c) {
+            cb.dz_normal[c] = w.dz_normal[c];
+            cb.dz_scratch[c] = w.dz_scratch[c];
+            cb.dz_work[c] = !w.work.empty() ? w.work[c] : c == 0 ? w.work_sum : 0.0;
+        }
+        state_.pending = static_cast<std::int64_t>(n);
+    }
+
+private:
+    SpringViews springs(std::size_t k) {
+        if constexpr (kSingle) {
+            (void)k;
+            return surface_springs(surface_.spheres);
+        } else {
+            auto& s = spring_[k];
+            return {s[0].data(), s[1].data(), s[2].data(), s[3].data()};
+        }
+    }
+
+    // Contact c of clump sphere k into its surface sphere's total force and k* (largest
+    // overlap; ties: lowest k).
+    void fold(const ContactBuffers& cb, std::int32_t c, std::size_t k, double reach)
+        requires(!kSingle)
+    {
+        const std::int32_t i = cb.sphere[c];
+        const double delta =
+            reach - std::sqrt(cb.dx[c] * cb.dx[c] + cb.dy[c] * cb.dy[c] + cb.dz[c] * cb.dz[c]);
+        if (any_touch_[i] != state_.step) {
+            any_touch_[i] = state_.step;
+            touched_.push_back(i);
+            total_[3 * i] = total_[3 * i + 1] = total_[3 * i + 2] = 0.0;
+            best_k_[i] = static_cast<std::int32_t>(k);
+            best_delta_[i] = delta;
+        } else if (delta > best_delta_[i]) {
+            best_k_[i] = static_cast<std::int32_t>(k);
+            best_delta_[i] = delta;
+        }
+        total_[3 * i] += cb.fx[c];
+        total_[3 * i + 1] += cb.fy[c];
+        total_[3 * i + 2] += cb.fz[c];
+    }
+
+    // The per-surface-sphere stores, for `n` spheres (an unbounded lattice stores more).
+    void grow(std::size_t n) {
+        for (ContactBuffers* cb : force_) cb->last_touch.resize(n, -1);
+        if constexpr (!kSingle) {
+            any_touch_.resize(n, -1);
+            best_k_.resize(n, 0);
+            best_delta_.resize(n, 0.0);
+            total_.resize(3 * n, 0.0);
+            for (auto& s : spring_)
+                for (auto& column : s) column.resize(n, 0.0);
+        }
+    }
+
+    const StepConstants k_;
+    const Laws laws_;
+    Surface& surface_;
+    RunState& state_;
+    const Body& body_;
+    // per body sphere: its contacts and (a clump) the surface spheres whose k* it is (for a
+    // single body, one buffer: the thread's)
+    std::vector<ContactBuffers*> force_, wear_;
+    std::vector<ContactBuffers> own_;
+    // a clump's: per clump sphere the springs (xi_x, xi_y, xi_z, kt) of each surface sphere,
+    // the count of its wear entries still to apply; per surface sphere the fold
+    std::vector<std::array<std::vector<double>, 4>> spring_;
+    std::vector<std::int64_t> pending_;
+    std::vector<std::int64_t> any_touch_;  // per surface sphere: last step touched
+    std::vector<std::int32_t> best_k_, touched_, touched_before_;
+    std::vector<double> best_delta_, total_;
+};
+
+template <class Laws, class Body, template <class, class> class Response = LocalContacts>
+class ReferenceDriver : public Body {
+public:
+    template <class... BodyArgs>
+    ReferenceDriver(const Scene& scene, Surface& surface, const Laws& laws, RunState& state,
+                    ContactBuffers* buffers, const BodyArgs&... body)
+        : Body(scene, state, body...),
+          response_(scene, surface, laws, state, static_cast<const Body&>(*this), buffers),
+          state_(state) {}
+
+    // One step, n -> n+1 (the sequence of the header).
+    template <class Motion>
+    StepSums step(Motion& motion, double dt) {
+        Particle& p = state_.particle;
+        ++state_.step;
+        state_.time += dt;
+        response_.apply_pending_wear(dt);  // 1. (Eq. 9)
+        Body::first_half(motion, dt);      // 2.
+        StepSums sums;
+        response_.contacts(sums, dt);      // 3. contacts and forces at t_{n+1}
+        // The body on its contacts is a spring-mass system of angular frequency
+        // omega = sqrt(sum k_n / m); velocity Verlet is stable for omega dt < 2 and accurate
+        // only well below it.
+        sums.omega_dt = checked_omega_dt<Motion>(sums, p.mass, dt, state_.step);
+        Body::second_half(motion, dt);     // 4. (and the external work of the step)
+        response_.wear(sums, dt);          // 5. wear evaluation at t_{n+1} (Eqs. 4-9)
+        end_of_step<true>(state_, sums, dt);
+        Body::end_step();
+        return sums;
+    }
+
+    void finish() {}  // the surface arrays are always complete
+    std::int64_t list_builds() const { return 0; }
+    double balance_error() const { return detail::balance_error(state_); }
+
+    PendingWear pending_wear() const
+        requires requires(const Response<Laws, Body>& r) { r.pending_wear(); }
+    {
+        return response_.pending_wear();
+    }
+    void resume(const PendingWear& w)
+        requires requires(Response<Laws, Body>& r) { r.resume(w); }
+    {
+        response_.resume(w);
+    }
+    // The half-space's deflections at maximum load (surface.csv), where the response has them.
+    std::vector<double> elastic_depth_at_max_load(const SurfaceArrays& sp,
+                                                  const std::vector<std::int32_t>& spheres)
+        requires requires(Response<Laws, Body>& r) { r.elastic_depth_at_max_load(sp, spheres); }
+    {
+        return response_.elastic_depth_at_max_load(sp, spheres);
+    }
+
+private:
+    Response<Laws, Body> response_;
+    RunState& state_;
+};
+
+}  // namespace wearsim::detail
