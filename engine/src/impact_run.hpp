@@ -14,12 +14,11 @@
 
 #include "bodies.hpp"
 #include "clump.hpp"
-#include "clump_list_stepper.hpp"
 #include "dispatch.hpp"
-#include "half_space_stepper.hpp"
-#include "list_stepper.hpp"
+#include "half_space_response.hpp"
 #include "reference_driver.hpp"
 #include "resolution.hpp"
+#include "step_driver.hpp"
 #include "stepper.hpp"
 #include "wearsim/error.hpp"
 #include "wearsim/impact.hpp"
@@ -310,12 +309,12 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
         loops.list->radius = r + skin;  // this particle's
         return *loops.list;
     };
-    // The fast loop (engine/src/list_stepper.hpp).
+    // The fast driver (engine/src/step_driver.hpp).
     const auto fast = [&](auto energy, auto spin) {
         NeighbourList& list = list_for(reach);
         auto make = [&](RunState& st) {
-            return ListStepper<Laws, decltype(energy), decltype(spin)>(scene, surface, laws, st,
-                                                                       list);
+            return StepDriver<Laws, SphereBody, decltype(energy), decltype(spin)>(
+                scene, surface, laws, st, list);
         };
         return integrate(scene, surface, make, &list.touched, history, max_travel);
     };
@@ -343,8 +342,8 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
         const auto fast_clump = [&](auto energy, auto /* spin */) {
             NeighbourList& list = list_for(body.bounding + scene.surface.sphere_radius);
             auto make = [&](RunState& st) {
-                return ClumpListStepper<Laws, decltype(energy)>(scene, surface, laws, st, body,
-                                                                list);
+                return StepDriver<Laws, RigidClump, decltype(energy), kernels::WithSpin>(
+                    scene, surface, laws, st, list, body);
             };
             return integrate(scene, surface, make, &list.touched, history, max_travel);
         };
@@ -378,7 +377,7 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
         if constexpr (std::is_same_v<decltype(Laws::normal), kernels::HertzNormal>) {
             ContactBuffers& b = buffers();
             auto make = [&](RunState& st) {
-                return HalfSpaceStepper<Laws>(scene, surface, laws, st, b);
+                return ReferenceDriver<Laws, SphereBody, HalfSpace>(scene, surface, laws, st, &b);
             };
             return integrate(scene, surface, make, nullptr, history, max_travel);
         } else {

@@ -19,9 +19,9 @@
 
 #include "state.hpp"
 #include "dispatch.hpp"
-#include "list_stepper.hpp"
 #include "resolution.hpp"
 #include "reference_driver.hpp"
+#include "step_driver.hpp"
 #include "stepper.hpp"
 #include "text.hpp"
 #include "wearsim/error.hpp"
@@ -68,8 +68,9 @@ auto with_stepper(const Scene& scene, Run& run, const detail::PendingWear* pendi
             const double skin = detail::kSkinPerSphereRadius * scene.surface.sphere_radius;
             run.list.emplace(static_cast<std::size_t>(run.surface.max_within(reach + skin)),
                              spheres, reach + skin, skin);
-            detail::ListStepper<Laws, decltype(energy), decltype(spin), decltype(areas)> stepper(
-                scene, run.surface, laws, run.state, *run.list);
+            detail::StepDriver<Laws, detail::SphereBody, decltype(energy), decltype(spin),
+                               decltype(areas)>
+                stepper(scene, run.surface, laws, run.state, *run.list);
             if (pending) stepper.resume(*pending);
             return body(stepper);
         };

@@ -1,0 +1,523 @@
+// The fast step driver (run.step_loop = "neighbour_list", the default of every protocol): the
+// step sequence of the reference driver (engine/src/reference_driver.hpp), written once for
+// every body, on the working set of a neighbour list (engine/src/neighbour_list.hpp) with the
+// masked kernels of kernels/masked.hpp instead of a grid search, a gather and a scatter per
+// step. Per contact it computes the reference driver's numbers (the same functions); its sums
+// over the contacts are formed in kernels::kWidth = 8 lanes (kernels/masked.hpp), per body
+// sphere, then added in k order, so whole runs agree with the reference to rounding
+// (tests/test_step_loops.cpp, test_clump.cpp, test_scratch.cpp bound it), and are the same on
+// every machine and instruction set, whatever list holds the spheres.
+//
+// StepDriver<Laws, Body, Energy, Spin, Areas>, in the manner of HOOMD's PotentialPair<Evaluator>:
+//  - Laws: the scene's ContactLaws (stepper.hpp), the per-contact physics;
+//  - Body: SphereBody or RigidClump (bodies.hpp), with its working set (below): the sphere's
+//    one pass runs on the list's own columns; a clump's K passes run on columns of their own
+//    (each clump sphere's springs, carried across rebuilds) and are folded into the list's:
+//    F_i = sum_k F_ki and k* per surface sphere (docs/model.md section 8);
+//  - the features a scene needs, left out at compile time (engine/src/dispatch.hpp chooses, once
+//    per run): Energy = DropEnergy (no strain, slip, stiffness or lever energy: run.energy_balance
+//    = false), Spin = NoSpin (no torque, lever work or spin velocity where the spin stays zero by
+//    symmetry), Areas = NoAreas (no load-bearing area sums: impacts); and
+//    Tangential = NoTangential, no spring at all (kernels/batch.hpp).
+// The lateral part of the flow rule (Eqs. 5, 8) is skipped in a step where a body sphere has no
+// horizontal velocity at all (it gives exactly zero there).
+//
+// A step:
+//  1. the last step's wear (apply_list_wear);
+//  2. the body's first half step; a new list when a body point may have moved a skin since the
+//     build;
+//  3. for each body sphere k with a pass to run: masked_contact_forces with x_k, v_k, R_k,
+//     r_k = R_k + r_s and k's springs; (a clump) masked_clump_fold; the force and torque on the
+//     body, sum_k [T_k + (x_k - x_c) x F_k], in k order;
+//  4. the second half step;
+//  5. for each k that is some sphere's k*: masked_flow over those spheres with F_i and k*'s gap,
+//     reach and full-step velocity (wear_step), its sums added in k order.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <algorithm>
+#include <cstdint>
+#include <type_traits>
+#include <utility>
+#include <vector>
+
+#include "bodies.hpp"
+#include "neighbour_list.hpp"
+#include "stepper.hpp"
+#include "wearsim/kernels/masked.hpp"
+
+namespace wearsim::detail {
+
+// Skin of the neighbour list: a quarter of a sphere radius. The tunnelling guard keeps a step
+// below 0.1 r_s, so a list lasts at least 2.5 steps and, in the paper's impacts (a step moves
+// 0.3-1 um), a few hundred; a larger skin only adds candidates that are never in contact.
+constexpr double kSkinPerSphereRadius = 0.25;
+
+// The sums of the wear still to apply in step 1 of the next step: of dz iV, dz_x iL and F_z dz.
+struct PendingSums {
+    double normal = 0, scratch = 0, work = 0;
+};
+
+// Step 1: the wear displacements decided at the end of the last step (Eq. 9), dz = 0 off the
+// last step's contacts, and their sums (formed in step 5) with the flow rule's work of the
+// moves (Eqs. 21, 22).
+inline void apply_list_wear(NeighbourList& L, RunState& state, const PendingSums& pending,
+                            double dt) {
+    for (std::int32_t k = 0; k < L.np; ++k) {
+        const double dz = L.dz_normal[k] + L.dz_scratch[k];
+        L.z[k] -= dz;
+        L.vz[k] = -dz / dt;
+    }
+    state.applied_sum += pending.normal + pending.scratch;
+    state.energy.wear += pending.work;
+}
+
+// Step 5's flow rule over a working set (kernels/masked.hpp masked_flow): with no horizontal
+// velocity F_x,i = 0 and Eq. 8 never fires, so the lateral part of the rule gives exactly zero
+// and is left out.
+template <class Areas, class Laws>
+WEARSIM_INLINE_LOOP kernels::FlowSumsOf<Areas> list_flow(const kernels::CandidateWear& w,
+                                                         std::int32_t np,
+                                                         const kernels::WearStep& ws,
+                                                         const Laws& laws, double px, double py) {
+    return ws.ex != 0.0 || ws.ey != 0.0  // V_h > 0
+               ? kernels::masked_flow<true, Areas>(w, np, ws, laws.flow, laws.normal, px, py)
+               : kernels::masked_flow<false, Areas>(w, np, ws, laws.flow, laws.normal, px, py);
+}
+
+// Step 5's bookkeeping: the flow counts and areas of the step, the run's wear sums, and the
+// sums step 1 of the next step adds.
+template <class Areas>
+PendingSums record_list_flow(StepSums& sums, RunState& state,
+                             const kernels::FlowSumsOf<Areas>& flowing) {
+    sums.flowing_vertical = static_cast<int>(flowing.vertical);
+    sums.flowing_lateral = static_cast<int>(flowing.lateral);
+    if constexpr (Areas::value) {  // (0 in StepSums with NoAreas)
+        sums.area_vertical = flowing.area_vertical;
+        sums.area_lateral = flowing.area_lateral;
+        sums.area_contact = flowing.area_contact;
+    }
+    state.wear_normal_sum += flowing.dz_normal;
+    state.wear_scratch_sum += flowing.dz_scratch;
+    return {flowing.dz_normal, flowing.dz_scratch, flowing.work};  // applied in step 1
+}
+
+// The edge guard (stepper.hpp throw_edge_contact) at the first slot whose flag in `contact`
+// (a contact loop's output) is set and whose sphere is on the patch edge.
+[[noreturn]] inline void throw_list_edge_contact(const NeighbourList& L, const double* contact) {
+    for (std::int32_t k = 0; k < L.np; ++k)
+        if (contact[k] * L.on_edge[k] != 0.0) throw_edge_contact(L.x[k], L.y[k]);
+    throw_edge_contact(0, 0);
+}
+
+// ---- working sets, one per kind of body ----------------------------------------------------
+
+// The sphere's: its one pass reads and writes the list's own columns; a list is rebuilt when
+// the particle may have moved a skin since the build.
+class SphereWorkingSet {
+public:
+    SphereWorkingSet(const SphereBody&, const RunState& state, NeighbourList& list)
+        : state_(state), list_(list) {}
+
+    // Before step 3: whether any pass runs (always), with the list up to date.
+    bool prepare(Surface& surface) {
+        if (list_.stale(state_.particle.x)) list_.build(surface, state_.particle.x);
+        return true;
+    }
+    static constexpr bool active(std::size_t) { return true; }
+    kernels::CandidateBatch pass(std::size_t) {
+        NeighbourList& L = list_;
+        return {L.x.data(),     L.y.data(),       L.z.data(),       L.vz.data(), L.xi_x.data(),
+                L.xi_y.data(),  L.xi_z.data(),    L.kt.data(),      L.on_edge.data(),
+                L.contact.data(), L.gap.data(),   L.fx.data(),      L.fy.data(), L.fz.data()};
+    }
+    kernels::CandidateWear flow_columns(std::size_t) {
+        NeighbourList& L = list_;
+        return {L.x.data(),          L.y.data(),           L.contact.data(), L.fx.data(),
+                L.fy.data(),         L.fz.data(),          L.gap.data(),     L.dz_normal.data(),
+                L.dz_scratch.data(), L.flow_vertical.data(), L.flow_lateral.data(),
+                L.wear_normal.data(), L.wear_scratch.data()};
+    }
+
+private:
+    const RunState& state_;
+    NeighbourList& list_;
+};
+
+// A clump's: one list around the centre of mass, of radius R_b + r_s + skin (R_b = max_k |b_k|
+// + R_k). A sphere in contact with clump sphere k is within R_k + r_s of x_k, so within R_b +
+// r_s of the centre; the list stays exact while every clump centre has moved less than the skin
+// since the build, which |x_c - x_c,build| + max_k |b_k| 2 sin(theta/2) bounds (theta the
+// rotation since the build: |(R - R_build) b| = 2 sin(theta/2) |b|). Each pass has columns of
+// its own (its springs per (k, slot), carried across rebuilds by surface sphere), folded into
+// the list's: contact = any clump sphere touches, fx, fy, fz = F_i, gap = z_k* - z_i, dz = the
+// step's moves.
+class ClumpWorkingSet {
+public:
+    ClumpWorkingSet(const RigidClump& body, const RunState& state, NeighbourList& list)
+        : body_(body), state_(state), list_(list) {
+        contacts_.assign(body.spheres(), 0);
+        active_.assign(body.spheres(), 1);
+    }
+
+    // Before step 3: which clump spheres' passes run, and whether any does. The pass of a clump
+    // sphere that had no contact in the last step (no spring to clear) and has no candidate
+    // within its reach would find nothing and change nothing: it is left out, and in flight
+    // with it the search and the flow rule of the whole step. A centre higher than r_k above
+    // the sphere centres' plane (no sphere is ever above it: wear only lowers them) has none
+    // (the contact test's dz = z_k - z_i >= z_k > r_k), so that needs no list either (nor its
+    // rebuilds); else the list says (masked_any_within: the contact test alone, a fraction of
+    // the contact law's cost).
+    bool prepare(Surface& surface) {
+        const std::size_t K = body_.spheres();
+        bool any_pass = false;
+        for (std::size_t k = 0; k < K; ++k) {
+            active_[k] = !(body_.centre(k).z() > body_.reach(k) && contacts_[k] == 0);
+            any_pass = any_pass || active_[k];
+        }
+        if (!any_pass) return false;
+        if (stale()) rebuild(surface);
+        const NeighbourList& L = list_;
+        any_pass = false;
+        for (std::size_t k = 0; k < K; ++k) {
+            if (active_[k] && contacts_[k] == 0) {
+                const Vec3& xk = body_.centre(k);
+                active_[k] = kernels::masked_any_within(L.x.data(), L.y.data(), L.z.data(), L.np,
+                                                        body_.reach(k), xk.x(), xk.y(), xk.z());
+            }
+            any_pass = any_pass || active_[k];
+        }
+        return any_pass;
+    }
+    bool active(std::size_t k) const { return active_[k]; }
+
+    // Pass k's columns; each pass reads the spheres' wear velocities of step 1 (the contact
+    // loop clears them off its own contacts).
+    kernels::CandidateBatch pass(std::size_t k) {
+        NeighbourList& L = list_;
+        std::copy_n(L.vz.data(), L.np, column(kVz));
+        return {L.x.data(),      L.y.data(),      L.z.data(),      column(kVz),
+                spring(k, 0),    spring(k, 1),    spring(k, 2),    spring(k, 3),
+                L.on_edge.data(), column(kContact), column(kGap),  column(kFx),
+                column(kFy),     column(kFz)};
+    }
+    // Folds pass k (with `contacts` contacts) into the list's columns: F_i, k*, its gap.
+    void fold(std::size_t k, bool first, std::int64_t contacts) {
+        NeighbourList& L = list_;
+        const kernels::ClumpFold f{L.x.data(),  L.y.data(),  L.z.data(),  column(kContact),
+                                   column(kGap), column(kFx), column(kFy), column(kFz),
+                                   L.contact.data(), L.fx.data(), L.fy.data(), L.fz.data(),
+                                   column(kKStar), column(kOverlap), L.gap.data()};
+        const Vec3& xk = body_.centre(k);
+        kernels::masked_clump_fold(f, L.np, static_cast<int>(k), first, body_.reach(k), xk.x(),
+                                   xk.y(), xk.z());
+        contacts_[k] = static_cast<int>(contacts);
+    }
+    // After the passes: the spheres that no clump sphere touches do not flow.
+    void end_passes() {
+        NeighbourList& L = list_;
+        for (std::int32_t j = 0; j < L.np; ++j)
+            if (L.contact[j] == 0.0) L.vz[j] = 0.0;
+    }
+
+    // Step 5: the moves are summed over the flow passes.
+    void begin_flow() {
+        std::fill_n(list_.dz_normal.data(), list_.np, 0.0);
+        std::fill_n(list_.dz_scratch.data(), list_.np, 0.0);
+    }
+    // Whether clump sphere k is some surface sphere's k* (else its pass would add zeros).
+    bool shares(std::size_t k) {
+        return kernels::masked_clump_share(list_.np, list_.contact.data(), column(kKStar),
+                                           column(kShare), static_cast<int>(k)) != 0;
+    }
+    kernels::CandidateWear flow_columns(std::size_t) {
+        NeighbourList& L = list_;
+        return {L.x.data(),        L.y.data(),           column(kShare),
+                L.fx.data(),       L.fy.data(),          L.fz.data(),
+                L.gap.data(),      column(kDzNormal),    column(kDzScratch),
+                L.flow_vertical.data(), L.flow_lateral.data(), L.wear_normal.data(),
+                L.wear_scratch.data()};
+    }
+    void add_moves() {  // 0 off k's spheres: exact
+        NeighbourList& L = list_;
+        for (std::int32_t j = 0; j < L.np; ++j) {
+            L.dz_normal[j] += column(kDzNormal)[j];
+            L.dz_scratch[j] += column(kDzScratch)[j];
+        }
+    }
+
+private:
+    // The per-step columns of a pass, besides the list's own.
+    enum PassColumn {
+        kVz, kContact, kGap, kFx, kFy, kFz, kKStar, kOverlap, kShare, kDzNormal, kDzScratch,
+        kPassColumns
+    };
+    double* column(PassColumn c) { return columns_.data() + c * stride_; }
+    // xi_x, xi_y, xi_z, kt (c = 0 .. 3) of the pairs (k, slot)
+    double* spring(std::size_t k, std::size_t c) {
+        return columns_.data() + (kPassColumns + 4 * k + c) * stride_;
+    }
+
+    // True if a clump point may have moved a skin since the build.
+    bool stale() const {
+        const NeighbourList& L = list_;
+        if (!L.built) return true;
+        const double chord = 2.0 * (built_orientation_.conjugate() * body_.orientation()).vec().norm();
+        return (state_.particle.x - L.centre).norm() + body_.arm() * chord >= L.skin;
+    }
+
+    // A new list around the centre of mass, with the springs of the last step's pairs carried
+    // over by surface sphere (a pair has a spring only while in contact, and the last step's
+    // contacts are all in the new list: a step moves less than a skin).
+    void rebuild(Surface& surface) {
+        NeighbourList& L = list_;
+        const std::size_t K = body_.spheres();
+        carried_.clear();
+        carried_springs_.clear();
+        if (L.built)
+            for (std::int32_t j = 0; j < L.np; ++j) {
+                if (L.contact[j] == 0.0) continue;
+                carried_.emplace_back(L.index[j], static_cast<std::int32_t>(carried_.size()));
+                for (std::size_t k = 0; k < K; ++k)
+                    for (std::size_t c = 0; c < 4; ++c) carried_springs_.push_back(spring(k, c)[j]);
+            }
+        std::sort(carried_.begin(), carried_.end());
+        L.build(surface, state_.particle.x);
+        built_orientation_ = body_.orientation();
+        if (stride_ < L.allocated()) {  // (whole cache lines: every column aligned as the list's)
+            stride_ = (L.allocated() + NeighbourList::kLine - 1) / NeighbourList::kLine *
+                      NeighbourList::kLine;
+            columns_.assign((kPassColumns + 4 * K) * stride_, 0.0);
+        }
+        for (std::size_t k = 0; k < K; ++k)
+            for (std::size_t c = 0; c < 4; ++c) std::fill_n(spring(k, c), stride_, 0.0);
+        // the fold's columns after a build: nothing touched, no k* (per_step columns are 0)
+        for (std::int32_t j = 0; j < L.np; ++j) {
+            const std::int32_t i = L.index[j];
+            if (i < 0) continue;
+            const auto at = std::lower_bound(carried_.begin(), carried_.end(),
+                                             std::pair<std::int32_t, std::int32_t>(i, -1));
+            if (at == carried_.end() || at->first != i) continue;
+            const double* from =
+                carried_springs_.data() + 4 * K * static_cast<std::size_t>(at->second);
+            for (std::size_t k = 0; k < K; ++k)
+                for (std::size_t c = 0; c < 4; ++c) spring(k, c)[j] = from[4 * k + c];
+        }
+    }
+
+    const RigidClump& body_;
+    const RunState& state_;
+    NeighbourList& list_;
+    Eigen::Quaterniond built_orientation_ = Eigen::Quaterniond::Identity();
+    std::vector<double, CacheAligned<double>> columns_;  // pass and spring columns
+    std::size_t stride_ = 0;
+    std::vector<std::pair<std::int32_t, std::int32_t>> carried_;  // surface index, row
+    std::vector<double> carried_springs_;
+    std::vector<int> contacts_;         // per clump sphere: its contacts in the last step
+    std::vector<std::uint8_t> active_;  // per clump sphere: its pass runs this step
+};
+
+// ---- the driver ------------------------------------------------------------------------------
+
+template <class Laws, class Body, class Energy, class Spin, class Areas = kernels::NoAreas>
+class StepDriver : public Body {
+    static constexpr bool kSingle = Body::single;
+    using WorkingSet = std::conditional_t<kSingle, SphereWorkingSet, ClumpWorkingSet>;
+
+public:
+    template <class... BodyArgs>
+    StepDriver(const Scene& scene, Surface& surface, const Laws& laws, RunState& state,
+               NeighbourList& list, const BodyArgs&... body)
+        : Body(scene, state, body...), k_(scene), laws_(laws), surface_(surface), state_(state),
+          list_(list), set_(static_cast<const Body&>(*this), state, list) {}
+
+    // One step, n -> n+1 (the sequence of the header).
+    template <class Motion>
+    StepSums step(Motion& motion, double dt) {
+        Particle& p = state_.particle;
+        ++state_.step;
+        state_.time += dt;
+        // 1. the wear displacements decided at the end of the last step (Eq. 9). (A clump's
+        // after a step without contacts would change nothing: every dz is 0 and the sums
+        // +0.0, and the wear velocities stay 0, as the reference driver leaves them on spheres
+        // that no clump sphere touched.)
+        if (kSingle || touched_) apply_list_wear(list_, state_, pending_, dt);
+        // 2. first half step of the body; a new list if it may have left the old one
+        Body::first_half(motion, dt);
+        const bool any_pass = set_.prepare(surface_);
+        // 3. contact test and forces at t_{n+1} over the candidates
+        StepSums sums;
+        if (any_pass)
+            contact_passes(sums, dt);
+        else
+            p.f = p.torque = Vec3::Zero();
+        sums.omega_dt = checked_omega_dt<Motion>(sums, p.mass, dt, state_.step);
+        // 4. second half step (and the external work of the step)
+        Body::second_half(motion, dt);
+        // 5. wear evaluation at t_{n+1} (Eqs. 4-9)
+        pending_ = any_pass ? flow_passes(sums, dt) : PendingSums{};
+        touched_ = sums.contacts > 0;
+        end_of_step<Energy::value>(state_, sums, dt);
+        Body::end_step();
+        return sums;
+    }
+
+    // As the reference driver's (only meaningful with KeepEnergy).
+    double balance_error() const { return detail::balance_error(state_); }
+
+    // Writes the working set back: the surface arrays are then complete (call before reading
+    // them, e.g. for the wear volume or a saved state; the run may go on). A clump's springs
+    // per pair stay in its working set, as the reference driver keeps them.
+    void finish() { list_.write_back(surface_); }
+    std::int64_t list_builds() const { return list_.builds; }
+
+    // The wear still to apply (stepper.hpp PendingWear) of a single body: the last step's
+    // contacts in site order (a slot's rank in its lane depends on the list, its site does
+    // not), their moves, and the sums step 1 adds.
+    PendingWear pending_wear() const
+        requires kSingle
+    {
+        const NeighbourList& L = list_;
+        std::vector<std::int32_t> slots;
+        for (std::int32_t k = 0; k < L.np; ++k)
+            if (L.contact[k] != 0.0) slots.push_back(k);  // dz = 0 off contact
+        const std::vector<std::int64_t>& site = surface_.spheres.site;
+        std::sort(slots.begin(), slots.end(), [&](std::int32_t u, std::int32_t v) {
+            return site[L.index[u]] < site[L.index[v]];
+        });
+        PendingWear w;
+        for (const std::int32_t k : slots) {
+            w.sphere.push_back(L.index[k]);
+            w.dz_normal.push_back(L.dz_normal[k]);
+            w.dz_scratch.push_back(L.dz_scratch[k]);
+        }
+        w.normal = pending_.normal;
+        w.scratch = pending_.scratch;
+        w.work_sum = pending_.work;
+        return w;
+    }
+    // Goes on from a saved state's pending wear (either driver's): a list around the particle,
+    // which holds every sphere of the last step's contacts, with their moves in its per-step
+    // columns, as the step that saved it left them. The slots depend on the sites only, so the
+    // run goes on bit for bit as if it had not stopped (tests/test_scratch.cpp).
+    void resume(const PendingWear& w)
+        requires kSingle
+    {
+        NeighbourList& L = list_;
+        L.build(surface_, state_.particle.x);
+        for (std::size_t e = 0; e < w.sphere.size(); ++e) {
+            std::int32_t k = 0;
+            while (k < L.np && L.index[k] != w.sphere[e]) ++k;
+            if (k == L.np)
+                throw RunError("saved state: a sphere with wear still to apply is not under the "
+                               "indenter; the file is damaged or was written by another run");
+            L.dz_normal[k] = w.dz_normal[e];
+            L.dz_scratch[k] = w.dz_scratch[e];
+            L.contact[k] = 1.0;  // as the step left it (so pending_wear() gives w back)
+        }
+        pending_ = {w.normal, w.scratch, w.work_sum};
+    }
+
+private:
+    // Step 3, body sphere by body sphere: the force and torque on the body, the step's contact
+    // sums, and (a clump) the fold's columns. A single body's sums are its pass's as they are.
+    WEARSIM_INLINE_LOOP void contact_passes(StepSums& sums, double dt) {
+        NeighbourList& L = list_;
+        Particle& p = state_.particle;
+        const std::int32_t np = L.np;
+        Vec3 force = Vec3::Zero(), torque = Vec3::Zero();
+        bool first = true;
+        for (std::size_t k = 0; k < Body::spheres(); ++k) {
+            if (!set_.active(k)) continue;  // (its fold would add +0.0: no sum changes)
+            const kernels::CandidateBatch b = set_.pass(k);
+            const Vec3& xk = Body::centre(k);
+            const Vec3& vk = Body::velocity(k);
+            const kernels::ParticleKinematics kin{Body::radius(k), Body::reach(k),
+                                                  {vk.x(), vk.y(), vk.z()},
+                                                  {p.w.x(), p.w.y(), p.w.z()}};
+            const kernels::ContactSums c = kernels::masked_contact_forces<Energy, Spin>(
+                b, np, laws_.normal, laws_.tangential, kin, xk.x(), xk.y(), xk.z(), dt);
+            if (c.on_edge) throw_list_edge_contact(L, b.contact);
+            const Vec3 fk(c.fx, c.fy, c.fz);
+            if constexpr (kSingle) {
+                sums.contacts = static_cast<int>(c.contacts);
+                sums.candidates = L.n;
+                sums.stiffness = c.stiffness;
+                sums.patch_radius2 = c.patch_radius2;
+                sums.strain_normal = c.strain_normal;  // energies: 0 with DropEnergy
+                sums.strain_tangential = c.strain_tangential;
+                sums.slip_work = c.slip_work;
+                sums.stiffness_work = c.stiffness_work;
+                sums.lever_work = c.lever_work;
+                force = fk;
+                torque = Vec3(c.tx, c.ty, c.tz);  // 0 without a tangential force or with NoSpin
+            } else {
+                set_.fold(k, first, c.contacts);
+                first = false;
+                sums.contacts += static_cast<int>(c.contacts);
+                sums.candidates += L.n;
+                sums.stiffness += c.stiffness;
+                sums.patch_radius2 = std::max(sums.patch_radius2, c.patch_radius2);
+                sums.strain_normal += c.strain_normal;
+                sums.strain_tangential += c.strain_tangential;
+                sums.slip_work += c.slip_work;
+                sums.stiffness_work += c.stiffness_work;
+                sums.lever_work += c.lever_work;
+                force += fk;
+                torque += Vec3(c.tx, c.ty, c.tz);
+                // (x_k - x_c) x F_k: the arm of the normal and tangential force at the centre
+                torque += (xk - p.x).cross(fk);
+            }
+        }
+        if constexpr (!kSingle) set_.end_passes();
+        p.f = force;
+        p.torque = torque;
+    }
+
+    // Step 5: the flow rule, one pass per body sphere k over the surface spheres whose k* it is
+    // (a single body: its contacts), with k's reach and full-step velocity; the sums of the
+    // wear to apply in the next step.
+    WEARSIM_INLINE_LOOP PendingSums flow_passes(StepSums& sums, double dt) {
+        const double a_s = surface_.area_per_sphere;
+        const std::int32_t np = list_.np;
+        kernels::FlowSumsOf<Areas> flowing;
+        if constexpr (!kSingle) set_.begin_flow();
+        for (std::size_t k = 0; k < Body::spheres(); ++k) {
+            if constexpr (!kSingle)
+                if (!set_.shares(k)) continue;
+            const kernels::WearStep ws = wear_step(Body::full_step_velocity(k), dt,
+                                                   Body::reach(k), a_s, k_.hardness,
+                                                   k_.shear_hardness);
+            const Vec3& xk = Body::centre(k);
+            const kernels::FlowSumsOf<Areas> f =
+                list_flow<Areas>(set_.flow_columns(k), np, ws, laws_, xk.x(), xk.y());
+            if constexpr (kSingle) {
+                flowing = f;
+            } else {
+                set_.add_moves();
+                flowing.vertical += f.vertical;
+                flowing.lateral += f.lateral;
+                flowing.dz_normal += f.dz_normal;
+                flowing.dz_scratch += f.dz_scratch;
+                flowing.work += f.work;
+                if constexpr (Areas::value) {
+                    flowing.area_vertical += f.area_vertical;
+                    flowing.area_lateral += f.area_lateral;
+                    flowing.area_contact += f.area_contact;
+                }
+            }
+        }
+        return record_list_flow<Areas>(sums, state_, flowing);
+    }
+
+    const StepConstants k_;
+    const Laws laws_;
+    Surface& surface_;
+    RunState& state_;
+    NeighbourList& list_;
+    WorkingSet set_;
+    PendingSums pending_;   // sums of the wear still to apply
+    bool touched_ = false;  // the last step had contacts (its dz are not all 0)
+};
+
+}  // namespace wearsim::detail
