@@ -99,8 +99,10 @@ void NeighbourList::build(Surface& surface, const Eigen::Vector3d& p) {
         const std::int32_t i = index[k];
         if (i < 0) continue;
         const double dx = p.x() - a.x[i], dy = p.y() - a.y[i], dz = p.z() - a.z[i];
-        if (!(dx * dx + dy * dy + dz * dz < r2))
-            a.xi_x[i] = a.xi_y[i] = a.xi_z[i] = a.kt[i] = a.vz[i] = 0.0;
+        if (!(dx * dx + dy * dy + dz * dz < r2)) {
+            a.for_each_history_array([&](std::vector<double>& v) { v[i] = 0.0; });
+            a.vz[i] = 0.0;
+        }
     }
     // the candidates in site order (for_each_sphere_within); on the unbounded lattice the
     // spheres reached for the first time are stored now

@@ -61,11 +61,12 @@ struct Column {
 //              same name;
 //   per_step:  computed in a step (the contact loop's outputs the flow rule reads, the wear to
 //              apply next step), zero after a build.
-// Flags are 1.0 / 0.0 here (bytes in the surface arrays), so that the kernels' arrays all have
+// The contact's history is mirrored, its rows as the tangential law declares them
+// (kernels/contact.hpp WEARSIM_CONTACT_HISTORY). Flags are 1.0 / 0.0 here (bytes in the surface arrays), so that the kernels' arrays all have
 // one width (kernels/masked.hpp). What is only summed (torques, energies) has no column.
 #define WEARSIM_WORKING_SET_COLUMNS(X)                                                        \
     X(x, fixed) X(y, fixed) X(z, mirrored) X(vz, mirrored)                                    \
-    X(xi_x, mirrored) X(xi_y, mirrored) X(xi_z, mirrored) X(kt, mirrored)                     \
+    WEARSIM_CONTACT_HISTORY(X, mirrored)                                                      \
     X(wear_normal, mirrored) X(wear_scratch, mirrored)                                        \
     X(flow_vertical, mirrored) X(flow_lateral, mirrored) X(on_edge, fixed)                    \
     X(contact, per_step) X(gap, per_step) X(fx, per_step) X(fy, per_step) X(fz, per_step)     \

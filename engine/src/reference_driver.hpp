@@ -34,14 +34,26 @@
 
 namespace wearsim::detail {
 
-// The tangential springs of one clump sphere (or of the sphere: the surface's own), as views
-// indexed by surface sphere (taken after a search: the stores may grow in one).
-struct SpringViews {
-    double *xi_x, *xi_y, *xi_z, *kt;
+// The contact history of one clump sphere's pairs (or of the sphere's: the surface's own), as
+// views indexed by surface sphere (taken after a search: the stores may grow in one), one per
+// row of the tangential law's declaration (kernels/contact.hpp WEARSIM_CONTACT_HISTORY).
+struct HistoryViews {
+#define WEARSIM_HISTORY_VIEW(name, A) double* name;
+    WEARSIM_CONTACT_HISTORY(WEARSIM_HISTORY_VIEW, _)
+#undef WEARSIM_HISTORY_VIEW
 };
-inline SpringViews surface_springs(SurfaceArrays& sp) {
-    return {sp.xi_x.data(), sp.xi_y.data(), sp.xi_z.data(), sp.kt.data()};
+// A clump sphere's history columns, per surface sphere, row by row.
+using HistoryColumns = std::array<std::vector<double>, kernels::kContactHistory>;
+#define WEARSIM_SURFACE_VIEW(name, from) from.name.data(),
+#define WEARSIM_COLUMN_VIEW(name, from) from[kernels::history_##name].data(),
+inline HistoryViews surface_history(SurfaceArrays& sp) {
+    return {WEARSIM_CONTACT_HISTORY(WEARSIM_SURFACE_VIEW, sp)};
 }
+inline HistoryViews column_history(HistoryColumns& h) {
+    return {WEARSIM_CONTACT_HISTORY(WEARSIM_COLUMN_VIEW, h)};
+}
+#undef WEARSIM_SURFACE_VIEW
+#undef WEARSIM_COLUMN_VIEW
 
 // The surface's local response: each (body sphere k, surface sphere i) pair closer than r_k is a
 // contact of the scene's laws with its own spring; the wear of surface sphere i comes from the
@@ -69,8 +81,8 @@ public:
                 const auto cap = static_cast<std::size_t>(surface.max_within(body.reach(k)));
                 force_.push_back(&own_.emplace_back(cap, n));
                 wear_.push_back(&own_.emplace_back(cap, n));
-                spring_.emplace_back();
-                for (auto& column : spring_.back()) column.assign(n, 0.0);
+                history_.emplace_back();
+                for (auto& column : history_.back()) column.assign(n, 0.0);
                 pending_.push_back(0);
             }
         }
@@ -110,7 +122,7 @@ public:
             cb.sphere.clear();
             if (!clear) find_contacts(surface_, xk.x(), xk.y(), xk.z(), reach, cb.sphere);
             if (cb.last_touch.size() < sp.size()) grow(sp.size());  // unbounded lattice
-            const SpringViews h = springs(k);
+            const HistoryViews h = history(k);
             const auto nc = static_cast<std::int32_t>(cb.sphere.size());
             sums.candidates += nc;  // (the grid search's tests are not counted)
             sums.contacts += nc;
@@ -120,10 +132,9 @@ public:
                 cb.dy[c] = xk.y() - sp.y[i];
                 cb.dz[c] = xk.z() - sp.z[i];
                 cb.sphere_vz[c] = sp.vz[i];
-                cb.xi_x[c] = h.xi_x[i];
-                cb.xi_y[c] = h.xi_y[i];
-                cb.xi_z[c] = h.xi_z[i];
-                cb.kt[c] = h.kt[i];
+#define WEARSIM_GATHER(name, A) cb.name[c] = h.name[i];
+                WEARSIM_CONTACT_HISTORY(WEARSIM_GATHER, _)
+#undef WEARSIM_GATHER
                 cb.last_touch[i] = state_.step;
                 if (sp.on_edge[i]) throw_edge_contact(sp.x[i], sp.y[i]);
                 sums.patch_radius2 = kernels::vmax(sums.patch_radius2,
@@ -136,12 +147,11 @@ public:
             kernels::contact_forces(cb.contact_batch(), nc, laws_.normal, laws_.tangential, kin,
                                     dt);
             Vec3 fk = Vec3::Zero();
-            for (std::int32_t c = 0; c < nc; ++c) {  // scatter the springs, sum in contact order
+            for (std::int32_t c = 0; c < nc; ++c) {  // scatter the history, sum in contact order
                 const std::int32_t i = cb.sphere[c];
-                h.xi_x[i] = cb.xi_x[c];
-                h.xi_y[i] = cb.xi_y[c];
-                h.xi_z[i] = cb.xi_z[c];
-                h.kt[i] = cb.kt[c];
+#define WEARSIM_SCATTER(name, A) h.name[i] = cb.name[c];
+                WEARSIM_CONTACT_HISTORY(WEARSIM_SCATTER, _)
+#undef WEARSIM_SCATTER
                 const Vec3 f(cb.fx[c], cb.fy[c], cb.fz[c]);
                 if constexpr (kSingle)
                     force += f;
@@ -156,10 +166,13 @@ public:
                 // (x_k - x_c) x F_k: the arm of the normal and tangential force at the centre
                 torque += (xk - p.x).cross(fk);
             }
-            // springs of pairs (k, i) that opened
+            // the history of pairs (k, i) that opened
+#define WEARSIM_CLEAR(name, A) h.name[j] = 0.0;
             for (const std::int32_t j : cb.previous)
-                if (cb.last_touch[j] != state_.step)
-                    h.xi_x[j] = h.xi_y[j] = h.xi_z[j] = h.kt[j] = 0.0;
+                if (cb.last_touch[j] != state_.step) {
+                    WEARSIM_CONTACT_HISTORY(WEARSIM_CLEAR, _)
+                }
+#undef WEARSIM_CLEAR
         }
         // the spheres that the body no longer touches no longer move
         if constexpr (kSingle) {
@@ -250,13 +263,12 @@ public:
     }
 
 private:
-    SpringViews springs(std::size_t k) {
+    HistoryViews history(std::size_t k) {
         if constexpr (kSingle) {
             (void)k;
-            return surface_springs(surface_.spheres);
+            return surface_history(surface_.spheres);
         } else {
-            auto& s = spring_[k];
-            return {s[0].data(), s[1].data(), s[2].data(), s[3].data()};
+            return column_history(history_[k]);
         }
     }
 
@@ -291,8 +303,8 @@ private:
             best_k_.resize(n, 0);
             best_delta_.resize(n, 0.0);
             total_.resize(3 * n, 0.0);
-            for (auto& s : spring_)
-                for (auto& column : s) column.resize(n, 0.0);
+            for (auto& h : history_)
+                for (auto& column : h) column.resize(n, 0.0);
         }
     }
 
@@ -305,9 +317,9 @@ private:
     // single body, one buffer: the thread's)
     std::vector<ContactBuffers*> force_, wear_;
     std::vector<ContactBuffers> own_;
-    // a clump's: per clump sphere the springs (xi_x, xi_y, xi_z, kt) of each surface sphere,
-    // the count of its wear entries still to apply; per surface sphere the fold
-    std::vector<std::array<std::vector<double>, 4>> spring_;
+    // a clump's: per clump sphere the contact history of each surface sphere, the count of its
+    // wear entries still to apply; per surface sphere the fold
+    std::vector<HistoryColumns> history_;
     std::vector<std::int64_t> pending_;
     std::vector<std::int64_t> any_touch_;  // per surface sphere: last step touched
     std::vector<std::int32_t> best_k_, touched_, touched_before_;

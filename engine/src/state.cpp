@@ -53,14 +53,11 @@ EnergyTerms get_energy(Reader& r) {
     return e;
 }
 
-// The per-sphere arrays that change during a run, in one list for saving and loading.
+// The per-sphere arrays that change during a run (SurfaceArrays::for_each_dynamic_array: the
+// history's columns as the tangential law declares them), for saving and loading.
 template <class Arrays, class F>  // Arrays: SurfaceArrays or const SurfaceArrays
 void for_each_dynamic_array(Arrays& a, F&& f) {
-    for (auto* v : {&a.z, &a.vz, &a.xi_x, &a.xi_y, &a.xi_z, &a.kt, &a.wear_normal,
-                    &a.wear_scratch})
-        f(*v);
-    f(a.flow_vertical);
-    f(a.flow_lateral);
+    a.for_each_dynamic_array(f);
 }
 
 // What the image starts with: format checks, the lattice and indenter it belongs to, the load.

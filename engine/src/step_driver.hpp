@@ -127,9 +127,11 @@ public:
     static constexpr bool active(std::size_t) { return true; }
     kernels::CandidateBatch pass(std::size_t) {
         NeighbourList& L = list_;
-        return {L.x.data(),     L.y.data(),       L.z.data(),       L.vz.data(), L.xi_x.data(),
-                L.xi_y.data(),  L.xi_z.data(),    L.kt.data(),      L.on_edge.data(),
-                L.contact.data(), L.gap.data(),   L.fx.data(),      L.fy.data(), L.fz.data()};
+#define WEARSIM_LIST_HISTORY(name, A) L.name.data(),
+        return {L.x.data(),       L.y.data(),   L.z.data(),  L.vz.data(),
+                WEARSIM_CONTACT_HISTORY(WEARSIM_LIST_HISTORY, _) L.on_edge.data(),
+                L.contact.data(), L.gap.data(), L.fx.data(), L.fy.data(), L.fz.data()};
+#undef WEARSIM_LIST_HISTORY
     }
     kernels::CandidateWear flow_columns(std::size_t) {
         NeighbourList& L = list_;
@@ -196,10 +198,11 @@ public:
     kernels::CandidateBatch pass(std::size_t k) {
         NeighbourList& L = list_;
         std::copy_n(L.vz.data(), L.np, column(kVz));
-        return {L.x.data(),      L.y.data(),      L.z.data(),      column(kVz),
-                spring(k, 0),    spring(k, 1),    spring(k, 2),    spring(k, 3),
-                L.on_edge.data(), column(kContact), column(kGap),  column(kFx),
-                column(kFy),     column(kFz)};
+#define WEARSIM_PAIR_HISTORY(name, A) history(k, kernels::history_##name),
+        return {L.x.data(),       L.y.data(),       L.z.data(),   column(kVz),
+                WEARSIM_CONTACT_HISTORY(WEARSIM_PAIR_HISTORY, _) L.on_edge.data(),
+                column(kContact), column(kGap),     column(kFx),  column(kFy), column(kFz)};
+#undef WEARSIM_PAIR_HISTORY
     }
     // Folds pass k (with `contacts` contacts) into the list's columns: F_i, k*, its gap.
     void fold(std::size_t k, bool first, std::int64_t contacts) {
@@ -253,9 +256,11 @@ private:
         kPassColumns
     };
     double* column(PassColumn c) { return columns_.data() + c * stride_; }
-    // xi_x, xi_y, xi_z, kt (c = 0 .. 3) of the pairs (k, slot)
-    double* spring(std::size_t k, std::size_t c) {
-        return columns_.data() + (kPassColumns + 4 * k + c) * stride_;
+    // row r of the contact history (kernels/contact.hpp WEARSIM_CONTACT_HISTORY) of the pairs
+    // (k, slot)
+    static constexpr std::size_t kRows = kernels::kContactHistory;
+    double* history(std::size_t k, std::size_t r) {
+        return columns_.data() + (kPassColumns + kRows * k + r) * stride_;
     }
 
     // True if a clump point may have moved a skin since the build.
@@ -279,7 +284,7 @@ private:
                 if (L.contact[j] == 0.0) continue;
                 carried_.emplace_back(L.index[j], static_cast<std::int32_t>(carried_.size()));
                 for (std::size_t k = 0; k < K; ++k)
-                    for (std::size_t c = 0; c < 4; ++c) carried_springs_.push_back(spring(k, c)[j]);
+                    for (std::size_t r = 0; r < kRows; ++r) carried_springs_.push_back(history(k, r)[j]);
             }
         std::sort(carried_.begin(), carried_.end());
         L.build(surface, state_.particle.x);
@@ -287,10 +292,10 @@ private:
         if (stride_ < L.allocated()) {  // (whole cache lines: every column aligned as the list's)
             stride_ = (L.allocated() + NeighbourList::kLine - 1) / NeighbourList::kLine *
                       NeighbourList::kLine;
-            columns_.assign((kPassColumns + 4 * K) * stride_, 0.0);
+            columns_.assign((kPassColumns + kRows * K) * stride_, 0.0);
         }
         for (std::size_t k = 0; k < K; ++k)
-            for (std::size_t c = 0; c < 4; ++c) std::fill_n(spring(k, c), stride_, 0.0);
+            for (std::size_t r = 0; r < kRows; ++r) std::fill_n(history(k, r), stride_, 0.0);
         // the fold's columns after a build: nothing touched, no k* (per_step columns are 0)
         for (std::int32_t j = 0; j < L.np; ++j) {
             const std::int32_t i = L.index[j];
@@ -299,9 +304,9 @@ private:
                                              std::pair<std::int32_t, std::int32_t>(i, -1));
             if (at == carried_.end() || at->first != i) continue;
             const double* from =
-                carried_springs_.data() + 4 * K * static_cast<std::size_t>(at->second);
+                carried_springs_.data() + kRows * K * static_cast<std::size_t>(at->second);
             for (std::size_t k = 0; k < K; ++k)
-                for (std::size_t c = 0; c < 4; ++c) spring(k, c)[j] = from[4 * k + c];
+                for (std::size_t r = 0; r < kRows; ++r) history(k, r)[j] = from[kRows * k + r];
         }
     }
 

@@ -45,7 +45,10 @@ inline Particle particle_at_rest(const Scene& scene) {
 // most spheres the footprint box can hold). Index c runs over the contacts of the step.
 struct ContactBuffers {
     std::vector<std::int32_t> sphere, previous;  // sphere indices: this step, last step
-    std::vector<double> dx, dy, dz, sphere_vz, xi_x, xi_y, xi_z, kt;  // gathered inputs
+    std::vector<double> dx, dy, dz, sphere_vz;    // gathered inputs
+#define WEARSIM_BUFFER_HISTORY(name, A) std::vector<double> name;
+    WEARSIM_CONTACT_HISTORY(WEARSIM_BUFFER_HISTORY, _)  // gathered, updated, scattered
+#undef WEARSIM_BUFFER_HISTORY
     std::vector<double> fx, fy, fz, tx, ty, tz;                       // forces, torques
     std::vector<double> strain_normal, strain_tangential, slip_work, stiffness_work;
     std::vector<double> normal_stiffness;         // dF_n/d(delta) [N/m]
@@ -57,21 +60,25 @@ struct ContactBuffers {
 
     ContactBuffers(std::size_t capacity, std::size_t spheres) {
         for (auto* v : {&sphere, &previous}) v->reserve(capacity);
-        for (auto* v : {&dx, &dy, &dz, &sphere_vz, &xi_x, &xi_y, &xi_z, &kt, &fx, &fy, &fz, &tx,
-                        &ty, &tz, &strain_normal, &strain_tangential, &slip_work,
-                        &stiffness_work, &normal_stiffness, &lever_work, &dz_normal, &dz_scratch,
-                        &dz_work})
+        for (auto* v : {&dx, &dy, &dz, &sphere_vz, &fx, &fy, &fz, &tx, &ty, &tz, &strain_normal,
+                        &strain_tangential, &slip_work, &stiffness_work, &normal_stiffness,
+                        &lever_work, &dz_normal, &dz_scratch, &dz_work})
             v->resize(capacity);
+#define WEARSIM_RESIZE_HISTORY(name, A) name.resize(capacity);
+        WEARSIM_CONTACT_HISTORY(WEARSIM_RESIZE_HISTORY, _)
+#undef WEARSIM_RESIZE_HISTORY
         vertical.resize(capacity);
         lateral.resize(capacity);
         last_touch.assign(spheres, -1);
     }
     std::size_t capacity() const { return dx.size(); }
     kernels::ContactBatch contact_batch() {
-        return {dx.data(), dy.data(), dz.data(), sphere_vz.data(), xi_x.data(), xi_y.data(),
-                xi_z.data(), kt.data(), fx.data(), fy.data(), fz.data(), tx.data(), ty.data(),
+#define WEARSIM_BUFFER_DATA(name, A) name.data(),
+        return {dx.data(), dy.data(), dz.data(), sphere_vz.data(),
+                WEARSIM_CONTACT_HISTORY(WEARSIM_BUFFER_DATA, _) fx.data(), fy.data(), fz.data(), tx.data(), ty.data(),
                 tz.data(), strain_normal.data(), strain_tangential.data(), slip_work.data(),
                 stiffness_work.data(), normal_stiffness.data(), lever_work.data()};
+#undef WEARSIM_BUFFER_DATA
     }
     kernels::WearBatch wear_batch() {
         return {fx.data(),       fy.data(),         fz.data(),     dz.data(),
@@ -101,7 +108,7 @@ constexpr double kMaxOmegaDt = 0.6;
 // Everything besides the surface arrays that a run needs to go on exactly where it was: the
 // particle, the step counter, the energy bookkeeping and (the reference driver's) how many
 // contacts' wear is still to be applied: the first `pending` entries of the contact buffers.
-// Saved and loaded by engine/src/state.cpp, with the loop's PendingWear.
+// Saved and loaded by engine/src/state.cpp, with the driver's PendingWear.
 struct RunState {
     Particle particle;
     std::int64_t step = 0;
@@ -114,11 +121,11 @@ struct RunState {
     std::int64_t pending = 0;         // contacts of the last step whose dz is still to apply
 };
 
-// The wear a run still has to apply in step 1 of its next step, as either step loop gives it
+// The wear a run still has to apply in step 1 of its next step, as either driver gives it
 // for a saved state (engine/src/state.cpp) and continues from it (resume): the spheres of the
-// last step's contacts, in the loop's order (reference: contact order; fast: lattice-site
+// last step's contacts, in the driver's order (reference: contact order; fast: lattice-site
 // order), with their moves; the work of each move, which the reference driver adds one by one
-// (empty from the fast loop, which keeps only the sum); and the sums of the moves and their
+// (empty from the fast driver, which keeps only the sum); and the sums of the moves and their
 // work, which the fast driver adds at once (its lane sums; the reference driver's are in contact
 // order).
 struct PendingWear {
@@ -134,7 +141,7 @@ struct PendingWear {
 }
 
 // The end of a step in both drivers: the energy terms at t_{n+1} (the contact sums only where
-// the loop kept them) and the non-finite guard.
+// the driver kept them) and the non-finite guard.
 template <bool KeepEnergy>
 inline void end_of_step(RunState& state, const StepSums& sums, double dt) {
     const Particle& p = state.particle;
@@ -208,7 +215,7 @@ inline kernels::WearStep wear_step(const Vec3& v, double dt, double reach, doubl
             kernels::vertical_increment(v.z(), dt), vh * dt, ex, ey};
 }
 
-// Contact c's energies and stiffness into the step's sums (reference and clump loops).
+// Contact c's energies and stiffness into the step's sums (the reference driver).
 inline void add_contact_sums(StepSums& sums, const ContactBuffers& cb, std::int32_t c) {
     sums.strain_normal += cb.strain_normal[c];
     sums.strain_tangential += cb.strain_tangential[c];
@@ -234,17 +241,17 @@ inline void apply_pending_wear(SurfaceArrays& sp, const ContactBuffers& cb, std:
 }
 
 // The springs of the last step's contacts that did not touch in this one are cleared, and those
-// spheres no longer move (reference and half-space loops).
+// spheres no longer move (the half-space response).
 inline void clear_opened_contacts(SurfaceArrays& sp, ContactBuffers& cb, std::int64_t step) {
     for (const std::int32_t j : cb.previous) {
         if (cb.last_touch[j] != step) {
-            sp.xi_x[j] = sp.xi_y[j] = sp.xi_z[j] = sp.kt[j] = 0.0;
+            sp.for_each_history_array([&](std::vector<double>& v) { v[j] = 0.0; });
             sp.vz[j] = 0.0;
         }
     }
 }
 
-// Step 5's bookkeeping of contact c of the reference and half-space loops: its wear into the
+// Step 5's bookkeeping of contact c of the reference driver's responses: its wear into the
 // sphere's and the run's sums, the flow counts and the load-bearing areas (Eqs. 19, 20, A.1).
 inline void record_wear(SurfaceArrays& sp, const ContactBuffers& cb, std::int32_t c,
                         RunState& state, StepSums& sums, double area_per_sphere, double reach) {
@@ -316,27 +323,9 @@ struct ScratchMotion {
 
 // ---- the step ----------------------------------------------------------------------------------
 
-// Steps 1 to the contact search of step 3, shared by the reference and half-space loops: the
-// step counter and time, the last step's wear applied, the particle's first half step, and the
-// spheres within `reach` of it in cb.sphere (in site order; the last step's in cb.previous).
-template <class Motion>
-void begin_step(Surface& surface, ContactBuffers& cb, RunState& state, Motion& motion, double dt,
-                double reach) {
-    SurfaceArrays& sp = surface.spheres;
-    Particle& p = state.particle;
-    ++state.step;
-    state.time += dt;
-    apply_pending_wear(sp, cb, state.pending, state, dt);  // 1. (Eq. 9)
-    motion.first_half(p, dt);               // 2.
-    std::swap(cb.sphere, cb.previous);      // 3. contacts at t_{n+1}
-    cb.sphere.clear();
-    find_contacts(surface, p.x.x(), p.x.y(), p.x.z(), reach, cb.sphere);
-    if (cb.last_touch.size() < sp.size()) cb.last_touch.resize(sp.size(), -1);  // unbounded
-}
-
 // The scene's contact and wear laws as evaluator types (kernels/contact.hpp, kernels/wear.hpp):
-// the one thing the step loops are templated on besides the motion and the execution
-// features. engine/src/dispatch.hpp builds them from the registry (wearsim/models.hpp).
+// the one thing the step drivers are templated on besides the body, the response and the
+// execution features. engine/src/dispatch.hpp builds them from the registry (wearsim/models.hpp).
 template <class Normal, class Tangential, class Flow>
 struct ContactLaws {
     Normal normal;          // force, stiffness, strain_energy of the overlap (HertzNormal)

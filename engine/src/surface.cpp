@@ -35,15 +35,11 @@ namespace {
 // Appends the undisturbed sphere of site (I, J) (z = z0 = 0) to the arrays.
 void append_sphere(SurfaceArrays& a, const LatticeGeometry& g, std::int64_t I, std::int64_t J,
                    bool on_edge) {
-    a.x.push_back(g.x(I));
-    a.y.push_back(g.y(I, J));
-    for (auto* v : {&a.z, &a.z0, &a.vz, &a.xi_x, &a.xi_y, &a.xi_z, &a.kt, &a.wear_normal,
-                    &a.wear_scratch})
-        v->push_back(0.0);
-    a.flow_vertical.push_back(0);
-    a.flow_lateral.push_back(0);
-    a.on_edge.push_back(on_edge ? 1 : 0);
-    a.site.push_back(site_key(I, J));
+    a.for_each_array([](auto& v) { v.push_back(0); });  // z = z0 = 0, no contact, no wear
+    a.x.back() = g.x(I);
+    a.y.back() = g.y(I, J);
+    a.on_edge.back() = on_edge ? 1 : 0;
+    a.site.back() = site_key(I, J);
 }
 }  // namespace
 
@@ -171,11 +167,8 @@ void reset(Surface& surface) {
         surface.slot_of_site.clear();
         return;
     }
+    a.for_each_dynamic_array([](auto& v) { std::fill(v.begin(), v.end(), 0); });
     a.z = a.z0;
-    for (auto* v : {&a.vz, &a.xi_x, &a.xi_y, &a.xi_z, &a.kt, &a.wear_normal, &a.wear_scratch})
-        std::fill(v->begin(), v->end(), 0.0);
-    std::fill(a.flow_vertical.begin(), a.flow_vertical.end(), 0);
-    std::fill(a.flow_lateral.begin(), a.flow_lateral.end(), 0);
 }
 
 double wear_volume(const Surface& surface, std::span<const std::int32_t> changed) {
@@ -196,17 +189,14 @@ void reset(Surface& surface, std::span<const std::int32_t> changed) {
     if (surface.unbounded()) return reset(surface);
     SurfaceArrays& a = surface.spheres;
     for (const std::int32_t i : changed) {
+        a.for_each_dynamic_array([&](auto& v) { v[i] = 0; });
         a.z[i] = a.z0[i];
-        a.vz[i] = a.xi_x[i] = a.xi_y[i] = a.xi_z[i] = a.kt[i] = 0.0;
-        a.wear_normal[i] = a.wear_scratch[i] = 0.0;
-        a.flow_vertical[i] = a.flow_lateral[i] = 0;
     }
 }
 
 namespace {
 void clear_contact_of(SurfaceArrays& a, std::int32_t i) {
-    a.vz[i] = a.xi_x[i] = a.xi_y[i] = a.xi_z[i] = a.kt[i] = 0.0;
-    a.flow_vertical[i] = a.flow_lateral[i] = 0;
+    a.for_each_contact_array([&](auto& v) { v[i] = 0; });
 }
 }  // namespace
 

@@ -16,6 +16,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "wearsim/kernels/contact.hpp"
 #include "wearsim/results.hpp"
 #include "wearsim/scene.hpp"
 
@@ -73,8 +74,11 @@ struct SurfaceArrays {
     std::vector<double> x, y;           // centre, fixed [m]
     std::vector<double> z, z0;          // centre height now and at t = 0 [m]
     std::vector<double> vz;             // wear velocity of the last step, -dz/dt [m/s]
-    std::vector<double> xi_x, xi_y, xi_z;  // tangential spring (Mindlin history) [m]
-    std::vector<double> kt;                // spring stiffness of the last step [N/m]
+    // the contact's history, as the tangential law declares it (kernels/contact.hpp
+    // WEARSIM_CONTACT_HISTORY: Mindlin's spring xi_x, xi_y, xi_z [m] and its k_t [N/m])
+#define WEARSIM_SURFACE_HISTORY(name, A) std::vector<double> name;
+    WEARSIM_CONTACT_HISTORY(WEARSIM_SURFACE_HISTORY, _)
+#undef WEARSIM_SURFACE_HISTORY
     std::vector<double> wear_normal;    // accumulated dz iV [m]
     std::vector<double> wear_scratch;   // accumulated dz_x iL [m]
     std::vector<std::uint8_t> flow_vertical, flow_lateral;  // flags of the last evaluation
@@ -86,13 +90,57 @@ struct SurfaceArrays {
     std::vector<std::int64_t> site;
 
     std::size_t size() const { return x.size(); }
-    // f(array) for every array above (to reserve or clear them all at once).
+
+    // The arrays by what happens to them, each list written once here (the history's rows
+    // generated from its declaration). f(array) for each:
+    //  - the contact's history;
+    template <class F>
+    void for_each_history_array(F&& f) {
+#define WEARSIM_HISTORY_ARRAY(name, A) f(name);
+        WEARSIM_CONTACT_HISTORY(WEARSIM_HISTORY_ARRAY, _)
+#undef WEARSIM_HISTORY_ARRAY
+    }
+    template <class F>
+    void for_each_history_array(F&& f) const {
+        const_cast<SurfaceArrays&>(*this).for_each_history_array(
+            [&](const std::vector<double>& v) { f(v); });
+    }
+    //  - the contact state, back to none between two impacts on one surface (a stream): the
+    //    wear velocity, the history, the flow flags;
+    template <class F>
+    void for_each_contact_array(F&& f) {
+        f(vz);
+        for_each_history_array(f);
+        f(flow_vertical);
+        f(flow_lateral);
+    }
+    //  - what changes during a run (a saved state holds these, in this order): the height,
+    //    the contact state and the accumulated wear;
+    template <class F>
+    void for_each_dynamic_array(F&& f) {
+        f(z);
+        f(vz);
+        for_each_history_array(f);
+        f(wear_normal);
+        f(wear_scratch);
+        f(flow_vertical);
+        f(flow_lateral);
+    }
+    template <class F>
+    void for_each_dynamic_array(F&& f) const {
+        const_cast<SurfaceArrays&>(*this).for_each_dynamic_array(
+            [&](const auto& v) { f(v); });
+    }
+    //  - every array (to reserve or clear them all at once): the above and what never changes
+    //    (x, y, z0, on_edge, site).
     template <class F>
     void for_each_array(F&& f) {
-        for (auto* v : {&x, &y, &z, &z0, &vz, &xi_x, &xi_y, &xi_z, &kt, &wear_normal, &wear_scratch})
-            f(*v);
-        for (auto* v : {&flow_vertical, &flow_lateral, &on_edge}) f(*v);
+        f(x);
+        f(y);
+        f(z0);
+        f(on_edge);
         f(site);
+        for_each_dynamic_array(f);
     }
 };
 

@@ -67,6 +67,24 @@ struct BasicTangentialForce {
 };
 using TangentialForce = BasicTangentialForce<double>;
 
+// What MindlinTangential keeps per contact from one step to the next, one X(name, A) row each
+// (A: whatever the user of the list passes along): the spring xi [m] and the k_t of its last
+// step [N/m]. The law's update reads and writes them, in this order.
+#define WEARSIM_MINDLIN_HISTORY(X, A) X(xi_x, A) X(xi_y, A) X(xi_z, A) X(kt, A)
+
+// The history a contact keeps: that of the registered tangential laws that keep one (Mindlin;
+// NoTangential keeps none and leaves it at zero). Every store of it is generated from this
+// list: the surface arrays (engine/src/surface.hpp), the reference driver's contact buffers
+// and a clump's per-(k, sphere) columns (engine/src/stepper.hpp, reference_driver.hpp), the
+// fast driver's working set and a clump's per-(k, slot) columns (neighbour_list.hpp,
+// step_driver.hpp), the saved state (state.cpp) and the contact batches below (batch.hpp,
+// masked.hpp). A law that keeps more adds its rows to its list and uses them in its update.
+#define WEARSIM_CONTACT_HISTORY(X, A) WEARSIM_MINDLIN_HISTORY(X, A)
+// The rows' indices (history_xi_x, ...) and their number, kContactHistory.
+#define WEARSIM_HISTORY_ROW_INDEX(name, A) history_##name,
+enum HistoryRow : int { WEARSIM_CONTACT_HISTORY(WEARSIM_HISTORY_ROW_INDEX, _) kContactHistory };
+#undef WEARSIM_HISTORY_ROW_INDEX
+
 // Mindlin tangential spring with history and Coulomb cap: LAMMPS pair granular
 // `tangential mindlin NULL 0 mu` (2021 release), no damping.
 //  k_t = 8 G* a with a = sqrt(R* delta) the contact radius;
