@@ -105,7 +105,7 @@ void BM_contact_cost(benchmark::State& state) {
 }
 BENCHMARK(BM_contact_cost)->ArgName("scene")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
-// What each compile-time specialisation of the fast loop saves (engine/src/list_stepper.hpp),
+// What each compile-time specialisation of the fast loop saves (engine/src/step_driver.hpp),
 // Fig. 5 scene: 0 = full physics, 1 = no energy bookkeeping (run.energy_balance = false),
 // 2 = frictionless (no spring, torque or spin), 3 = both, 4 = full physics with a history
 // observer taking every sample (what run.history_every = 1 costs).
@@ -185,7 +185,7 @@ BENCHMARK(BM_impact_fig5_cold)->Unit(benchmark::kMicrosecond)->UseRealTime();
 
 // Clumps (docs/model.md section 8, issue 16): the cost per step and per contact-step (a contact
 // is a (clump sphere, surface sphere) pair) against the number K of clump spheres, in the fast
-// loop (engine/src/clump_list_stepper.hpp) and the reference-style one (engine/src/clump.hpp).
+// loop (engine/src/step_driver.hpp) and the reference one (engine/src/reference_driver.hpp).
 // Fig. 4's material and impact (8 g/cm^3, H = 1.7 GPa, 45 m/s normal, dt = 10 ns) with
 // R_k = 2 mm.
 //   Arg shape: 0 sphere (the sphere's own loop), 1 a one-sphere clump (K = 1 in the clump

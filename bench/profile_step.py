@@ -4,7 +4,7 @@
 Builds the library with debug line info (Release flags plus -g) in BUILD_DIR (default
 build-profile), runs `perf record` (Debian package linux-perf; installed with apt-get when
 missing) on bench/profile_impact.cpp over N impacts of a scene, and sums the samples by the
-source line they fall on, grouped into the phases of engine/src/list_stepper.hpp:
+source line they fall on, grouped into the phases of engine/src/step_driver.hpp:
 
   search       the neighbour list: stale test, rebuilds, write-back (neighbour_list.*)
   contact      the contact test and law: masked_contact_loop, contact_terms, Mindlin, Hertz
@@ -81,8 +81,8 @@ def phase_of(file, line, masked):
             if a <= line < b:
                 return phase
         return "sums"
-    if base in ("list_stepper.hpp", "stepper.hpp", "energy.hpp", "impact.cpp", "surface.cpp",
-                "surface.hpp") or base.endswith(".h"):  # .h: Eigen, the STL, intrinsics inlined
+    if base in ("step_driver.hpp", "bodies.hpp", "stepper.hpp", "energy.hpp", "impact.cpp",
+                "surface.cpp", "surface.hpp") or base.endswith(".h"):  # .h: Eigen, the STL, intrinsics inlined
         return "integration"
     return "other (libc, kernel, set-up)"
 

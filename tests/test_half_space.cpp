@@ -230,7 +230,7 @@ TEST(HalfSpace, WarmStartConvergesFaster) {
 
 }  // namespace
 
-// ---- impacts on the half-space (engine/src/half_space_stepper.hpp) --------------------------
+// ---- impacts on the half-space (engine/src/half_space_response.hpp) --------------------------
 
 #include <fstream>
 #include <iterator>

@@ -300,7 +300,7 @@ TEST(sweep_run, OrientationsAreAveragedPerPoint) {
     fs::remove_all(dir);
 }
 
-// Clumps run the fast loop (engine/src/clump_list_stepper.hpp): a sweep's results do not depend
+// Clumps run the fast loop (engine/src/step_driver.hpp): a sweep's results do not depend
 // on the thread count (each thread's list and workspace, sums in a fixed order).
 TEST(sweep_run, ClumpResultsDoNotDependOnTheThreads) {
     const SweepPlan plan(kFig5, {{"projectile.shape", "tetrahedron"}, {"projectile.radius", "\"1 mm\""}},

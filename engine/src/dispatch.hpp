@@ -97,7 +97,8 @@ inline bool spin_stays_zero(const Scene& scene) {
 // The step loop of an impact: fast(Energy, Spin) runs the neighbour-list loop with the
 // compile-time features the scene allows (kernels/masked.hpp KeepEnergy/DropEnergy,
 // kernels/batch.hpp WithSpin/NoSpin), reference() the reference loop (run.step_loop),
-// half_space() the loop of surface.elasticity = "half_space" (engine/src/half_space_stepper.hpp).
+// half_space() the reference driver with the half-space response of surface.elasticity =
+// "half_space" (engine/src/half_space_response.hpp).
 template <class Laws, class Fast, class Reference, class HalfSpace>
 decltype(auto) with_impact_loop(const Scene& scene, const Laws&, Fast&& fast,
                                 Reference&& reference, HalfSpace&& half_space) {

@@ -1,6 +1,6 @@
 // Impact protocol (docs/model.md sections 4 and 5; paper Secs. 4.1, 4.2, 4.4): a free particle
 // hits the surface; the run ends when it has left all contacts and moves away. The run is
-// engine/src/impact_run.hpp, the step engine/src/stepper.hpp and list_stepper.hpp.
+// engine/src/impact_run.hpp, the step drivers engine/src/reference_driver.hpp and step_driver.hpp.
 #include "wearsim/impact.hpp"
 
 #include "impact_run.hpp"

@@ -30,8 +30,8 @@ namespace wearsim::detail {
 // closes to a few 1e-3 or better): it stops rather than return its numbers.
 inline constexpr double kImpactBalanceLimit = 0.02;
 
-// One impact with the step loop that make_stepper(run_state) builds (stepper.hpp or
-// list_stepper.hpp); `touched`, when given, lists the only spheres that can have changed.
+// One impact with the step driver that make_stepper(run_state) builds (reference_driver.hpp or
+// step_driver.hpp); `touched`, when given, lists the only spheres that can have changed.
 // `max_travel`: the run stops (RunError) when the particle's centre gets further than this
 // horizontally from the aim point (a stream's footprint, engine/src/stream.cpp).
 template <class MakeStepper>
@@ -334,7 +334,7 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
         return *loops.buffers;
     };
     // A clump (docs/model.md section 8): every (clump sphere, surface sphere) pair, in the fast
-    // loop (engine/src/clump_list_stepper.hpp: one list around the centre of mass, of radius
+    // loop (engine/src/step_driver.hpp: one list around the centre of mass, of radius
     // R_b + r_s + skin) or the reference-style one (engine/src/clump.hpp). The spin is always
     // computed: a clump's torques need not cancel by symmetry.
     if (is_clump(scene)) {
@@ -370,7 +370,8 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
         };
         return integrate(scene, surface, make, nullptr, history, max_travel);
     };
-    // surface.elasticity = "half_space" (engine/src/half_space_stepper.hpp).
+    // surface.elasticity = "half_space": the reference driver with the half-space response
+    // (engine/src/half_space_response.hpp).
     // Its tangential spring takes k_t at the Hertz overlap of the contact's force, so it needs
     // the Hertz law (the only registered one).
     const auto half_space = [&]() -> ImpactResult {

@@ -124,7 +124,7 @@ double impact_time_step(const Scene& s, const ContactMaterial& cm,
     const double mass = particle_mass(s);
     const double speed = s.impact.speed;
     if (s.model.elasticity == SurfaceElasticity::half_space) {
-        // The half-space (engine/src/half_space_stepper.hpp): no contact has an overlap of its
+        // The half-space (engine/src/half_space_response.hpp): no contact has an overlap of its
         // own, so there is no delta_f term (a sphere at its cap moves exactly as far as keeps it
         // on the particle: no overshoot); t_c is the Hertz contact time of the particle on the
         // half-space (R* = R_p), the elastic bound of the contact's duration. And a step moves

@@ -1,6 +1,6 @@
 // Indentation and scratch protocols (docs/model.md sections 4 and 5; paper Secs. 3, 3.1, 4.3).
-// Both run the step loop of run.step_loop (the fast loop of engine/src/list_stepper.hpp by
-// default, or the reference loop of engine/src/stepper.hpp) with their own Motion: indentation
+// Both run the step loop of run.step_loop (the fast driver of engine/src/step_driver.hpp by
+// default, or the reference driver of engine/src/reference_driver.hpp) with their own Motion: indentation
 // prescribes the whole velocity (LAMMPS fix move linear), the scratch prescribes x, fixes y and
 // leaves z free under the constant load (fix move variable + fix addforce). The indenter never
 // rotates.

@@ -72,7 +72,7 @@ int main(int argc, char** argv) {
         {"fig5_45deg_return_map", "paper_fig5_oblique.toml", {"wear.flow_rule=return_map"}},
         {"fig5_45deg_no_friction", "paper_fig5_oblique.toml", {"contact.tangential=none"}},
         {"fig4_normal", "paper_fig4_normal.toml", {}},
-        // a clump in the fast loop (engine/src/clump_list_stepper.hpp) and in the reference one
+        // a clump in the fast loop (engine/src/step_driver.hpp) and in the reference one
         {"tetrahedron_45deg_tilted", "paper_fig5_oblique.toml",
          {"projectile.shape=tetrahedron",
           "projectile.orientation={axis = [1, 2, 3], angle = \"40 deg\"}"}},

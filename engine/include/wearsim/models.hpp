@@ -31,7 +31,7 @@ enum class FlowRule {
 };
 
 // The surface's elastic response beyond each sphere's own contact (docs/model.md, "Elastic
-// surface"; engine/src/half_space_stepper.hpp).
+// surface"; engine/src/half_space_response.hpp).
 enum class SurfaceElasticity {
     none,        // the spheres do not interact (the paper's model)
     half_space,  // the spheres are the boundary elements of an elastic half-space of modulus E*
@@ -49,8 +49,8 @@ struct ModelSpec {
 
 // ---- execution: the same physics, computed one way or another -----------------------------------
 
-// Step loop of an impact, an indentation or a scratch (engine/src/list_stepper.hpp,
-// engine/src/stepper.hpp). Per contact both compute the same numbers; their sums over contacts
+// Step loop of an impact, an indentation or a scratch (engine/src/step_driver.hpp,
+// engine/src/reference_driver.hpp). Per contact both compute the same numbers; their sums over contacts
 // are ordered differently, so whole runs agree to rounding (~1e-16 relative in impacts,
 // tests/test_step_loops.cpp; 1e-10 or better in scratches, tests/test_scratch.cpp). The
 // reference is kept to check the fast one against.

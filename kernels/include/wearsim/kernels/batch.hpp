@@ -1,6 +1,6 @@
 // Batched kernels: the per-contact laws of contact.hpp and wear.hpp applied over the contacts
-// of one step, stored as structure-of-arrays views: the reference loop's (engine/src/
-// stepper.hpp). Each loop body reads and writes only its own index and reduces nothing (sums
+// of one step, stored as structure-of-arrays views: the reference driver's (engine/src/
+// reference_driver.hpp). Each loop body reads and writes only its own index and reduces nothing (sums
 // are left to the caller), so the compiler can vectorise it where the law is branch-free (the
 // contact law, the paper's flow rule; not the return map's Newton iterations); no reordering
 // of floating-point operations is needed, so the results are bit-identical to a scalar loop.

@@ -40,7 +40,7 @@ inline double disc_load_deflection(double s, double c, double e_star) {
 }
 
 // The normal law of a contact on the half-space: its force is not a function of an overlap but
-// the load the half-space solution gave it (engine/src/half_space_stepper.hpp), so it is fixed
+// the load the half-space solution gave it (engine/src/half_space_response.hpp), so it is fixed
 // per contact; the contact law (batch.hpp contact_terms) takes it as its normal law for the
 // force's direction, the tangential spring and the torque. Its strain energy is the contact's
 // share of the half-space's elastic energy, 1/2 P u; its stiffness is not used (the step loop

@@ -202,7 +202,7 @@ struct NoAreas {
 // as flow_increments (batch.hpp) where contact[k] = 1, and dz = 0, flags unchanged off contact;
 // the spheres' accumulated wear is updated, the flowing contacts counted and the moves summed
 // in the same loop, and with WithAreas the areas a_i (Eq. A.1) of the contacts too, as the
-// reference loop sums them (engine/src/stepper.hpp, step 5).
+// reference driver sums them (engine/src/reference_driver.hpp, step 5).
 struct FlowSums {
     std::int64_t vertical = 0, lateral = 0;  // contacts with iV, iL
     double dz_normal = 0, dz_scratch = 0;    // sums of dz iV, dz_x iL [m]
