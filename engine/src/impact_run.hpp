@@ -334,9 +334,10 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
         return *loops.buffers;
     };
     // A clump (docs/model.md section 8): every (clump sphere, surface sphere) pair, in the fast
-    // loop (engine/src/step_driver.hpp: one list around the centre of mass, of radius
-    // R_b + r_s + skin) or the reference-style one (engine/src/clump.hpp). The spin is always
-    // computed: a clump's torques need not cancel by symmetry.
+    // driver (engine/src/step_driver.hpp: one list around the centre of mass, of radius
+    // R_b + r_s + skin) or the reference one (engine/src/reference_driver.hpp), with the
+    // RigidClump body (bodies.hpp). The spin is always computed: a clump's torques need not
+    // cancel by symmetry.
     if (is_clump(scene)) {
         const ClumpBody body = make_clump(scene);
         const auto fast_clump = [&](auto energy, auto /* spin */) {
