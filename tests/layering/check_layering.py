@@ -143,7 +143,7 @@ def self_test(layers, files, exists, architecture):
         ("model includes io", "engine/src/model/clump.cpp", '#include "io/summary_json.hpp"'),
         ("state includes a protocol's API", "engine/src/state/state.hpp", '#include "wearsim/scratch.hpp"'),
         ("io includes protocols", "engine/src/io/vtk.cpp", '#include "protocols/impact_run.hpp"'),
-        ("not root-qualified", "engine/src/step/list_stepper.hpp", '#include "stepper.hpp"'),
+        ("not root-qualified", "engine/src/step/step_driver.hpp", '#include "stepper.hpp"'),
         ("no such file", "engine/src/util/text.hpp", '#include "util/no_such_header.hpp"'),
         ("public header includes internal", "engine/include/wearsim/scene.hpp", '#include "lattice/surface.hpp"'),
         ("public type includes an entry point", "engine/include/wearsim/results.hpp", '#include "wearsim/impact.hpp"'),

@@ -1,8 +1,8 @@
 // Clump projectiles (docs/model.md section 8; issue 16): a rigid body of K spheres hitting the
 // surface. ClumpBody is the shape (spheres in the principal frame, mass, principal moments,
 // initial orientation), made from the scene by make_clump (model/clump.cpp, with the CSV
-// shape format of model/clump_file.hpp); its motion and its two step loops are
-// engine/src/step/clump_stepper.hpp and clump_list_stepper.hpp. Internal.
+// shape format of model/clump_file.hpp); its motion is the RigidClump body of
+// engine/src/step/bodies.hpp, which both step drivers run. Internal.
 #pragma once
 
 #include <Eigen/Geometry>

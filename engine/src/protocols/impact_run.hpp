@@ -12,12 +12,13 @@
 #include <optional>
 #include <sstream>
 
-#include "step/clump_stepper.hpp"
-#include "step/clump_list_stepper.hpp"
-#include "step/dispatch.hpp"
-#include "step/half_space_stepper.hpp"
-#include "step/list_stepper.hpp"
+#include "model/clump.hpp"
 #include "model/resolution.hpp"
+#include "step/bodies.hpp"
+#include "step/dispatch.hpp"
+#include "step/half_space_response.hpp"
+#include "step/reference_driver.hpp"
+#include "step/step_driver.hpp"
 #include "step/stepper.hpp"
 #include "wearsim/error.hpp"
 #include "wearsim/impact.hpp"
@@ -30,8 +31,8 @@ namespace wearsim::detail {
 // closes to a few 1e-3 or better): it stops rather than return its numbers.
 inline constexpr double kImpactBalanceLimit = 0.02;
 
-// One impact with the step loop that make_stepper(run_state) builds (stepper.hpp or
-// list_stepper.hpp); `touched`, when given, lists the only spheres that can have changed.
+// One impact with the step driver that make_stepper(run_state) builds (reference_driver.hpp or
+// step_driver.hpp); `touched`, when given, lists the only spheres that can have changed.
 // `max_travel`: the run stops (RunError) when the particle's centre gets further than this
 // horizontally from the aim point (a stream's footprint, engine/src/protocols/stream.cpp).
 template <class MakeStepper>
@@ -309,12 +310,12 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
         loops.list->radius = r + skin;  // this particle's
         return *loops.list;
     };
-    // The fast loop (engine/src/step/list_stepper.hpp).
+    // The fast driver (engine/src/step/step_driver.hpp).
     const auto fast = [&](auto energy, auto spin) {
         NeighbourList& list = list_for(reach);
         auto make = [&](RunState& st) {
-            return ListStepper<Laws, decltype(energy), decltype(spin)>(scene, surface, laws, st,
-                                                                       list);
+            return StepDriver<Laws, SphereBody, decltype(energy), decltype(spin)>(
+                scene, surface, laws, st, list);
         };
         return integrate(scene, surface, make, &list.touched, history, max_travel);
     };
@@ -334,23 +335,24 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
         return *loops.buffers;
     };
     // A clump (docs/model.md section 8): every (clump sphere, surface sphere) pair, in the fast
-    // loop (engine/src/step/clump_list_stepper.hpp: one list around the centre of mass, of radius
-    // R_b + r_s + skin) or the reference-style one (engine/src/step/clump_stepper.hpp). The spin is always
-    // computed: a clump's torques need not cancel by symmetry.
+    // driver (engine/src/step/step_driver.hpp: one list around the centre of mass, of radius
+    // R_b + r_s + skin) or the reference one (engine/src/step/reference_driver.hpp), with the
+    // RigidClump body (step/bodies.hpp). The spin is always computed: a clump's torques need not
+    // cancel by symmetry.
     if (is_clump(scene)) {
         const ClumpBody body = make_clump(scene);
         const auto fast_clump = [&](auto energy, auto /* spin */) {
             NeighbourList& list = list_for(body.bounding + scene.surface.sphere_radius);
             auto make = [&](RunState& st) {
-                return ClumpListStepper<Laws, decltype(energy)>(scene, surface, laws, st, body,
-                                                                list);
+                return StepDriver<Laws, RigidClump, decltype(energy), kernels::WithSpin>(
+                    scene, surface, laws, st, list, body);
             };
             return integrate(scene, surface, make, &list.touched, history, max_travel);
         };
         const auto reference_clump = [&] {
             loops.all_touched = true;
             auto make = [&](RunState& st) {
-                return ClumpStepper<Laws>(scene, surface, laws, st, body);
+                return ReferenceDriver<Laws, RigidClump>(scene, surface, laws, st, nullptr, body);
             };
             return integrate(scene, surface, make, nullptr, history, max_travel);
         };
@@ -361,17 +363,21 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
         };
         return with_impact_loop(scene, laws, fast_clump, reference_clump, no_half_space);
     }
-    // The reference loop (engine/src/step/stepper.hpp): grid search, gather, batched kernels.
+    // The reference driver (engine/src/step/reference_driver.hpp): grid search, gather, batched
+    // kernels.
     const auto reference = [&]() {
         ContactBuffers& b = buffers();
-        auto make = [&](RunState& st) { return Stepper<Laws>(scene, surface, laws, st, b); };
+        auto make = [&](RunState& st) {
+            return ReferenceDriver<Laws, SphereBody>(scene, surface, laws, st, &b);
+        };
         return integrate(scene, surface, make, nullptr, history, max_travel);
     };
-    // surface.elasticity = "half_space" (engine/src/step/half_space_stepper.hpp).
+    // surface.elasticity = "half_space": the reference driver with the half-space response
+    // (engine/src/step/half_space_response.hpp).
     const auto half_space = [&]() -> ImpactResult {
         ContactBuffers& b = buffers();
         auto make = [&](RunState& st) {
-            return HalfSpaceStepper<Laws>(scene, surface, laws, st, b);
+            return ReferenceDriver<Laws, SphereBody, HalfSpace>(scene, surface, laws, st, &b);
         };
         return integrate(scene, surface, make, nullptr, history, max_travel);
     };
@@ -389,7 +395,7 @@ ImpactResult run_impact_with(const Scene& scene, std::unique_ptr<ImpactStorage>&
                              storage->skin_per_sphere_radius, laws, history);
 }
 
-// One impact of a validated impact scene (run_impact, engine/src/impact.cpp): its lattice
+// One impact of a validated impact scene (run_impact, engine/src/protocols/impact.cpp): its lattice
 // made explicit and its laws chosen by the dispatch of Registry (dispatch.hpp LawRegistry: the
 // library's LawRegistry<>, or a program's that lists its own normal laws).
 template <class Registry = LawRegistry<>>

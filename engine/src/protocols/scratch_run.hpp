@@ -2,8 +2,8 @@
 // 3.1, 4.3) as templates on the dispatch's registry (engine/src/step/dispatch.hpp LawRegistry), so
 // that a law that is not in the library's registry (a test's) runs through the same code:
 // run_indentation, run_scratch and run_scratch_study (engine/src/protocols/scratch.cpp) are these with
-// LawRegistry<>. Both run the step loop of run.step_loop (the fast loop of
-// engine/src/step/list_stepper.hpp by default, or the reference loop of engine/src/step/stepper.hpp)
+// LawRegistry<>. Both run the step driver of run.step_loop (the fast driver of
+// engine/src/step/step_driver.hpp by default, or the reference driver of engine/src/step/reference_driver.hpp)
 // with their own Motion: indentation prescribes the whole velocity (LAMMPS fix move linear),
 // the scratch prescribes x, fixes y and leaves z free under the constant load (fix move
 // variable + fix addforce). The indenter never rotates. Internal to the engine.
@@ -22,8 +22,9 @@
 
 #include "state/state.hpp"
 #include "step/dispatch.hpp"
-#include "step/list_stepper.hpp"
 #include "model/resolution.hpp"
+#include "step/reference_driver.hpp"
+#include "step/step_driver.hpp"
 #include "step/stepper.hpp"
 #include "util/text.hpp"
 #include "wearsim/error.hpp"
@@ -69,15 +70,17 @@ auto with_stepper(const Scene& scene, Run& run, const detail::PendingWear* pendi
             const double skin = detail::kSkinPerSphereRadius * scene.surface.sphere_radius;
             run.list.emplace(static_cast<std::size_t>(run.surface.max_within(reach + skin)),
                              spheres, reach + skin, skin);
-            detail::ListStepper<Laws, decltype(energy), decltype(spin), decltype(areas)> stepper(
-                scene, run.surface, laws, run.state, *run.list);
+            detail::StepDriver<Laws, detail::SphereBody, decltype(energy), decltype(spin),
+                               decltype(areas)>
+                stepper(scene, run.surface, laws, run.state, *run.list);
             if (pending) stepper.resume(*pending);
             return body(stepper);
         };
         const auto reference = [&] {
             run.buffers.emplace(static_cast<std::size_t>(run.surface.max_within(reach)),
                                 spheres);
-            detail::Stepper<Laws> stepper(scene, run.surface, laws, run.state, *run.buffers);
+            detail::ReferenceDriver<Laws, detail::SphereBody> stepper(scene, run.surface, laws,
+                                                                      run.state, &*run.buffers);
             if (pending) stepper.resume(*pending);
             return body(stepper);
         };

@@ -48,7 +48,7 @@ decltype(auto) with_normal_law(const Scene& scene, F&& f) {
         throw InputError("contact.normal", quote(normal_law_name(scene.model.normal)),
                          "a normal law of this run's dispatch (a law registered by a program "
                          "runs through the entry points it instantiates with a LawRegistry "
-                         "that lists it, engine/src/dispatch.hpp)");
+                         "that lists it, engine/src/step/dispatch.hpp)");
     });
 }
 
@@ -115,7 +115,8 @@ inline bool spin_stays_zero(const Scene& scene) {
 // The step loop of an impact: fast(Energy, Spin) runs the neighbour-list loop with the
 // compile-time features the scene allows (kernels/masked.hpp KeepEnergy/DropEnergy,
 // kernels/batch.hpp WithSpin/NoSpin), reference() the reference loop (run.step_loop),
-// half_space() the loop of surface.elasticity = "half_space" (engine/src/step/half_space_stepper.hpp).
+// half_space() the reference driver with the half-space response of surface.elasticity =
+// "half_space" (engine/src/step/half_space_response.hpp).
 template <class Laws, class Fast, class Reference, class HalfSpace>
 decltype(auto) with_impact_loop(const Scene& scene, const Laws&, Fast&& fast,
                                 Reference&& reference, HalfSpace&& half_space) {

@@ -1,5 +1,10 @@
-// The step loop of `surface.elasticity = "half_space"` (issue 13; docs/model.md, "Elastic
-// surface"), impacts only for now: internal to the engine.
+// The elastic half-space of `surface.elasticity = "half_space"` (issue 13; docs/model.md,
+// "Elastic surface") as the Response of the reference driver (engine/src/step/reference_driver.hpp),
+// impacts of a sphere only for now: internal to the engine. It is a response of the reference
+// driver, not of the fast one, because its contact problem couples every contact of the step:
+// it is solved on the gathered contact set (a dense or FFT influence matrix over their sites),
+// which is the reference driver's find_contacts -> gather shape; the masked working set would
+// gain nothing there (the solve is the step's cost) and would add a second oracle-less path.
 //
 // The surface spheres are the boundary elements of an elastic half-space of composite modulus
 // E* (kernels/half_space.hpp): the half-space carries all of the contact's normal compliance,
@@ -7,7 +12,7 @@
 // its own. (Keeping the local Hertz spring in series would count the surface's compliance twice
 // at any finite r_s: its own overlap, (P / (4/3 E* sqrt(r_s)))^(2/3) ~ 0.4 r_s at the pressures
 // of Fig. 4, adds 1.6 / N of the depth at N spacings across the contact, 16 % at N = 10; it
-// vanishes only as r_s -> 0.) Step n -> n+1, as the reference loop (stepper.hpp) but for 3:
+// vanishes only as r_s -> 0.) Step n -> n+1, the reference driver's with this response in 3 and 5:
 //   1. the plastic moves decided at the end of the last step are applied;
 //   2. the particle's first half step;
 //   3. the contacts: each sphere closer than r = R_p + r_s to the particle's centre, at its
@@ -43,6 +48,7 @@
 #include <vector>
 
 #include "lattice/half_space.hpp"
+#include "step/bodies.hpp"
 #include "step/stepper.hpp"
 #include "wearsim/kernels/half_space.hpp"
 
@@ -69,32 +75,37 @@ inline constexpr int kFftFromContacts = 200;
                    "\"none\" for such an impact");
 }
 
-template <class Laws>
-class HalfSpaceStepper {
+template <class Laws, class Body>
+class HalfSpace {
+    static_assert(Body::single, "the half-space takes a sphere (scene validation refuses a clump)");
+
 public:
-    HalfSpaceStepper(const Scene& scene, Surface& surface, const Laws& laws, RunState& state,
-                     ContactBuffers& buffers)
-        : k_(scene), laws_(laws), surface_(surface), state_(state), cb_(buffers),
+    HalfSpace(const Scene& scene, Surface& surface, const Laws& laws, RunState& state,
+              const Body&, ContactBuffers* buffers)
+        : k_(scene), laws_(laws), surface_(surface), state_(state), cb_(*buffers),
           e_star_(contact_material(scene).effective_modulus),
           table_(scene.surface.spacing, e_star_) {}
 
-    double reach() const { return k_.reach; }
+    // Step 1: the plastic moves of the last step.
+    void apply_pending_wear(double dt) {
+        detail::apply_pending_wear(surface_.spheres, cb_, state_.pending, state_, dt);
+    }
 
-    template <class Motion>
-    StepSums step(Motion& motion, double dt) {
+    // Step 3: the half-space contact problem at t_{n+1}, and the contact law on its loads.
+    void contacts(StepSums& sums, double dt) {
         SurfaceArrays& sp = surface_.spheres;
         Particle& p = state_.particle;
         const double a_s = surface_.area_per_sphere;
         const double r = k_.reach;
-        // 1. the plastic moves of the last step, 2. first half step of the particle, 3. the
-        // half-space contact problem at t_{n+1}
-        begin_step(surface_, cb_, state_, motion, dt, r);
+        std::swap(cb_.sphere, cb_.previous);  // the spheres within r, in site order
+        cb_.sphere.clear();
+        find_contacts(surface_, p.x.x(), p.x.y(), p.x.z(), r, cb_.sphere);
+        if (cb_.last_touch.size() < sp.size()) cb_.last_touch.resize(sp.size(), -1);  // unbounded
         if (last_load_.size() < sp.size()) {
             last_load_.resize(sp.size(), 0.0);
             sinks_laterally_.resize(sp.size(), 0);
         }
         const auto nc = static_cast<std::int32_t>(cb_.sphere.size());
-        StepSums sums;
         sums.candidates = nc;
         rows_.resize(nc);
         sites_.resize(nc);
@@ -232,13 +243,16 @@ public:
         // of radius a (Hertz, and any flat-ended contact: Johnson Sec. 3.8), here a from the
         // loaded cells' area: an upper bound with a plastic core (dF/dD is lower there).
         sums.stiffness = 2.0 * e_star_ * std::sqrt(loaded_area / std::numbers::pi);
-        sums.omega_dt = checked_omega_dt<Motion>(sums, p.mass, dt, state_.step);
+    }
 
-        // 4. second half step
-        state_.energy.external_work += motion.second_half(p, dt);
-
-        // 5. the wear of step n+1: the moves decided above, each with its work F_z dz (Eqs.
-        // 21-22), and Eq. 8 with this step's forces for the next step's lateral sinks
+    // Step 5: the wear of step n+1: the moves decided in step 3, each with its work F_z dz
+    // (Eqs. 21-22), and Eq. 8 with this step's forces for the next step's lateral sinks.
+    void wear(StepSums& sums, double dt) {
+        SurfaceArrays& sp = surface_.spheres;
+        const Particle& p = state_.particle;
+        const double a_s = surface_.area_per_sphere;
+        const double r = k_.reach;
+        const auto nc = static_cast<std::int32_t>(cb_.sphere.size());
         const kernels::WearStep ws =
             wear_step(p.v, dt, r, a_s, k_.hardness, k_.shear_hardness);
         for (std::int32_t c = 0; c < nc; ++c) {
@@ -257,13 +271,7 @@ public:
             record_wear(sp, cb_, c, state_, sums, a_s, r);
         }
         state_.pending = nc;
-
-        end_of_step<true>(state_, sums, dt);
-        return sums;
     }
-
-    void finish() {}
-    std::int64_t list_builds() const { return 0; }
 
     // The half-space's deflection at each of `spheres` under the loads of the step of largest
     // total load (the sum over the loaded sites of G times the load): O(spheres x loaded sites).
@@ -291,7 +299,6 @@ public:
         }
         return u;
     }
-    double balance_error() const { return detail::balance_error(state_); }
 
 private:
     const StepConstants k_;
