@@ -128,6 +128,7 @@ inline void check_scratch_scene(const Scene& scene) {
 
 }  // namespace scratch_run
 
+// wearsim::run_indentation (wearsim/scratch.hpp) with the dispatch of Registry.
 template <class Registry = LawRegistry<>>
 IndentationResult run_indentation_in(const Scene& scene, const std::vector<double>& loads,
                                      const SavedState* from) {
@@ -217,6 +218,7 @@ IndentationResult run_indentation_in(const Scene& scene, const std::vector<doubl
     });
 }
 
+// wearsim::run_scratch (wearsim/scratch.hpp) with the dispatch of Registry.
 template <class Registry = LawRegistry<>>
 ScratchResult run_scratch_in(const Scene& scene, const SavedState& start) {
     using namespace scratch_run;
@@ -342,6 +344,7 @@ ScratchResult run_scratch_in(const Scene& scene, const SavedState& start) {
     });
 }
 
+// wearsim::run_scratch_study (wearsim/scratch.hpp) with the dispatch of Registry.
 template <class Registry = LawRegistry<>>
 ScratchStudy run_scratch_study_in(const Scene& scene, int threads) {
     using namespace scratch_run;
