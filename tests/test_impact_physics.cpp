@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstring>
+#include <string>
 
 #include "paper_scenes.hpp"
 #include "wearsim/error.hpp"
@@ -79,7 +81,7 @@ TEST(HertzClosedForm, ObliqueFrictionlessReboundMirrorsTheApproach) {
 //  - upper: a flowing sphere carries F_z > a_i H >= a_s H, so H WV <= E_wear <= E_0 (exact);
 //  - lower: H WV / E_wear = 1 / (mean of F_z/(a_s H)) and F_z/(a_s H) exceeds 1 only by the
 //    effective-area factor a_i/a_s = r/(r - h) <= r/(r - h_max) (Eq. A.1) and the explicit
-//    rule's per-step overshoot 1.5 V dt/delta_f (< 2 % at 10 ns, engine/src/material.cpp);
+//    rule's per-step overshoot 1.5 V dt/delta_f (< 2 % at 10 ns, engine/src/model/material.cpp);
 //    and E_wear >= E_0 (1 - COR^2 - 0.01): after separation no strain energy is left, friction
 //    is nil in a normal impact and the balance closes to 1 %.
 // So ratio >= (1 - COR^2 - 0.01) / (1.02 r/(r - h_max)): about 0.8-0.9 here, and < 1.
@@ -214,14 +216,31 @@ TEST(Guards, AimOffThePatchIsBadInput) {
     }
 }
 
+// The step cap, and nothing else, stops the run: the Fig. 5 impact finishes with a cap of its
+// own step count, and one step less (or 100) stops it with the cap's message.
 TEST(Guards, StepCapStopsTheRun) {
     wearsim::Scene s = wearsim::test::fig5_oblique();
-    s.run.max_steps = 100;
-    EXPECT_THROW(wearsim::run_impact(s), wearsim::RunError);
+    s.run.surface_snapshot = false;
+    const std::int64_t steps = wearsim::run_impact(s).steps;
+    ASSERT_GT(steps, 100);
+    s.run.max_steps = steps;
+    EXPECT_EQ(wearsim::run_impact(s).steps, steps);
+    for (const std::int64_t cap : {steps - 1, std::int64_t{100}}) {
+        s.run.max_steps = cap;
+        try {
+            wearsim::run_impact(s);
+            ADD_FAILURE() << "run.max_steps = " << cap << ": expected RunError";
+        } catch (const wearsim::RunError& e) {
+            EXPECT_EQ(std::string(e.what()).rfind("the run reached run.max_steps = " +
+                                                      std::to_string(cap) + " steps (t = ", 0),
+                      0u)
+                << e.what();
+        }
+    }
 }
 
 TEST(AutoTimeStep, RuleOnThePaperScenes) {
-    // dt = min(t_c/1000, tol delta_f/V, 0.05 r_s/V) (engine/src/material.cpp)
+    // dt = min(t_c/1000, tol delta_f/V, 0.05 r_s/V) (engine/src/model/material.cpp)
     wearsim::Scene a = wearsim::test::fig4_normal(), b = wearsim::test::fig5_oblique();
     EXPECT_NEAR(wearsim::auto_time_step(a), 0.838e-9, 0.01e-9);
     EXPECT_NEAR(wearsim::auto_time_step(b), 2.71e-9, 0.01e-9);

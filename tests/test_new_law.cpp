@@ -1,6 +1,6 @@
 // ARCHITECTURE.md's recipe for a new contact or wear law, proved on a law that exists only in
 // this file: a Hooke normal law F_n = k delta. No engine file knows it. The test registers its
-// name and its evaluator (engine/src/normal_laws.hpp register_normal_law, engine/src/dispatch.hpp
+// name and its evaluator (engine/src/model/normal_laws.hpp register_normal_law, engine/src/step/dispatch.hpp
 // LawRegistry), and from then on a scene text with contact.normal = "hooke" loads, dt = "auto"
 // and the resolution rule ask the law (its contact time, its overlap at a force, its stiffness),
 // and the engine's own entry points, instantiated with a registry that lists the law, run an
@@ -20,8 +20,8 @@
 #include <stdexcept>
 #include <string>
 
-#include "impact_run.hpp"
-#include "scratch_run.hpp"
+#include "protocols/impact_run.hpp"
+#include "protocols/scratch_run.hpp"
 #include "wearsim/impact.hpp"
 #include "wearsim/kernels/simd.hpp"
 #include "wearsim/kernels/wear.hpp"

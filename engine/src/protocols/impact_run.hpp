@@ -1,0 +1,404 @@
+// The impact protocol's run, as a template on the scene's laws (engine/src/step/laws.hpp
+// ContactLaws), and its entry run_impact_in on the dispatch's registry, so that a law that
+// is not in the library's registry (a test's, say) runs through the same code: run_impact
+// (engine/src/protocols/impact.cpp) is run_impact_in<LawRegistry<>>. Internal to the engine.
+#pragma once
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <sstream>
+
+#include "step/clump_stepper.hpp"
+#include "step/clump_list_stepper.hpp"
+#include "step/dispatch.hpp"
+#include "step/half_space_stepper.hpp"
+#include "step/list_stepper.hpp"
+#include "model/resolution.hpp"
+#include "step/stepper.hpp"
+#include "wearsim/error.hpp"
+#include "wearsim/impact.hpp"
+#include "io/snapshot.hpp"
+#include "lattice/surface.hpp"
+
+namespace wearsim::detail {
+
+// A run whose energy balance is off by more than this is not resolved (a resolved impact
+// closes to a few 1e-3 or better): it stops rather than return its numbers.
+inline constexpr double kImpactBalanceLimit = 0.02;
+
+// One impact with the step loop that make_stepper(run_state) builds (stepper.hpp or
+// list_stepper.hpp); `touched`, when given, lists the only spheres that can have changed.
+// `max_travel`: the run stops (RunError) when the particle's centre gets further than this
+// horizontally from the aim point (a stream's footprint, engine/src/protocols/stream.cpp).
+template <class MakeStepper>
+ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_stepper,
+                       std::vector<std::int32_t>* touched, HistoryObserver* history,
+                       double max_travel = std::numeric_limits<double>::infinity()) {
+    const auto t_start = std::chrono::steady_clock::now();
+    const double dt = time_step(scene);
+    const double rs = scene.surface.sphere_radius;
+    // r = R_p + r_s: contact distance; a clump's lowest point touches at this COM height
+    const double reach = touch_height(scene);
+    const double a_s = surface.area_per_sphere;
+
+    RunState st;
+    Particle& p = st.particle;
+    p = particle_at_rest(scene);
+    {
+        // Start with the lowest point start_gap above the sphere tops, on the line through
+        // (aim_x, aim_y, R_p + r_s). A normal impact gets exactly zero horizontal motion.
+        const double th = scene.impact.angle, speed = scene.impact.speed;
+        const bool normal_impact = is_normal_impact(scene.impact);
+        const double gap = scene.run.start_gap;
+        const double cot = normal_impact ? 0.0 : std::cos(th) / std::sin(th);
+        p.x = Vec3(scene.impact.aim[0] - gap * cot, scene.impact.aim[1], reach + gap);
+        p.v = Vec3(normal_impact ? 0.0 : speed * std::cos(th), 0.0, -speed * std::sin(th));
+    }
+    st.energy.kinetic_translational = kernels::kinetic_energy(p.mass, p.v.x(), p.v.y(), p.v.z());
+    st.initial_energy = st.energy.total();
+
+    // A particle that moves more than a tenth of a sphere radius per step could pass between
+    // contacts before the contact law sees them.
+    if (scene.impact.speed * dt > 0.1 * rs) {
+        std::ostringstream m;
+        m << "the particle moves " << scene.impact.speed * dt * 1e6 << " um per step, more "
+          << "than a tenth of surface.sphere_radius: it could pass through contacts; use a time "
+          << "step of at most " << 0.1 * rs / scene.impact.speed << " s (or run.dt = \"auto\")";
+        throw RunError(m.str());
+    }
+    auto stepper = make_stepper(st);
+    const bool keep_energy = scene.execution.energy_balance;
+    FreeMotion motion;
+    ImpactResult res;
+    res.dt = dt;
+    res.energy_initial = st.energy;
+    std::int64_t first_contact = -1, last_contact = -1;
+    bool in_contact = false;
+    double max_patch_radius2 = 0;  // of the contact patch (resolution.hpp)
+    // The surface under the aim before the impact, which the resolution's depth is measured
+    // from: its mean height over the disc of the fully plastic contact radius sqrt(2 R_p h)
+    // (h: plastic_penetration, scene.hpp) about the aim, so that one sphere's height on a rough
+    // surface does not decide it.
+    const double aim_surface_height = mean_surface_height(
+        surface, scene.impact.aim[0], scene.impact.aim[1],
+        std::sqrt(2.0 * scene.projectile.radius * plastic_penetration(scene)));
+    const double z_floor = -2.0 * rs - 2.0 * p.radius;  // centre below this: passed through
+    const double max_travel2 = max_travel * max_travel;  // (infinite: no limit)
+
+    auto sample = [&](const StepSums& sums) {
+        HistorySample h;
+        h.step = st.step;
+        h.time = static_cast<double>(st.step) * dt;
+        for (int k = 0; k < 3; ++k) {
+            h.position[k] = p.x[k];
+            h.velocity[k] = p.v[k];
+            h.angular_velocity[k] = p.w[k];
+            h.force[k] = p.f[k];
+        }
+        h.contacts = sums.contacts;
+        h.flowing_vertical = sums.flowing_vertical;
+        h.flowing_lateral = sums.flowing_lateral;
+        h.wear_volume = a_s * st.applied_sum;
+        if constexpr (requires { stepper.orientation(); }) {
+            const Eigen::Quaterniond& q = stepper.orientation();
+            h.orientation = {q.w(), q.x(), q.y(), q.z()};
+        }
+        h.energy = st.energy;
+        history->on_sample(h);
+    };
+    if (history) sample(StepSums{});
+    // The VTK time series (HistoryObserver::on_surface): finish() copies the fast loop's working
+    // set into the surface arrays and changes nothing the run goes on with.
+    const std::int64_t surface_every = history ? history->surface_every() : 0;
+    auto surface_sample = [&] {
+        stepper.finish();
+        history->on_surface(st.step, static_cast<double>(st.step) * dt, snapshot(surface));
+    };
+    if (surface_every > 0) surface_sample();
+
+    for (;;) {
+        if (st.step >= scene.run.max_steps) {
+            std::ostringstream m;
+            m << "the run reached run.max_steps = " << scene.run.max_steps << " steps (t = "
+              << static_cast<double>(scene.run.max_steps) * dt << " s) before the particle left "
+              << "the surface; raise run.max_steps or check the scene";
+            throw RunError(m.str());
+        }
+        const StepSums sums = stepper.step(motion, dt);
+        const double balance = keep_energy ? stepper.balance_error() : 0.0;
+        res.energy_balance_error_max = std::max(res.energy_balance_error_max, balance);
+        if (balance > kImpactBalanceLimit) {
+            std::ostringstream m;
+            m << "the energy balance is off by " << balance * 100 << " % of the impact energy "
+              << "at step " << st.step << ": the time step " << dt << " s does not resolve "
+              << "this impact; reduce run.dt or use run.dt = \"auto\"";
+            throw RunError(m.str());
+        }
+        if constexpr (requires { stepper.depth(); })  // a clump's lowest point
+            res.max_depth = std::max(res.max_depth, stepper.depth());
+        else
+            res.max_depth = std::max(res.max_depth, reach - p.x.z());
+        res.max_contacts = std::max(res.max_contacts, sums.contacts);
+        res.max_flowing_vertical = std::max(res.max_flowing_vertical, sums.flowing_vertical);
+        res.max_flowing_lateral = std::max(res.max_flowing_lateral, sums.flowing_lateral);
+        res.max_normal_force = std::max(res.max_normal_force, p.f.z());
+        res.max_omega_dt = std::max(res.max_omega_dt, sums.omega_dt);
+        max_patch_radius2 = std::max(max_patch_radius2, sums.patch_radius2);
+        res.counters.contacts += sums.contacts;
+        res.counters.candidates += sums.candidates;
+        if (sums.contacts > 0) {
+            if (first_contact < 0) first_contact = st.step;
+            last_contact = st.step;
+        }
+        if (sums.contacts > 0 && !in_contact) ++res.contact_intervals;  // a spinning clump can
+        in_contact = sums.contacts > 0;                                // come down again
+        if (p.x.z() < z_floor) {
+            throw RunError("the particle passed through the sphere layer at step " +
+                           std::to_string(st.step) + "; reduce run.dt (now " +
+                           shortest_number(dt) + " s)");
+        }
+        const double ax = p.x.x() - scene.impact.aim[0], ay = p.x.y() - scene.impact.aim[1];
+        if (ax * ax + ay * ay > max_travel2) {
+            std::ostringstream m;
+            m << "the particle moved more than " << max_travel * 1e3 << " mm along the surface "
+              << "from its aim point by step " << st.step << ", beyond the footprint a stream "
+              << "reserves for an impact (docs/streams.md, Concurrency)";
+            throw RunError(m.str());
+        }
+        bool done = sums.contacts == 0 && p.v.z() > 0.0;
+        if constexpr (requires { stepper.clear_of_surface(); })  // no later contact possible
+            done = done && stepper.clear_of_surface();
+        if (history && (done || st.step % scene.run.history_every == 0)) sample(sums);
+        if (surface_every > 0 && (done || st.step % surface_every == 0)) surface_sample();
+        if (done) break;
+    }
+
+    stepper.finish();
+    res.counters.list_builds = stepper.list_builds();
+    // the sums below in site order, which no patch or list changes (surface.hpp site_key)
+    if (touched)
+        std::sort(touched->begin(), touched->end(), [&](std::int32_t u, std::int32_t v) {
+            return surface.spheres.site[u] < surface.spheres.site[v];
+        });
+    res.steps = st.step;
+    res.energy_final = st.energy;
+    res.energy_balance_error = stepper.balance_error();
+    if (!keep_energy) {  // not computed (run.energy_balance = false)
+        res.energy_balance_error = res.energy_balance_error_max =
+            std::numeric_limits<double>::quiet_NaN();
+        res.energy_final = EnergyTerms{};
+        res.energy_final.kinetic_translational = st.energy.kinetic_translational;
+        res.energy_final.kinetic_rotational = st.energy.kinetic_rotational;
+        res.energy_final.external_work = st.energy.external_work;
+    }
+    res.wear_volume = touched ? wear_volume(surface, *touched) : wear_volume(surface);
+    res.wear_volume_normal = a_s * st.wear_normal_sum;
+    res.wear_volume_scratch = a_s * st.wear_scratch_sum;
+    res.cor = p.v.norm() / scene.impact.speed;
+    res.rebound_angle_deg = std::atan2(p.v.z(), std::hypot(p.v.x(), p.v.y())) * 180.0 / std::numbers::pi;
+    res.deviation_angle_deg = res.rebound_angle_deg - scene.impact.angle * 180.0 / std::numbers::pi;
+    res.rebound_azimuth_deg = std::atan2(p.v.y(), p.v.x()) * 180.0 / std::numbers::pi;
+    if constexpr (requires { stepper.orientation(); }) {
+        const Eigen::Quaterniond& q = stepper.orientation();
+        res.final_orientation = {q.w(), q.x(), q.y(), q.z()};
+        const Eigen::Vector3d& L = stepper.angular_momentum();
+        res.rebound_angular_momentum = {L.x(), L.y(), L.z()};
+    }
+    res.contact_time =
+        first_contact < 0 ? 0.0 : static_cast<double>(last_contact - first_contact + 1) * dt;
+    for (int k = 0; k < 3; ++k) {
+        res.rebound_velocity[k] = p.v[k];
+        res.rebound_angular_velocity[k] = p.w[k];
+    }
+    res.crater_depth = touched ? crater_depth(surface, *touched) : crater_depth(surface);
+    // The resolution estimate takes the penetration below the surface this impact met, not
+    // below the original flat: on a worn surface (a stream's later impacts) max_depth includes
+    // the earlier craters. Measured from the mean height, before the impact, of the surface
+    // about the aim point (0 on a fresh flat, so the same bits there: x + 0.0 = x).
+    res.resolution =
+        resolution_of(scene, max_patch_radius2, first_contact >= 0, res.crater_depth,
+                      res.max_depth + aim_surface_height);
+    if (scene.run.surface_snapshot) {
+        res.surface = snapshot(surface);
+        if constexpr (requires { stepper.elastic_depth_at_max_load(surface.spheres, {}); })
+            res.surface.elastic_depth_at_max_load =
+                stepper.elastic_depth_at_max_load(surface.spheres, site_order(surface));
+    }
+    res.wall_time = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_start).count();
+    return res;
+}
+
+
+// The buffers of the step loops that one thread keeps from run to run, sized for the largest
+// particle so far: they never change a result.
+struct StepLoopBuffers {
+    std::optional<ContactBuffers> buffers;  // of the reference loop
+    std::optional<NeighbourList> list;      // of the fast loop
+    bool all_touched = false;  // a reference-loop run may have changed any sphere
+};
+
+// What one thread keeps from impact to impact (Workspace): the surface of the last lattice and
+// the buffers of both step loops.
+struct ImpactStorage {
+    SurfaceSpec lattice;  // the lattice `surface` was built for
+    bool surface_made = false;
+    Surface surface;
+    StepLoopBuffers loops;
+    int impacts_since_reset = 0;  // more than one: `loops.list->touched` holds only the last's
+    // The fast loop's skin in sphere radii (a test varies it: results do not depend on it);
+    // kept when the storage is rebuilt for another lattice.
+    double skin_per_sphere_radius = kSkinPerSphereRadius;
+};
+
+inline bool same_lattice(const SurfaceSpec& a, const SurfaceSpec& b) {
+    return a.rows == b.rows && a.columns == b.columns && a.spacing == b.spacing &&
+           a.sphere_radius == b.sphere_radius;
+}
+
+// The two halves of a protocol's use of a thread's storage: reset_surface() makes it hold the
+// scene's lattice at t = 0 (built, or reset: only the spheres the runs since the last reset can
+// have changed); impact_on_surface() runs one impact on the surface as it is, fresh or as
+// earlier impacts left it (a stream, engine/src/protocols/stream.cpp). run_impact_with is the two.
+inline void reset_surface(const Scene& scene, std::unique_ptr<ImpactStorage>& storage) {
+    if (!storage || !storage->surface_made || !same_lattice(storage->lattice, scene.surface)) {
+        const double skin = storage ? storage->skin_per_sphere_radius : kSkinPerSphereRadius;
+        storage = std::make_unique<ImpactStorage>();
+        storage->skin_per_sphere_radius = skin;  // a new lattice keeps the chosen skin
+        storage->lattice = scene.surface;
+        storage->surface = make_lattice_surface(scene.surface);
+        storage->surface_made = true;
+    } else if (storage->loops.all_touched || !storage->loops.list || storage->impacts_since_reset > 1) {
+        reset(storage->surface);
+    } else {
+        reset(storage->surface, storage->loops.list->touched);  // only what the last run changed
+    }
+    if (storage->loops.list) storage->loops.list->clear();
+    storage->loops.all_touched = false;
+    storage->impacts_since_reset = 0;
+}
+
+// One impact of a validated scene with the given laws on `surface` as it is (made for the
+// scene's lattice), with a thread's step-loop buffers. After it the surface holds the impact's
+// crater; its springs and flags are as the last step left them. The run reads and writes only
+// spheres within R_p + r_s + r_s/4 of the particle's path, and stores new spheres of the
+// unbounded lattice only there (so impacts far apart may run at once on one surface when
+// those spheres are stored before: engine/src/protocols/stream.cpp).
+template <class Laws>
+ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuffers& loops,
+                               double skin_per_sphere_radius, const Laws& laws,
+                               HistoryObserver* history,
+                               double max_travel = std::numeric_limits<double>::infinity()) {
+    if (loops.list) loops.list->clear();  // this impact's touched set, a new list
+    const std::size_t spheres = surface.spheres.size();
+    const double reach = scene.projectile.radius + scene.surface.sphere_radius;
+
+    // The fast loops' neighbour list, for a particle of contact distance `r` (R_p + r_s, or a
+    // clump's R_b + r_s); kept from run to run, so a run on a reused workspace allocates nothing
+    // but its result.
+    const auto list_for = [&](double r) -> NeighbourList& {
+        const double skin = skin_per_sphere_radius * scene.surface.sphere_radius;
+        const auto capacity = static_cast<std::size_t>(surface.max_within(r + skin));
+        // (the storage is per lattice, so spheres and skin are the same as the list's; a larger
+        // particle may need more room)
+        if (!loops.list || loops.list->capacity() < capacity)
+            loops.list.emplace(capacity, spheres, r + skin, skin);
+        loops.list->radius = r + skin;  // this particle's
+        return *loops.list;
+    };
+    // The fast loop (engine/src/step/list_stepper.hpp).
+    const auto fast = [&](auto energy, auto spin) {
+        NeighbourList& list = list_for(reach);
+        auto make = [&](RunState& st) {
+            return ListStepper<Laws, decltype(energy), decltype(spin)>(scene, surface, laws, st,
+                                                                       list);
+        };
+        return integrate(scene, surface, make, &list.touched, history, max_travel);
+    };
+    // The buffers of the reference and half-space loops, ready for this particle.
+    const auto buffers = [&]() -> ContactBuffers& {
+        loops.all_touched = true;
+        const auto capacity = static_cast<std::size_t>(surface.max_within(reach));
+        if (!loops.buffers || loops.buffers->capacity() < capacity ||
+            loops.buffers->last_touch.size() < spheres) {
+            loops.buffers.emplace(capacity, spheres);
+        } else {
+            loops.buffers->sphere.clear();
+            loops.buffers->previous.clear();
+            std::fill(loops.buffers->last_touch.begin(), loops.buffers->last_touch.end(),
+                      -1);
+        }
+        return *loops.buffers;
+    };
+    // A clump (docs/model.md section 8): every (clump sphere, surface sphere) pair, in the fast
+    // loop (engine/src/step/clump_list_stepper.hpp: one list around the centre of mass, of radius
+    // R_b + r_s + skin) or the reference-style one (engine/src/step/clump_stepper.hpp). The spin is always
+    // computed: a clump's torques need not cancel by symmetry.
+    if (is_clump(scene)) {
+        const ClumpBody body = make_clump(scene);
+        const auto fast_clump = [&](auto energy, auto /* spin */) {
+            NeighbourList& list = list_for(body.bounding + scene.surface.sphere_radius);
+            auto make = [&](RunState& st) {
+                return ClumpListStepper<Laws, decltype(energy)>(scene, surface, laws, st, body,
+                                                                list);
+            };
+            return integrate(scene, surface, make, &list.touched, history, max_travel);
+        };
+        const auto reference_clump = [&] {
+            loops.all_touched = true;
+            auto make = [&](RunState& st) {
+                return ClumpStepper<Laws>(scene, surface, laws, st, body);
+            };
+            return integrate(scene, surface, make, nullptr, history, max_travel);
+        };
+        // (scene validation refuses a clump on the half-space surface)
+        const auto no_half_space = [&]() -> ImpactResult {
+            throw InputError("projectile.shape", quote(scene.projectile.shape),
+                             "\"sphere\" with surface.elasticity = \"half_space\"");
+        };
+        return with_impact_loop(scene, laws, fast_clump, reference_clump, no_half_space);
+    }
+    // The reference loop (engine/src/step/stepper.hpp): grid search, gather, batched kernels.
+    const auto reference = [&]() {
+        ContactBuffers& b = buffers();
+        auto make = [&](RunState& st) { return Stepper<Laws>(scene, surface, laws, st, b); };
+        return integrate(scene, surface, make, nullptr, history, max_travel);
+    };
+    // surface.elasticity = "half_space" (engine/src/step/half_space_stepper.hpp).
+    const auto half_space = [&]() -> ImpactResult {
+        ContactBuffers& b = buffers();
+        auto make = [&](RunState& st) {
+            return HalfSpaceStepper<Laws>(scene, surface, laws, st, b);
+        };
+        return integrate(scene, surface, make, nullptr, history, max_travel);
+    };
+    return with_impact_loop(scene, laws, fast, reference, half_space);
+}
+
+// One impact of a validated scene with the given laws, on `storage` (created or reset here:
+// results never depend on what ran before).
+template <class Laws>
+ImpactResult run_impact_with(const Scene& scene, std::unique_ptr<ImpactStorage>& storage,
+                             const Laws& laws, HistoryObserver* history) {
+    reset_surface(scene, storage);
+    ++storage->impacts_since_reset;
+    return impact_on_surface(scene, storage->surface, storage->loops,
+                             storage->skin_per_sphere_radius, laws, history);
+}
+
+// One impact of a validated impact scene (run_impact, engine/src/impact.cpp): its lattice
+// made explicit and its laws chosen by the dispatch of Registry (dispatch.hpp LawRegistry: the
+// library's LawRegistry<>, or a program's that lists its own normal laws).
+template <class Registry = LawRegistry<>>
+ImpactResult run_impact_in(const Scene& input, std::unique_ptr<ImpactStorage>& storage,
+                           HistoryObserver* history) {
+    const Scene scene = resolve_lattice(input);  // r_s and d of surface.sphere_radius = "auto"
+    return with_laws<Registry>(scene, [&](const auto& laws) {
+        return run_impact_with(scene, storage, laws, history);
+    });
+}
+
+}  // namespace wearsim::detail
