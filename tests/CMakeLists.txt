@@ -80,6 +80,8 @@ foreach(part unit validation integration except)
     PROPERTIES LABELS ${label} TIMEOUT 1200)
 endforeach()
 
+# The include order of the layers (tests/layering/layers.toml): no include runs back up.
+add_subdirectory(layering)
 # Golden outputs of the paper scenes, both loops, clumps, half-space, stream, scratch, sweep.
 add_subdirectory(golden)
 # Command-line tests: exit status and messages of the real binary (bad input -> status 2).

@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "files.hpp"
+#include "util/files.hpp"
 #include "sweep_commands.hpp"
 #include "wearsim/converge.hpp"
 #include "wearsim/error.hpp"

@@ -37,16 +37,24 @@ inline double effective_shear_modulus(double e_s, double nu_s, double e_p, doubl
 }
 
 // Hertz normal force F_n = 4/3 E* sqrt(R*) delta^(3/2), no damping.
+//
+// A normal law provides, beside the force and its derivatives the step loops call, what the
+// engine asks of it once per run (engine/src/model/material.cpp: dt = "auto", the resolution rule,
+// the automatic lattice; the elastic half-space's contacts): overlap_at(F), the overlap at
+// which one contact carries F; contact_time(m, V), its duration for a particle of mass m that
+// hits one fixed sphere head on at V; stiffness_over_secant(delta), the tangent stiffness over
+// F/delta, by which a load carried by contacts at delta stiffens them.
 struct HertzNormal {
-    double coeff;  // 4/3 E* sqrt(R*) [N m^-3/2]
+    double coeff;        // 4/3 E* sqrt(R*) [N m^-3/2]
+    double e_sqrt_r;     // E* sqrt(R*), for contact_time (its rounding, not coeff's 4/3 of it)
 
     static HertzNormal from(double e_star, double r_star) {
-        return {4.0 / 3.0 * e_star * std::sqrt(r_star)};
+        return {4.0 / 3.0 * e_star * std::sqrt(r_star), e_star * std::sqrt(r_star)};
     }
     template <class V>
     V force(V delta) const { return coeff * delta * vsqrt(delta); }
     // dF_n/d(delta) = 3/2 coeff sqrt(delta): the contact's spring constant now, which sets the
-    // stable time step (engine/src/stepper.hpp).
+    // stable time step (engine/src/step/stepper.hpp).
     template <class V>
     V stiffness(V delta) const { return 1.5 * coeff * vsqrt(delta); }
     // integral of F_n d(delta) = 2/5 coeff delta^(5/2) = 8/15 E* sqrt(R*) delta^(5/2) (Sec. 4.4).
@@ -54,6 +62,19 @@ struct HertzNormal {
     V strain_energy(V delta) const {
         return 0.4 * coeff * delta * delta * vsqrt(delta);
     }
+
+    // delta(F) = (F / (4/3 E* sqrt(R*)))^(2/3).
+    double overlap_at(double force) const { return std::pow(force / coeff, 2.0 / 3.0); }
+    // A head-on elastic impact on one fixed sphere (docs/model.md section 6): delta_max =
+    // (15 m V^2 / (16 E* sqrt(R*)))^(2/5), t_c = 2.9432 delta_max / V.
+    double max_overlap(double mass, double speed) const {
+        return std::pow(15.0 * mass * speed * speed / (16.0 * e_sqrt_r), 0.4);
+    }
+    double contact_time(double mass, double speed) const {
+        return 2.9432 * max_overlap(mass, speed) / speed;
+    }
+    // k delta / F = 3/2 at every overlap (F ~ delta^(3/2)).
+    double stiffness_over_secant(double) const { return 1.5; }
 };
 
 // Tangential force of one contact after a step, and the energy the step's slip dissipated.
@@ -66,6 +87,24 @@ struct BasicTangentialForce {
     V strain_energy;   // |F_t|^2 / (2 k_t) = k_t |xi|^2 / 2, held by the spring [J]
 };
 using TangentialForce = BasicTangentialForce<double>;
+
+// What MindlinTangential keeps per contact from one step to the next, one X(name, A) row each
+// (A: whatever the user of the list passes along): the spring xi [m] and the k_t of its last
+// step [N/m]. The law's update reads and writes them, in this order.
+#define WEARSIM_MINDLIN_HISTORY(X, A) X(xi_x, A) X(xi_y, A) X(xi_z, A) X(kt, A)
+
+// The history a contact keeps: that of the registered tangential laws that keep one (Mindlin;
+// NoTangential keeps none and leaves it at zero). Every store of it is generated from this
+// list: the surface arrays (engine/src/lattice/surface.hpp), the reference driver's contact buffers
+// and a clump's per-(k, sphere) columns (engine/src/step/stepper.hpp, reference_driver.hpp), the
+// fast driver's working set and a clump's per-(k, slot) columns (neighbour_list.hpp,
+// step_driver.hpp), the saved state (state.cpp) and the contact batches below (batch.hpp,
+// masked.hpp). A law that keeps more adds its rows to its list and uses them in its update.
+#define WEARSIM_CONTACT_HISTORY(X, A) WEARSIM_MINDLIN_HISTORY(X, A)
+// The rows' indices (history_xi_x, ...) and their number, kContactHistory.
+#define WEARSIM_HISTORY_ROW_INDEX(name, A) history_##name,
+enum HistoryRow : int { WEARSIM_CONTACT_HISTORY(WEARSIM_HISTORY_ROW_INDEX, _) kContactHistory };
+#undef WEARSIM_HISTORY_ROW_INDEX
 
 // Mindlin tangential spring with history and Coulomb cap: LAMMPS pair granular
 // `tangential mindlin NULL 0 mu` (2021 release), no damping.
@@ -159,15 +198,5 @@ struct NoTangential {
         return {z, z, z, z, z, z, z};
     }
 };
-
-// Closed forms of a head-on elastic Hertz impact of a sphere of mass m at speed V on a fixed
-// sphere (docs/model.md section 6): delta_max = (15 m V^2 / (16 E* sqrt(R*)))^(2/5),
-// t_c = 2.9432 delta_max / V, F_max = 4/3 E* sqrt(R*) delta_max^(3/2).
-inline double hertz_max_overlap(double mass, double speed, double e_star, double r_star) {
-    return std::pow(15.0 * mass * speed * speed / (16.0 * e_star * std::sqrt(r_star)), 0.4);
-}
-inline double hertz_contact_time(double mass, double speed, double e_star, double r_star) {
-    return 2.9432 * hertz_max_overlap(mass, speed, e_star, r_star) / speed;
-}
 
 }  // namespace wearsim::kernels

@@ -1,0 +1,76 @@
+// Result files of a stream (SI units): stream.csv and summary.json (wearsim/stream.hpp).
+#include <cerrno>
+#include <cmath>
+#include <numbers>
+#include <string_view>
+#include <type_traits>
+
+#include <nlohmann/json.hpp>
+
+#include "util/files.hpp"
+#include "io/summary_json.hpp"
+#include "util/text.hpp"
+#include "wearsim/error.hpp"
+#include "wearsim/stream.hpp"
+
+namespace wearsim {
+
+std::string stream_csv_header() {
+    return "impact,aim_x,aim_y,speed,angle_deg,radius,mass,wear_volume,wear_volume_normal,"
+           "wear_volume_scratch,cumulative_wear_volume,cumulative_mass,erosion_value,cor,"
+           "rebound_angle_deg,max_depth,ra,rq,steps,under_resolved";
+}
+
+std::string stream_csv_row(const StreamImpact& r) {
+    using detail::append_csv;
+    std::string line = std::to_string(r.impact);
+    for (const double v : {r.aim_x, r.aim_y, r.speed, r.angle * 180.0 / std::numbers::pi,
+                           r.radius, r.mass, r.wear_volume, r.wear_volume_normal,
+                           r.wear_volume_scratch, r.cumulative_wear_volume, r.cumulative_mass,
+                           r.cumulative_wear_volume / r.cumulative_mass, r.cor,
+                           r.rebound_angle_deg, r.max_depth, r.ra, r.rq})
+        append_csv(line, v);
+    append_csv(line, r.steps);
+    append_csv(line, std::int64_t{r.under_resolved});
+    return line + '\n';
+}
+
+StreamCsvWriter::StreamCsvWriter(const std::filesystem::path& file) : file_(file) {
+    errno = 0;
+    out_.open(file, std::ios::binary | std::ios::trunc);
+    if (!out_) throw IoError("cannot write " + file.string() + ": " + detail::system_reason());
+    out_ << stream_csv_header() << '\n';
+}
+
+void StreamCsvWriter::on_impact(const StreamImpact& row) {
+    out_ << stream_csv_row(row);
+    if (!out_) throw IoError("writing " + file_.string() + " failed: " + detail::system_reason());
+}
+
+void StreamCsvWriter::finish() {
+    errno = 0;
+    out_.flush();
+    if (!out_) throw IoError("writing " + file_.string() + " failed: " + detail::system_reason());
+}
+
+std::string stream_summary_json(const Scene& scene, const StreamSummary& s) {
+    using Json = nlohmann::ordered_json;
+    const auto number = [](double v) { return std::isfinite(v) ? Json(v) : Json(nullptr); };
+    Json j;
+    j["wearsim_version"] = WEARSIM_VERSION;
+    Json t;
+    visit_stream_summary(s, [&](std::string_view name, auto v) {
+        if constexpr (std::is_same_v<decltype(v), double>)
+            t[std::string(name)] = number(v);
+        else if (name == "incubation_impacts" && v < 0)
+            t[std::string(name)] = nullptr;  // (not detected)
+        else
+            t[std::string(name)] = v;
+    });
+    t["wall_time"] = s.wall_time;
+    j["stream"] = t;
+    j["scene"] = scene_json(scene);
+    return j.dump(2) + "\n";
+}
+
+}  // namespace wearsim

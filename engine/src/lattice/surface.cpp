@@ -1,0 +1,219 @@
+// Surface lattice and its storage (data layout: surface.hpp).
+#include "lattice/surface.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
+
+#include <unistd.h>
+
+#include "util/text.hpp"
+#include "wearsim/error.hpp"
+
+#include "wearsim/kernels/wear.hpp"
+
+namespace wearsim {
+
+std::int32_t Surface::max_within(double radius) const {
+    // A disc of radius r crosses at most floor(2 r / pitch) + 1 rows, each with at most
+    // floor(2 r / d) + 1 of its sites inside (one more each for a distance test that rounds a
+    // sphere at r in); O(1), so runs on large patches can ask every time.
+    const LatticeGeometry& g = lattice;
+    std::int64_t rows = static_cast<std::int64_t>(std::floor(2.0 * radius / g.row_pitch)) + 2;
+    std::int64_t per_row = static_cast<std::int64_t>(std::floor(2.0 * radius / g.spacing)) + 2;
+    if (g.bounded) {
+        rows = std::min(rows, g.row_hi - g.row_lo + 1);
+        per_row = std::min(per_row, g.columns());
+    }
+    return static_cast<std::int32_t>(
+        std::min<std::int64_t>(rows * per_row, std::numeric_limits<std::int32_t>::max()));
+}
+
+namespace {
+// Appends the undisturbed sphere of site (I, J) (z = z0 = 0) to the arrays.
+void append_sphere(SurfaceArrays& a, const LatticeGeometry& g, std::int64_t I, std::int64_t J,
+                   bool on_edge) {
+    a.for_each_array([](auto& v) { v.push_back(0); });  // z = z0 = 0, no contact, no wear
+    a.x.back() = g.x(I);
+    a.y.back() = g.y(I, J);
+    a.on_edge.back() = on_edge ? 1 : 0;
+    a.site.back() = site_key(I, J);
+}
+}  // namespace
+
+std::int32_t Surface::add_site(std::int64_t I, std::int64_t J) {
+    const auto slot = static_cast<std::int32_t>(spheres.size());
+    if (spheres.size() >= static_cast<std::size_t>(std::numeric_limits<std::int32_t>::max()))
+        throw RunError("the unbounded surface would store more than 2^31 spheres");
+    append_sphere(spheres, lattice, I, J, false);
+    slot_of_site.emplace(site_key(I, J), slot);
+    return slot;
+}
+
+namespace {
+// A patch is allocated whole, up front: one that cannot fit is refused before it is, rather than
+// have the kernel kill the process halfway (Linux overcommits: no bad_alloc is thrown). About
+// 135 bytes per sphere, measured: 537 MB of peak memory for a run on a 2000 x 2000 patch. Half
+// of the machine's memory at most, for the other buffers and other processes.
+void check_patch_fits_in_memory(std::size_t spheres) {
+    constexpr double kBytesPerSphere = 135;
+    const long pages = sysconf(_SC_PHYS_PAGES), page = sysconf(_SC_PAGE_SIZE);
+    if (pages <= 0 || page <= 0) return;  // unknown: let the allocation decide
+    const double memory = static_cast<double>(pages) * static_cast<double>(page);
+    const double needed = kBytesPerSphere * static_cast<double>(spheres);
+    if (needed <= 0.5 * memory) return;
+    throw RunError("the surface patch of " + std::to_string(spheres) +
+                   " spheres (surface.rows x surface.columns) needs about " +
+                   detail::format_g(needed / 1e9, 3) + " GB, more than half of this machine's " +
+                   detail::format_g(memory / 1e9, 3) +
+                   " GB; leave out surface.rows and surface.columns for the unbounded lattice, "
+                   "which stores only the spheres the particle comes near");
+}
+}  // namespace
+
+LatticeGeometry lattice_geometry(const SurfaceSpec& spec) {
+    LatticeGeometry g = LatticeGeometry::of_spacing(spec.spacing);
+    if (!spec.rows || !spec.columns) return g;
+    const int nx = *spec.rows, ny = *spec.columns;
+    g.bounded = true;
+    g.row_lo = -(nx / 2);
+    g.row_hi = nx - 1 - nx / 2;
+    g.column_lo = -(ny / 2);
+    g.column_hi = ny - 1 - ny / 2;
+    return g;
+}
+
+Surface make_lattice_surface(const SurfaceSpec& spec) {
+    Surface s;
+    s.sphere_radius = spec.sphere_radius;
+    s.area_per_sphere = kernels::lattice_area_per_sphere(spec.spacing);
+    LatticeGeometry& g = s.lattice;
+    g = lattice_geometry(spec);
+    if (!g.bounded) return s;  // unbounded: nothing stored yet
+
+    const int nx = *spec.rows, ny = *spec.columns;
+    SurfaceArrays& a = s.spheres;
+    const std::size_t n = static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny);
+    check_patch_fits_in_memory(n);
+    a.for_each_array([&](auto& v) { v.reserve(n); });
+    // in site order, I major: slot (I - row_lo) ny + (J - column_lo), the lattice order
+    for (std::int64_t I = g.row_lo; I <= g.row_hi; ++I)
+        for (std::int64_t J = g.column_lo; J <= g.column_hi; ++J)
+            append_sphere(a, g, I, J,
+                          I == g.row_lo || I == g.row_hi || J == g.column_lo || J == g.column_hi);
+    s.x_extent[0] = g.x(g.row_lo);
+    s.x_extent[1] = g.x(g.row_hi);
+    s.y_extent[0] = s.y_extent[1] = a.y[0];
+    for (const double y : a.y) {
+        s.y_extent[0] = std::min(s.y_extent[0], y);
+        s.y_extent[1] = std::max(s.y_extent[1], y);
+    }
+    return s;
+}
+
+// The stored spheres in site order: the storage order of a finite patch; sorted for the
+// unbounded lattice, whose spheres are stored in the order the searches reached them.
+std::vector<std::int32_t> site_order(const Surface& surface) {
+    std::vector<std::int32_t> order(surface.spheres.size());
+    std::iota(order.begin(), order.end(), 0);
+    if (surface.unbounded())
+        std::sort(order.begin(), order.end(), [&](std::int32_t u, std::int32_t v) {
+            return surface.spheres.site[u] < surface.spheres.site[v];
+        });
+    return order;
+}
+
+double wear_volume(const Surface& surface) {
+    if (surface.unbounded()) return wear_volume(surface, site_order(surface));
+    const auto& a = surface.spheres;
+    double sum = 0.0;
+    for (std::size_t i = 0; i < a.size(); ++i) sum += a.z0[i] - a.z[i];
+    return surface.area_per_sphere * sum;
+}
+
+}  // namespace wearsim
+
+namespace wearsim {
+
+double mean_surface_height(const Surface& surface, double x, double y, double radius) {
+    const LatticeGeometry& g = surface.lattice;
+    double sum = 0;
+    std::int64_t n = 0;
+    for_each_site_within(g, x, y, std::max(radius, g.spacing), [&](std::int64_t I, std::int64_t J) {
+        if (g.bounded) {
+            sum += surface.spheres.z[static_cast<std::size_t>(g.patch_slot(I, J))];
+        } else if (const auto it = surface.slot_of_site.find(site_key(I, J));
+                   it != surface.slot_of_site.end()) {
+            sum += surface.spheres.z[static_cast<std::size_t>(it->second)];
+        }  // (else the flat: adds 0)
+        ++n;
+    });
+    return n > 0 ? sum / static_cast<double>(n) : 0.0;
+}
+
+double crater_depth(const Surface& surface) {
+    const auto& a = surface.spheres;
+    double deepest = 0;
+    for (std::size_t i = 0; i < a.size(); ++i) deepest = std::max(deepest, a.z0[i] - a.z[i]);
+    return deepest;
+}
+
+void reset(Surface& surface) {
+    SurfaceArrays& a = surface.spheres;
+    if (surface.unbounded()) {  // back to no sphere stored (the arrays keep their capacity)
+        a.for_each_array([](auto& v) { v.clear(); });
+        surface.slot_of_site.clear();
+        return;
+    }
+    a.for_each_dynamic_array([](auto& v) { std::fill(v.begin(), v.end(), 0); });
+    a.z = a.z0;
+}
+
+double wear_volume(const Surface& surface, std::span<const std::int32_t> changed) {
+    const auto& a = surface.spheres;
+    double sum = 0.0;
+    for (const std::int32_t i : changed) sum += a.z0[i] - a.z[i];
+    return surface.area_per_sphere * sum;
+}
+
+double crater_depth(const Surface& surface, std::span<const std::int32_t> changed) {
+    const auto& a = surface.spheres;
+    double deepest = 0;
+    for (const std::int32_t i : changed) deepest = std::max(deepest, a.z0[i] - a.z[i]);
+    return deepest;
+}
+
+void reset(Surface& surface, std::span<const std::int32_t> changed) {
+    if (surface.unbounded()) return reset(surface);
+    SurfaceArrays& a = surface.spheres;
+    for (const std::int32_t i : changed) {
+        a.for_each_dynamic_array([&](auto& v) { v[i] = 0; });
+        a.z[i] = a.z0[i];
+    }
+}
+
+namespace {
+void clear_contact_of(SurfaceArrays& a, std::int32_t i) {
+    a.for_each_contact_array([&](auto& v) { v[i] = 0; });
+}
+}  // namespace
+
+void clear_contact_state(Surface& surface) {
+    for (std::size_t i = 0; i < surface.spheres.size(); ++i)
+        clear_contact_of(surface.spheres, static_cast<std::int32_t>(i));
+}
+
+void clear_contact_state(Surface& surface, std::span<const std::int32_t> changed) {
+    for (const std::int32_t i : changed) clear_contact_of(surface.spheres, i);
+}
+
+void store_sites_within(Surface& surface, double x, double y, double radius) {
+    if (!surface.unbounded()) return;
+    for_each_site_within(surface.lattice, x, y, radius, [&](std::int64_t I, std::int64_t J) {
+        if (!surface.slot_of_site.contains(site_key(I, J))) surface.add_site(I, J);
+    });
+}
+
+}  // namespace wearsim

@@ -1,0 +1,48 @@
+// Clump projectiles (docs/model.md section 8; issue 16): a rigid body of K spheres hitting the
+// surface. ClumpBody is the shape (spheres in the principal frame, mass, principal moments,
+// initial orientation), made from the scene by make_clump (model/clump.cpp, with the CSV
+// shape format of model/clump_file.hpp); its motion is the RigidClump body of
+// engine/src/step/bodies.hpp, which both step drivers run. Internal.
+#pragma once
+
+#include <Eigen/Geometry>
+#include <string>
+#include <vector>
+
+#include "wearsim/kernels/rigid_body.hpp"
+#include "wearsim/scene.hpp"
+
+namespace wearsim::detail {
+
+// Whether the scene's projectile is a clump (any shape but "sphere").
+inline bool is_clump(const Scene& s) { return s.projectile.shape != "sphere"; }
+
+// The spheres of a shape {x, y, z, R} in its own frame [m] (built-in shapes of radius R_p; the
+// CSV shape's spheres as read).
+std::vector<kernels::BodySphere> shape_spheres(const ProjectileSpec& p);
+
+struct ClumpBody {
+    std::vector<Eigen::Vector3d> centre;  // b_k, principal frame, origin the centre of mass [m]
+    std::vector<double> radius;           // R_k [m]
+    double mass = 0;                      // [kg]
+    Eigen::Vector3d moments;              // principal moments [kg m^2]
+    Eigen::Quaterniond orientation;       // initial q: principal frame -> lab
+    double lowest = 0;    // min_k (R(q) b_k)_z - R_k at t = 0 (< 0) [m]
+    double bounding = 0;  // R_b = max_k |b_k| + R_k [m]
+};
+
+// The scene's clump (InputError naming the key on a bad shape).
+ClumpBody make_clump(const Scene& s);
+
+// The initial orientation of the scene (the given rotation or the seeded random one), shape
+// frame -> lab.
+Eigen::Quaterniond scene_orientation(const ProjectileSpec& p);
+
+// The COM height at which the projectile's lowest point touches the sphere-top plane:
+// R_p + r_s for a sphere (the contact distance), r_s - lowest for a clump.
+inline double touch_height(const Scene& s) {
+    return is_clump(s) ? s.surface.sphere_radius - make_clump(s).lowest
+                       : s.projectile.radius + s.surface.sphere_radius;
+}
+
+}  // namespace wearsim::detail
