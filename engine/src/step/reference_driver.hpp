@@ -90,7 +90,7 @@ public:
 
     // Step 1: the wear displacements decided at the end of the last step (Eq. 9), body sphere
     // by body sphere (k* of each surface sphere) in contact order.
-    void apply_pending_wear(double dt) {
+    WEARSIM_INLINE_LOOP void apply_pending_wear(double dt) {
         for (std::size_t k = 0; k < body_.spheres(); ++k)
             detail::apply_pending_wear(surface_.spheres, *wear_[k],
                                        kSingle ? state_.pending : pending_[k], state_, dt);
@@ -99,7 +99,7 @@ public:
     // Step 3: contacts, forces and springs at t_{n+1}, body sphere by body sphere: the force
     // and torque on the body, the step's contact sums, and (a clump) each surface sphere's
     // total force and k*.
-    void contacts(StepSums& sums, double dt) {
+    WEARSIM_INLINE_LOOP void contacts(StepSums& sums, double dt) {
         SurfaceArrays& sp = surface_.spheres;
         Particle& p = state_.particle;
         const std::size_t K = body_.spheres();
@@ -189,7 +189,7 @@ public:
 
     // Step 5: the flow rule at t_{n+1} (Eqs. 4-9), one pass per body sphere k over the surface
     // spheres whose k* it is, with k's gap, reach and full-step velocity; its bookkeeping.
-    void wear(StepSums& sums, double dt) {
+    WEARSIM_INLINE_LOOP void wear(StepSums& sums, double dt) {
         SurfaceArrays& sp = surface_.spheres;
         const double a_s = surface_.area_per_sphere;
         const std::size_t K = body_.spheres();
