@@ -62,8 +62,8 @@ void NeighbourList::place_columns() {
     // stored to the columns; where a column's line had the same offset in its 4 KiB page as
     // this object, the loads waited for the stores (4K aliasing): the Fig. 5 step took
     // 156-178 ns instead of 128-130 ns at 5 of 12 arena offsets tried (docs/performance.md,
-    // "Speed"). The columns' first lines go 16 lines (1 KiB) above this object, so the 20 of
-    // them leave the 28 lines below it and the 16 above it (its own 5 among them) free.
+    // "Speed"). The columns' first lines go 16 lines (1 KiB) above this object, so the 21 of
+    // them leave the 27 lines below it and the 16 above it (its own 5 among them) free.
     const std::uintptr_t want = (line_in_page(this) + 16) % kLines;
     const std::uintptr_t shift = (want + kLines - line_in_page(arena.data())) % kLines;
     double* base = arena.data() + shift * kLine;

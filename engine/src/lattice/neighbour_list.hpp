@@ -72,7 +72,7 @@ struct Column {
     X(wear_normal, mirrored) X(wear_scratch, mirrored)                                        \
     X(flow_vertical, mirrored) X(flow_lateral, mirrored) X(on_edge, fixed)                    \
     X(contact, per_step) X(gap, per_step) X(fx, per_step) X(fy, per_step) X(fz, per_step)     \
-    X(dz_normal, per_step) X(dz_scratch, per_step)
+    X(dz_normal, per_step) X(dz_scratch, per_step) X(plastic_strain, mirrored)
 
 struct NeighbourList {
     // Working set, SoA, np = 8 blocks slots: the n candidates at the slots of their lanes,

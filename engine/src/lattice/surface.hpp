@@ -82,7 +82,7 @@ struct SurfaceArrays {
     std::vector<double> wear_scratch;   // accumulated dz_x iL [m]
     std::vector<std::uint8_t> flow_vertical, flow_lateral;  // flags of the last evaluation
     // accumulated plastic strain of the site's moves (wear.build_up = "pile_up": kernels/
-    // build_up.hpp pile_strain_increment; 0 without build-up)
+    // build_up.hpp strain_increment; 0 without build-up)
     std::vector<double> plastic_strain;
     std::vector<std::uint8_t> on_edge;  // sphere on the patch boundary (row or column 0 / last)
     // The sphere's site (I, J) as one ordered key (site_key), and through it the lane of the

@@ -2,7 +2,8 @@
 // section 3, "Build-up and removal"). Both drivers call these, at the same points of the step:
 //  - step 5, after the flow rule: record_pile() keeps the step's ring (the particle's position,
 //    the contact radius a^2 = the step's patch_radius2, the direction of motion) and the
-//    volumes the flow displaced, and add_flow_strain() adds each flowing site's strain;
+//    volumes the flow displaced, and (removal) each flowing site's strain grows by
+//    kernels::strain_increment;
 //  - step 1 of the next step, after the flow moves: the step's rise per site of its ring
 //    (kernels/build_up.hpp) joins the ledger (stepper.hpp PileLedger) while the ring stays the
 //    same; the ledger is applied to the ring's sites (they rise, gather their strain, and lose
@@ -86,12 +87,6 @@ inline void record_pile(RunState& st, const BuildUpRule& rule, double px, double
                           rule.area_per_sphere * sum_scratch};
 }
 
-// A flowing site's strain from its move dz, |dz| / a with 1/a = inv_a, step 5 (removal only:
-// without it nothing reads the strain).
-inline void add_flow_strain(double& strain, double dz, double inv_a) {
-    strain += std::abs(dz) * inv_a;
-}
-
 [[noreturn]] inline void throw_pile_off_patch(double x, double y) {
     throw RunError("the pile-up ring around the contact at " + format_position(x, y) +
                    " reached the edge of the surface patch: the build-up would be wrong; enlarge "
@@ -125,7 +120,7 @@ inline bool same_ring(const PileLedger& l, const kernels::PileRing& r) {
 struct RingSites {
     double cx = 0, cy = 0, radius = 0;
     std::vector<std::int32_t> sphere;  // surface index
-    std::vector<double> x, y;
+    std::vector<double> x, y, z0;      // position, start height (removal's reference)
     std::vector<std::int32_t> slot;    // working-set slot, -1 if not in the list
     std::int64_t mapped_at = -1;       // the list's build count when `slot` was made
     kernels::PileRing ring{};          // whose sites `inner` and `outer` list
@@ -142,12 +137,14 @@ struct RingSites {
     void make(Surface& surface, double px, double py, double r) {
         cx = px, cy = py, radius = r;
         shell = surface.lattice.spacing;
-        sphere.clear(), x.clear(), y.clear();
+        sphere.clear(), x.clear(), y.clear(), z0.clear();
         const LatticeGeometry& g = surface.lattice;
         for_each_site_within(g, px, py, r, [&](std::int64_t I, std::int64_t J) {
-            sphere.push_back(slot_of(surface, I, J));
+            const std::int32_t i = slot_of(surface, I, J);
+            sphere.push_back(i);
             x.push_back(g.x(I));
             y.push_back(g.y(I, J));
+            z0.push_back(surface.spheres.z0[i]);
         });
         slot.assign(sphere.size(), -1);
         mapped_at = -1;
@@ -161,10 +158,10 @@ struct RingSites {
         }
         mapped_at = L.builds;
     }
-    // The sites of ring r (made wider first if they do not hold it); `height(e)` as the driver
-    // holds it, for the ring's highest site.
-    template <class Height>
-    void list_ring(Surface& surface, const kernels::PileRing& r, Height&& height) {
+    // The sites of ring r (made wider first if they do not hold it); `sites` the driver's view
+    // of them (below), for the ring's highest site.
+    template <class Sites>
+    void list_ring(Surface& surface, const kernels::PileRing& r, Sites&& sites) {
         const double outer_radius = std::sqrt(r.outer2);
         const double dx = r.cx - cx, dy = r.cy - cy;
         if (sphere.empty() || !(std::sqrt(dx * dx + dy * dy) + outer_radius < radius))
@@ -201,15 +198,15 @@ struct RingSites {
         }
         ring = r;
         listed = true;
-        bound(height);
+        bound(sites);
     }
     // The outer shells' greatest heights now.
-    template <class Height>
-    void bound(Height&& height) {
+    template <class Sites>
+    void bound(Sites&& sites) {
         shell_top.assign(shell_rho.size(), -std::numeric_limits<double>::infinity());
         for (std::size_t m = 0; m < outer.size(); ++m) {
             const std::int32_t code = outer[m];
-            const double z = height(static_cast<std::size_t>(code < 0 ? ~code : code));
+            const double z = sites.z(static_cast<std::size_t>(code < 0 ? ~code : code));
             shell_top[outer_shell[m]] = std::max(shell_top[outer_shell[m]], z);
         }
     }
@@ -217,52 +214,50 @@ struct RingSites {
 };
 
 // Rises the sites `codes` of the ring by `rise` (`rise_ahead` ahead), with their strains and
-// (removal) the loss of what stands above z0; returns the volume removed [m^3].
-template <class Height, class Raised>
+// (removal) the loss of what stands above z0; returns the volume removed [m^3]. `view`: the
+// driver's view of the ring's sites (SurfaceSites, ListSites below).
+template <class Sites>
 double raise_sites(const std::vector<std::int32_t>& codes, const RingSites& sites,
                    Surface& surface, const BuildUpRule& rule, double rise, double rise_ahead,
-                   double strain, double strain_ahead, Height&& height, Raised&& raised) {
-    SurfaceArrays& sp = surface.spheres;
+                   double strain, double strain_ahead, Sites&& view) {
     double removed = 0.0, top = surface.top;
     for (const std::int32_t code : codes) {
         const bool ahead = code < 0;
         const auto e = static_cast<std::size_t>(ahead ? ~code : code);
-        const std::int32_t i = sites.sphere[e];
-        double& z = height(e);
+        double& z = view.z(e);
         z += ahead ? rise_ahead : rise;
         if (rule.removal) {  // (without removal nothing reads the strain)
-            double& s = sp.plastic_strain[i];
+            double& s = view.strain(e);
             s += ahead ? strain_ahead : strain;
-            removed += remove_above_start(z, sp.z0[i], s, rule);
+            removed += remove_above_start(z, sites.z0[e], s, rule);
         }
         top = std::max(top, z);
-        raised(e, z);
+        view.raised(e, z);
     }
     surface.top = top;
     return rule.area_per_sphere * removed;
 }
 
-// Applies the ledger to its ring's outer sites and closes it. `height(e)`: ring site e's height
-// as the driver holds it; `raised(e, z)` after each rise.
-template <class Height, class Raised>
+// Applies the ledger to its ring's outer sites and closes it (`view` as in raise_sites).
+template <class Sites>
 void apply_ledger(RingSites& sites, Surface& surface, RunState& st, const BuildUpRule& rule,
-                  Height&& height, Raised&& raised) {
+                  Sites&& view) {
     PileLedger& l = st.ledger;
     if (!l.open) return;
-    sites.list_ring(surface, ring_of(l), height);
+    sites.list_ring(surface, ring_of(l), view);
     st.removed_volume += raise_sites(sites.outer, sites, surface, rule, l.rise_all,
                                      l.rise_all + l.rise_ahead, l.strain_all,
-                                     l.strain_all + l.strain_ahead, height, raised);
+                                     l.strain_all + l.strain_ahead, view);
     l = PileLedger{};
-    sites.bound(height);
+    sites.bound(view);
 }
 
 // Step 1: the last step's pile into the ledger (the ledger applied first if its ring is
 // another). The rises: the displaced volume over the ring's sites, a_s times the rises times the
 // counts giving it back to rounding.
-template <class Height, class Raised>
+template <class Sites>
 void pile_into_ledger(RingSites& sites, Surface& surface, RunState& st, const BuildUpRule& rule,
-                      Height&& height, Raised&& raised) {
+                      Sites&& view) {
     const PendingPile& pile = st.pile;
     if (!pile.any()) return;
     const kernels::PileRing ring = rule.ring(pile);
@@ -272,18 +267,18 @@ void pile_into_ledger(RingSites& sites, Surface& surface, RunState& st, const Bu
          ring.cy - outer < surface.y_extent[0] || ring.cy + outer > surface.y_extent[1]))
         throw_pile_off_patch(ring.cx, ring.cy);
     PileLedger& l = st.ledger;
-    if (l.open && !same_ring(l, ring)) apply_ledger(sites, surface, st, rule, height, raised);
-    sites.list_ring(surface, ring, height);
+    if (l.open && !same_ring(l, ring)) apply_ledger(sites, surface, st, rule, view);
+    sites.list_ring(surface, ring, view);
     const long n_all = sites.members;
     if (n_all == 0) throw_pile_off_patch(ring.cx, ring.cy);
     const kernels::PileRise rise = kernels::pile_rise(pile.volume_all, pile.volume_ahead, n_all,
                                                       sites.ahead, rule.area_per_sphere);
-    const double a = std::sqrt(ring.inner2);
-    const double strain_all = kernels::pile_strain_increment(rise.all, a);
-    const double strain_ahead = kernels::pile_strain_increment(rise.ahead, a);
+    const double inv_a = 1.0 / std::sqrt(ring.inner2);
+    const double strain_all = kernels::strain_increment(rise.all, inv_a);
+    const double strain_ahead = kernels::strain_increment(rise.ahead, inv_a);
     st.removed_volume += raise_sites(sites.inner, sites, surface, rule, rise.all,
                                      rise.all + rise.ahead, strain_all, strain_all + strain_ahead,
-                                     height, raised);
+                                     view);
     if (!l.open) {
         l = PileLedger{true, ring.cx, ring.cy, ring.inner2, ring.outer2, ring.ex, ring.ey,
                        0.0, 0.0, 0.0, 0.0};
@@ -318,31 +313,36 @@ inline bool ledger_within_reach(const RingSites& sites, const PileLedger& l, con
     return false;
 }
 
-// The reference driver's: ring sites on the surface arrays.
-struct SurfaceHeights {
+// The drivers' views of the ring's sites: z(e) and strain(e), site e's height and plastic
+// strain as the driver holds them, and raised(e, z) after each rise.
+// The reference driver's: the surface arrays.
+struct SurfaceSites {
     RingSites& sites;
     SurfaceArrays& sp;
-    double& operator()(std::size_t e) const { return sp.z[sites.sphere[e]]; }
+    double& z(std::size_t e) const { return sp.z[sites.sphere[e]]; }
+    double& strain(std::size_t e) const { return sp.plastic_strain[sites.sphere[e]]; }
+    static void raised(std::size_t, double) {}
 };
 
 // The fast driver's: a ring site in the working set rises there, one outside it on the surface
 // arrays, which marks the list stale (rebuilt in step 2, before any contact test) if the site has
 // come within the list's radius of its centre, where the list's promise (every sphere outside it
 // is farther than R + r_s + skin) would no longer hold.
-struct ListHeights {
+struct ListSites {
     RingSites& sites;
     NeighbourList& L;
     SurfaceArrays& sp;
-    double& operator()(std::size_t e) const {
+    double& z(std::size_t e) const {
         if (sites.mapped_at != L.builds) sites.map(L);
         const std::int32_t k = sites.slot[e];
         return k >= 0 ? L.z[k] : sp.z[sites.sphere[e]];
     }
-};
-struct ListRaised {
-    RingSites& sites;
-    NeighbourList& L;
-    void operator()(std::size_t e, double z) const {
+    // (after z(e), which maps the slots)
+    double& strain(std::size_t e) const {
+        const std::int32_t k = sites.slot[e];
+        return k >= 0 ? L.plastic_strain[k] : sp.plastic_strain[sites.sphere[e]];
+    }
+    void raised(std::size_t e, double z) const {
         if (sites.slot[e] >= 0) return;
         L.touch(sites.sphere[e]);
         const double dx = sites.x[e] - L.centre.x(), dy = sites.y[e] - L.centre.y(),

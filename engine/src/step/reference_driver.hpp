@@ -376,7 +376,7 @@ public:
     // Build-up's ledger applied (the end of a run: the surface complete with its pile).
     void settle_pile() {
         if (build_up_.pile_up)
-            apply_ledger(ring_sites_, surface_, state_, build_up_, heights(), no_hook);
+            apply_ledger(ring_sites_, surface_, state_, build_up_, ring_view());
     }
     std::int64_t list_builds() const { return 0; }
     double balance_error() const { return detail::balance_error(state_); }
@@ -413,7 +413,8 @@ private:
         response_.for_each_pending_move([&](std::int32_t i, double dzn, double dzs) {
             normal += dzn;
             scratch += dzs;
-            if (build_up_.removal) add_flow_strain(sp.plastic_strain[i], dzn + dzs, inv_a);
+            if (build_up_.removal)
+                sp.plastic_strain[i] += kernels::strain_increment(dzn + dzs, inv_a);
         });
         const Vec3& x = Body::centre(0);
         const kernels::WearStep ws = wear_step(Body::full_step_velocity(0), dt, Body::reach(0),
@@ -424,14 +425,13 @@ private:
     // Build-up, step 1: the last step's pile into the ledger; before the contact test: the
     // ledger onto the ring's sites if one could be within reach (build_up.hpp).
     WEARSIM_OUT_OF_LINE void pile_step() {
-        pile_into_ledger(ring_sites_, surface_, state_, build_up_, heights(), no_hook);
+        pile_into_ledger(ring_sites_, surface_, state_, build_up_, ring_view());
     }
     WEARSIM_OUT_OF_LINE void settle_pile_before_contacts() {
         if (ledger_within_reach(ring_sites_, state_.ledger, Body::centre(0), build_up_.reach))
-            apply_ledger(ring_sites_, surface_, state_, build_up_, heights(), no_hook);
+            apply_ledger(ring_sites_, surface_, state_, build_up_, ring_view());
     }
-    SurfaceHeights heights() { return {ring_sites_, surface_.spheres}; }
-    static void no_hook(std::size_t, double) {}
+    SurfaceSites ring_view() { return {ring_sites_, surface_.spheres}; }
     [[gnu::cold, gnu::noinline]] void record_step_pile(const StepSums&, double) {
         throw RunError("wear.build_up: not available with this body and surface response");
     }

@@ -526,7 +526,7 @@ private:
     WEARSIM_OUT_OF_LINE void pile_step(double)
         requires kSingle
     {
-        pile_into_ledger(ring_sites_, surface_, state_, build_up_, heights(), raised());
+        pile_into_ledger(ring_sites_, surface_, state_, build_up_, ring_view());
     }
     [[gnu::cold, gnu::noinline]] void pile_step(double) {
         throw RunError("wear.build_up: not available with a clump");
@@ -534,7 +534,7 @@ private:
     WEARSIM_OUT_OF_LINE void settle_pile_before_contacts() {
         if constexpr (kSingle)
             if (ledger_within_reach(ring_sites_, state_.ledger, state_.particle.x, build_up_.reach))
-                apply_ledger(ring_sites_, surface_, state_, build_up_, heights(), raised());
+                apply_ledger(ring_sites_, surface_, state_, build_up_, ring_view());
     }
 
 public:
@@ -542,12 +542,11 @@ public:
     void settle_pile() {
         if constexpr (kSingle)
             if (build_up_.pile_up)
-                apply_ledger(ring_sites_, surface_, state_, build_up_, heights(), raised());
+                apply_ledger(ring_sites_, surface_, state_, build_up_, ring_view());
     }
 
 private:
-    ListHeights heights() { return {ring_sites_, list_, surface_.spheres}; }
-    ListRaised raised() { return {ring_sites_, list_}; }
+    ListSites ring_view() { return {ring_sites_, list_, surface_.spheres}; }
 
     // Step 5 with build-up: the step's ring and displaced volumes (the flow's lane sums) and
     // each flowing site's strain.
@@ -555,14 +554,10 @@ private:
         requires kSingle
     {
         NeighbourList& L = list_;
-        SurfaceArrays& sp = surface_.spheres;
-        if (build_up_.removal) {
-            const double inv_a = 1.0 / std::sqrt(sums.patch_radius2);
-            for (std::int32_t k = 0; k < L.np; ++k)
-                if (L.contact[k] != 0.0)
-                    add_flow_strain(sp.plastic_strain[L.index[k]], L.dz_normal[k] + L.dz_scratch[k],
-                                    inv_a);
-        }
+        if (build_up_.removal)
+            kernels::add_flow_strains(L.np, L.contact.data(), L.dz_normal.data(),
+                                      L.dz_scratch.data(), 1.0 / std::sqrt(sums.patch_radius2),
+                                      L.plastic_strain.data());
         const Vec3& x = Body::centre(0);
         const kernels::WearStep ws = wear_step(Body::full_step_velocity(0), dt, Body::reach(0),
                                                surface_.area_per_sphere, k_.hardness,

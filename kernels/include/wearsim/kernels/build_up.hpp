@@ -16,6 +16,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
+
+#include "wearsim/kernels/batch.hpp"  // WEARSIM_RESTRICT
 
 namespace wearsim::kernels {
 
@@ -61,12 +64,24 @@ inline PileRise pile_rise(double volume_all, double volume_ahead, long n_all, lo
 }
 
 // The plastic strain of a site that moves by |dz| (down in the contact, up in the ring) under a
-// contact of radius a: the shear of the plastic zone, whose depth in the slip-line field is of
-// the order of the contact radius, d(eps) = |dz| / a. Summed over a site's moves, impact after
-// impact: a site under the centre of an indentation of depth h gathers h / a = a / (2 R), the
-// same order as Tabor's representative strain 0.2 a / R.
-inline double pile_strain_increment(double dz, double contact_radius) {
-    return std::abs(dz) / contact_radius;
+// contact of radius a (inv_a = 1 / a): the shear of the plastic zone, whose depth in the
+// slip-line field is of the order of the contact radius, d(eps) = |dz| / a. Summed over a site's
+// moves, impact after impact: a site under the centre of an indentation of depth h gathers
+// h / a = a / (2 R), the same order as Tabor's representative strain 0.2 a / R.
+inline double strain_increment(double dz, double inv_a) { return std::abs(dz) * inv_a; }
+
+// The same over a working set of n slots (engine/src/lattice/neighbour_list.hpp): each slot in
+// contact adds the strain of its move dz_normal + dz_scratch; one out of contact adds +0, which
+// leaves its strain as it is, so the loop has no branch and vectorises (inv_a may be infinite in
+// a step without flow, where the slots in contact have dz = 0: the increment is then not used).
+inline void add_flow_strains(std::int32_t n, const double* WEARSIM_RESTRICT contact,
+                             const double* WEARSIM_RESTRICT dz_normal,
+                             const double* WEARSIM_RESTRICT dz_scratch, double inv_a,
+                             double* WEARSIM_RESTRICT strain) {
+    for (std::int32_t k = 0; k < n; ++k) {
+        const double d = strain_increment(dz_normal[k] + dz_scratch[k], inv_a);
+        strain[k] += contact[k] != 0.0 ? d : 0.0;
+    }
 }
 
 // Removal (Hutchings 1981): a site above its start height whose accumulated plastic strain has
