@@ -1,4 +1,5 @@
-// Build-up and removal (wear.build_up = "pile_up", wear.removal = "critical_strain"; docs/model.md,
+// Build-up and removal (wear.build_up = "pile_up", wear.removal = "critical_strain", "cutting",
+// "cutting+critical_strain"; docs/model.md,
 // "Build-up and removal"): volume conservation, the two drivers against each other, the ring's
 // reach, removal's bookkeeping, saved states, and the default left as it was.
 #include <gtest/gtest.h>
@@ -76,10 +77,20 @@ TEST(BuildUp, ThePileIsMetByLaterContacts) {
 
 // The fast driver and the reference agree: the per-site numbers are the same functions, the
 // sums in another order (1e-12 relative, as the step-loop tests allow for impacts of this
-// length; measured 1e-16 to 1e-14).
-TEST(BuildUp, BothDriversAgree) {
-    const ImpactResult fast = wearsim::run_impact(fine_fig5(BuildUp::pile_up, StepLoop::neighbour_list));
-    const ImpactResult ref = wearsim::run_impact(fine_fig5(BuildUp::pile_up, StepLoop::reference));
+// length; measured 1e-16 to 1e-14); without removal and with both removals (eps_c low enough
+// that the strain removes, measured 42 % at 0.01 with critical_strain alone).
+class BuildUpDrivers : public ::testing::TestWithParam<Removal> {};
+TEST_P(BuildUpDrivers, BothDriversAgree) {
+    Scene s = fine_fig5(BuildUp::pile_up, StepLoop::neighbour_list);
+    s.model.removal = GetParam();
+    s.model.critical_strain = 0.01;
+    const ImpactResult fast = wearsim::run_impact(s);
+    s.execution.step_loop = StepLoop::reference;
+    const ImpactResult ref = wearsim::run_impact(s);
+    if (GetParam() != Removal::none) {
+        EXPECT_GT(ref.build_up->removed, 0.0);
+        EXPECT_NEAR(fast.build_up->removed, ref.build_up->removed, 1e-12 * ref.build_up->displaced);
+    }
     EXPECT_EQ(fast.steps, ref.steps);
     EXPECT_NEAR(fast.cor, ref.cor, 1e-12);
     EXPECT_NEAR(fast.build_up->displaced, ref.build_up->displaced, 1e-12 * ref.build_up->displaced);
@@ -105,6 +116,8 @@ TEST(BuildUp, BothDriversAgree) {
     }
     EXPECT_GT(compared, 100u);
 }
+INSTANTIATE_TEST_SUITE_P(BuildUp, BuildUpDrivers,
+                         ::testing::Values(Removal::none, Removal::cutting_and_critical_strain));
 
 // A sphere outside every contact and every ring never moves: on a patch, every sphere farther
 // from every contact point than the largest ring's outer radius stays at z0 exactly. The ring's
@@ -155,6 +168,38 @@ TEST(BuildUp, RemovalTakesOnlyPiledMaterial) {
         s.model.critical_strain = 0.05;
         const ImpactResult later = wearsim::run_impact(s);
         EXPECT_LT(later.build_up->removed, b.removed);
+    }
+}
+
+// Cutting: the lateral flow's volume (Eq. 5, a_s sum dz_x iL: the result's scratch part) leaves
+// as it flows, and nothing else: removed = the scratch part, to the rounding of summing the same
+// moves per step or per run (1e-12 relative, as above); at normal incidence there is no lateral
+// flow and nothing leaves. With the critical strain as well (eps_c = 0.01, low enough that it
+// removes) more leaves than the chip alone, and displaced - piled = removed still holds.
+TEST(BuildUp, CuttingRemovesTheLateralFlowsVolume) {
+    for (const StepLoop loop : {StepLoop::neighbour_list, StepLoop::reference}) {
+        Scene s = fine_fig5(BuildUp::pile_up, loop);
+        s.model.removal = Removal::cutting;
+        const ImpactResult r = wearsim::run_impact(s);
+        const auto& b = *r.build_up;
+        ASSERT_GT(r.wear_volume_scratch, 1e-3 * b.displaced);  // the oblique impact ploughs
+        EXPECT_NEAR(b.removed, r.wear_volume_scratch, 1e-12 * b.displaced);
+        EXPECT_NEAR(b.displaced - b.piled, b.removed, 1e-12 * b.displaced);
+        EXPECT_NEAR(r.wear_volume, b.removed, 1e-12 * b.displaced);
+
+        s.model.removal = Removal::cutting_and_critical_strain;
+        s.model.critical_strain = 0.01;
+        const ImpactResult both = wearsim::run_impact(s);
+        const auto& bb = *both.build_up;
+        EXPECT_GT(bb.removed, both.wear_volume_scratch * (1.0 + 1e-6));
+        EXPECT_NEAR(bb.displaced - bb.piled, bb.removed, 1e-12 * bb.displaced);
+
+        s.model.removal = Removal::cutting;
+        s.impact.angle = 90.0 * wearsim::test::kDeg;
+        const ImpactResult normal = wearsim::run_impact(s);
+        EXPECT_GT(normal.build_up->displaced, 0.0);
+        EXPECT_EQ(normal.wear_volume_scratch, 0.0);
+        EXPECT_EQ(normal.build_up->removed, 0.0);
     }
 }
 

@@ -42,6 +42,9 @@ enum class Removal {
     none,             // never: with pile_up the volume is conserved
     critical_strain,  // a piled site whose accumulated plastic strain reaches wear.critical_strain
                       // loses what stands above its start height (Hutchings 1981)
+    cutting,          // the lateral flow's volume leaves as a chip instead of piling up ahead
+                      // (Finnie 1960's micro-cutting)
+    cutting_and_critical_strain,  // both: cutting and deformation wear (Bitter 1963)
 };
 
 // The surface's elastic response beyond each sphere's own contact (docs/model.md, "Elastic
@@ -128,11 +131,18 @@ inline constexpr std::array<RegisteredModel<BuildUp>, 2> kBuildUps{{
      "scratch a lip (docs/model.md, Build-up and removal)"},
 }};
 
-inline constexpr std::array<RegisteredModel<Removal>, 2> kRemovals{{
+inline constexpr std::array<RegisteredModel<Removal>, 4> kRemovals{{
     {Removal::none, "none", "nothing leaves the surface"},
     {Removal::critical_strain, "critical_strain",
      "a piled site whose accumulated plastic strain reaches wear.critical_strain loses the "
      "material above its start height (Hutchings 1981; needs wear.build_up = \"pile_up\")"},
+    {Removal::cutting, "cutting",
+     "the volume of the lateral flow (Eq. 5: what the particle's leading face sweeps along the "
+     "surface) leaves as a chip instead of piling up ahead (Finnie 1960; needs wear.build_up = "
+     "\"pile_up\")"},
+    {Removal::cutting_and_critical_strain, "cutting+critical_strain",
+     "both: the lateral flow's chip leaves, and piled sites leave at wear.critical_strain "
+     "(cutting and deformation wear, Bitter 1963)"},
 }};
 
 inline constexpr std::array<RegisteredModel<SurfaceElasticity>, 2> kElasticities{{

@@ -782,7 +782,10 @@ const std::vector<Field>& fields() {
                                [](const Scene& s) { return s.model.removal == Removal::none; })},
         {"wear.critical_strain", optional,
          echoed_unless_default(quantity_of(&S::model, &ModelSpec::critical_strain, D::dimensionless),
-                               [](const Scene& s) { return s.model.removal == Removal::none; })},
+                               [](const Scene& s) {
+                                   return s.model.removal != Removal::critical_strain &&
+                                          s.model.removal != Removal::cutting_and_critical_strain;
+                               })},
         {"run.step_loop", optional, model_of(&S::execution, &ExecutionSpec::step_loop, kStepLoops)},
         {"run.rotation", optional, model_of(&S::execution, &ExecutionSpec::rotation, kRotations)},
         {"run.energy_balance", optional, boolean_of(&S::execution, &ExecutionSpec::energy_balance)},

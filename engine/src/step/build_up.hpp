@@ -41,7 +41,8 @@ namespace wearsim::detail {
 // The scene's build-up and removal, as the step needs them.
 struct BuildUpRule {
     bool pile_up = false;
-    bool removal = false;
+    bool removal = false;  // by critical strain (Removal::critical_strain and the combination)
+    bool cutting = false;  // the lateral flow's volume leaves (Removal::cutting and the combination)
     double critical_strain = 0;  // eps_c
     double spacing = 0;          // d
     double area_per_sphere = 0;  // a_s
@@ -49,7 +50,10 @@ struct BuildUpRule {
 
     explicit BuildUpRule(const Scene& scene)
         : pile_up(scene.model.build_up == BuildUp::pile_up),
-          removal(scene.model.removal == Removal::critical_strain),
+          removal(scene.model.removal == Removal::critical_strain ||
+                  scene.model.removal == Removal::cutting_and_critical_strain),
+          cutting(scene.model.removal == Removal::cutting ||
+                  scene.model.removal == Removal::cutting_and_critical_strain),
           critical_strain(scene.model.critical_strain),
           spacing(scene.surface.spacing),
           area_per_sphere(kernels::lattice_area_per_sphere(scene.surface.spacing)),
@@ -271,8 +275,11 @@ void pile_into_ledger(RingSites& sites, Surface& surface, RunState& st, const Bu
     sites.list_ring(surface, ring, view);
     const long n_all = sites.members;
     if (n_all == 0) throw_pile_off_patch(ring.cx, ring.cy);
-    const kernels::PileRise rise = kernels::pile_rise(pile.volume_all, pile.volume_ahead, n_all,
-                                                      sites.ahead, rule.area_per_sphere);
+    // (cutting: the lateral flow's volume leaves as the step's chip)
+    const double chip = rule.cutting ? pile.volume_ahead : 0.0;
+    st.removed_volume += chip;
+    const kernels::PileRise rise = kernels::pile_rise(
+        pile.volume_all, pile.volume_ahead - chip, n_all, sites.ahead, rule.area_per_sphere);
     const double inv_a = 1.0 / std::sqrt(ring.inner2);
     const double strain_all = kernels::strain_increment(rise.all, inv_a);
     const double strain_ahead = kernels::strain_increment(rise.ahead, inv_a);
