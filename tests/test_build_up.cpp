@@ -10,6 +10,7 @@
 
 #include "paper_scenes.hpp"
 #include "wearsim/impact.hpp"
+#include "wearsim/scratch.hpp"
 #include "wearsim/stream.hpp"
 
 namespace {
@@ -201,6 +202,35 @@ TEST(BuildUp, CuttingRemovesTheLateralFlowsVolume) {
         EXPECT_EQ(normal.wear_volume_scratch, 0.0);
         EXPECT_EQ(normal.build_up->removed, 0.0);
     }
+}
+
+// A scratch with build-up reports its volumes and its net loss rate: the paper's Fig. 10
+// indenter (R = 1 cm, H = 1.7 GPa, mu_a = 0.25) at 5 kN over 2 mm of the unbounded paper
+// lattice, cutting: displaced - piled = removed to rounding; what leaves is the lateral flow's
+// chip, so the removed rate is positive and below the rate of the whole flow (wear_rate).
+TEST(BuildUp, ScratchReportsItsNetLoss) {
+    Scene s;
+    s.projectile.radius = 0.01;
+    s.projectile.density = 8000;
+    s.surface.hardness = 1.7e9;
+    s.surface.shear_hardness_ratio = 0.25;
+    s.run.dt = 1e-6;
+    s.indentation.emplace();
+    s.indentation->dt = 2e-6;
+    s.scratch.emplace();
+    s.scratch->loads = {5000};
+    s.scratch->distance = 2e-3;
+    s.model.build_up = BuildUp::pile_up;
+    s.model.removal = Removal::cutting;
+    const wearsim::ScratchStudy study = wearsim::run_scratch_study(s, 1);
+    ASSERT_EQ(study.scratches.size(), 1u);
+    const wearsim::ScratchResult& r = study.scratches[0];
+    ASSERT_TRUE(r.build_up);
+    const auto& b = *r.build_up;
+    EXPECT_GT(b.removed, 0.0);
+    EXPECT_NEAR(b.displaced - b.piled, b.removed, 1e-12 * b.displaced);
+    EXPECT_GT(r.removed_rate, 0.0);
+    EXPECT_LT(r.removed_rate, r.wear_rate);
 }
 
 // With the elastic half-space (the reference driver's HalfSpace response): a normal impact of

@@ -66,6 +66,12 @@ struct ScratchResult {
     double area_vertical = 0, area_lateral = 0;  // means of A_V,LB and A_L,LB [m^2]
     double contact_area = 0;              // A_z: mean contacts x a_s (Sec. 3.1) [m^2]
     double wear_volume_added = 0;         // during the scratch [m^3]
+    // With wear.build_up (docs/model.md, Build-up and removal): the surface's volumes at the
+    // end of the scratch (the indentation's included), and the removed volume per distance over
+    // the fit window, the net loss rate (wear_rate is then the rate of the flow's displaced
+    // volume, of which the pile holds what was not removed) [m^3/m].
+    std::optional<BuildUpVolumes> build_up;
+    double removed_rate = 0;
     double energy_balance_error = 0;      // |imbalance| / max(E_0, W_ext), worst step
     // How well the lattice resolves the groove over the fit window (engine/src/model/resolution.hpp
     // scratch_resolution_of; docs/accuracy.md, "Resolution of a scratch"); the error is of WV/x

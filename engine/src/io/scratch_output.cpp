@@ -47,7 +47,7 @@ std::string scratch_summary_json(const Scene& scene, const ScratchStudy& study) 
         {"wall_time", in.wall_time}};
     Json list = Json::array();
     for (const ScratchResult& r : study.scratches) {
-        list.push_back({{"load", r.load},
+        Json one = {{"load", r.load},
                         {"wear_rate", r.wear_rate},
                         {"wear_rate_r_squared", r.wear_rate_r_squared},
                         {"fit_from", r.fit_from},
@@ -63,7 +63,14 @@ std::string scratch_summary_json(const Scene& scene, const ScratchStudy& study) 
                         {"resolution", resolution_json(r.resolution)},
                         {"steps", r.steps},
                         {"dt", r.dt},
-                        {"wall_time", r.wall_time}});
+                        {"wall_time", r.wall_time}};
+        if (r.build_up)  // wear.build_up (docs/model.md, Build-up and removal)
+            one["build_up"] = {{"displaced_volume", r.build_up->displaced},
+                               {"piled_volume", r.build_up->piled},
+                               {"removed_volume", r.build_up->removed},
+                               {"max_pile_height", r.build_up->max_pile_height},
+                               {"removed_rate", r.removed_rate}};
+        list.push_back(std::move(one));
     }
     j["scratch"] = list;
     const ShearHardnessFit& h = study.shear_hardness;

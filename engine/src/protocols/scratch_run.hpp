@@ -261,8 +261,10 @@ ScratchResult run_scratch_in(const Scene& scene, const SavedState& start) {
         // the contact patch's largest radius^2 since the last sample, per sample (resolution)
         std::vector<double> patch2;
         double patch2_since = 0;
+        std::vector<double> removed;  // st.removed_volume per sample (build-up's removed_rate)
         auto record = [&](const detail::StepSums& sums) {
             patch2.push_back(patch2_since);
+            removed.push_back(st.removed_volume);
             patch2_since = 0;
             ScratchSample s;
             s.step = st.step;
@@ -329,6 +331,11 @@ ScratchResult run_scratch_in(const Scene& scene, const SavedState& start) {
         const Line line = fit_line(x.data() + b, wv.data() + b, e - b);
         res.wear_rate = line.slope;
         res.wear_rate_r_squared = line.r_squared;
+        if (scene.model.build_up != BuildUp::none) {
+            const DisplacedVolumes v = displaced_volumes(run.surface, site_order(run.surface));
+            res.build_up = BuildUpVolumes{v.displaced, v.piled, st.removed_volume, v.highest};
+            res.removed_rate = fit_line(x.data() + b, removed.data() + b, e - b).slope;
+        }
         const double count = static_cast<double>(e - b);
         double contacts = 0;
         for (std::size_t i = b; i < e; ++i) {
