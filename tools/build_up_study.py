@@ -127,12 +127,16 @@ def lattice_sets(rs):
 
 
 def model_sets(variant):
-    """variant: "none", "pile_up" or ("removal", eps_c)."""
+    """variant: "none", "pile_up", ("removal", eps_c) (critical_strain), ("cutting",) or
+    ("cutting+critical_strain", eps_c)."""
     if variant == "none":
         return ['wear.build_up="none"']
     if variant == "pile_up":
         return ['wear.build_up="pile_up"']
-    return ['wear.build_up="pile_up"', 'wear.removal="critical_strain"',
+    if variant[0] == "cutting":
+        return ['wear.build_up="pile_up"', 'wear.removal="cutting"']
+    removal = "critical_strain" if variant[0] == "removal" else variant[0]
+    return ['wear.build_up="pile_up"', 'wear.removal="%s"' % removal,
             "wear.critical_strain=%r" % variant[1]]
 
 
@@ -423,15 +427,17 @@ def scratch(a, runner, T, results, checks):
 # ---- 3. streams ------------------------------------------------------------------------------
 
 def stream_run(a, runner, name, rs_um, impacts, speed, angle, eps, results_rows):
-    """A stream with pile_up + critical_strain; run.start_gap doubled (up to 3 times) when an
-    impact starts inside a pile (the step-1 energy error)."""
+    """A stream with pile_up + critical_strain at eps_c = eps (or the model_sets variant eps,
+    a tuple); run.start_gap doubled (up to 3 times) when an impact starts inside a pile (the
+    step-1 energy error)."""
+    variant = eps if isinstance(eps, tuple) else ("removal", eps)
     gap = a.start_gap
     for attempt in range(4):
         sets = ['surface.sphere_radius=%r' % (rs_um * 1e-6), 'surface.spacing=%r' % (2.4 * rs_um * 1e-6),
                 'run.dt="auto"', "stream.impacts=%d" % impacts,
                 'stream.area=["%g mm", "%g mm"]' % (a.stream_area, a.stream_area),
                 'stream.speed="%g m/s"' % speed, 'stream.angle="%g deg"' % angle,
-                'run.start_gap="%g um"' % gap] + model_sets(("removal", eps))
+                'run.start_gap="%g um"' % gap] + model_sets(variant)
         s = runner.run("%s_gap%g" % (name, gap), STREAM["scene"], sets)
         if "_error" in s and "at step 1" in s["_error"] and attempt < 3:
             gap *= 2
@@ -634,6 +640,144 @@ def streams(a, runner, T, results, checks):
     results["verdict"] = rows
 
 
+# ---- 5. cutting ------------------------------------------------------------------------------
+
+CCS = ("cutting+critical_strain", DEFAULT_EPS)
+CUT = ("cutting",)
+
+
+def cutting_streams(a, runner, T, results, checks):
+    """Streams with wear.removal = "cutting+critical_strain" (eps_c 0.2): the lateral flow's
+    chip leaves as it flows (Finnie), piled sites at the critical strain (Hutchings); erosion
+    value against angle on a ladder of lattices, its Richardson limit per angle, the velocity
+    exponent and incubation at 30 and 90 deg, the split between the two mechanisms (cutting
+    alone), and the verdict against issue 26's anchors."""
+    T.add("## 5. Cutting and deformation: wear.removal = \"cutting+critical_strain\" (Fig. 5 "
+          "particle, 35 m/s, %g mm x %g mm, %d impacts, eps_c %g)\n" % (
+              a.stream_area, a.stream_area, a.cut_impacts, DEFAULT_EPS))
+    got, S = [], {}
+
+    def run(rs, v, ang, variant=CCS, n=None):
+        key = (rs, v, ang, variant[0])
+        if key not in S:
+            tag = "cut" if variant == CUT else "ccs"
+            S[key] = stream_run(a, runner, "cutting/%s_rs%g_v%g_a%g" % (tag, rs, v, ang), rs,
+                                n or a.cut_impacts, v, ang, variant, got)
+            o = S[key]
+            checks.append(("error" not in o and math.isfinite(o["ev"]),
+                           "cutting stream %s: %s" % (key, o.get("error", "ok"))))
+        return S[key]
+
+    def ev(o):
+        return o["late_ev"] if "error" not in o else NAN
+
+    rungs = a.cut_rungs
+    for rs in rungs:
+        for ang in a.cut_angles:
+            run(rs, 35.0, ang)
+    for rs in a.cut_fine_rungs:
+        for ang in a.cut_fine_angles:
+            run(rs, 35.0, ang)
+    for ang in a.cut_angles:
+        run(a.cut_split_rs, 35.0, ang, CUT)
+    for ang in a.cut_speed_angles:
+        for v in a.cut_speeds:
+            run(a.cut_speed_rs, v, ang)
+
+    # erosion value against angle per lattice, and the limit per angle
+    T.add("### Erosion value against angle (removed volume per erodent mass over the stream's "
+          "second half, mm^3/g), per lattice, and its Richardson limit\n")
+    all_rungs = sorted(set(rungs) | set(a.cut_fine_rungs), reverse=True)
+    rows, limits = [], {}
+    for ang in a.cut_angles:
+        vals = [ev(S[(rs, 35.0, ang, CCS[0])]) * MM3_PER_G if (rs, 35.0, ang, CCS[0]) in S else NAN
+                for rs in all_rungs]
+        lim, order, mark = richardson2(vals)
+        limits[ang] = (lim, order, mark)
+        whole = S[(rungs[-1], 35.0, ang, CCS[0])]
+        rows.append(["%g" % ang] + [fmt(x) for x in vals] +
+                    ["%s (order %s%s)" % (fmt(lim), fmt(order, 3), ", " + mark if mark else ""),
+                     verdict(vals, lim, order, mark),
+                     fmt(whole["ev"] * MM3_PER_G) if "error" not in whole else "-"])
+    T.table(["angle [deg]"] + ["r_s %g um" % r for r in all_rungs] +
+            ["limit", "ladder", "whole stream, r_s %g um" % rungs[-1]], rows)
+    T.add("(Rungs not run at an angle are `-`; the limit is that of the three finest rungs run.)\n")
+
+    # the angle curve's shape per lattice and at the limit
+    T.add("### The angle curve's shape\n")
+    rows = []
+    shape = {}
+    for label, curve in [("r_s %g um" % rs, {ang: ev(S[(rs, 35.0, ang, CCS[0])]) for ang in a.cut_angles})
+                         for rs in rungs] + [("limit (where it exists)", {
+                             ang: (limits[ang][0] / MM3_PER_G if limits[ang][2] in ("", "const") else NAN)
+                             for ang in a.cut_angles})]:
+        fin = [(x, e) for x, e in curve.items() if math.isfinite(e)]
+        if not fin:
+            continue
+        amax, emax = max(fin, key=lambda p: p[1])
+        if not emax > 0:
+            continue
+        r90 = curve.get(90.0, NAN) / emax if emax > 0 else NAN
+        r15 = curve.get(15.0, NAN) / emax if emax > 0 else NAN
+        shape[label] = (amax, r90)
+        rows.append([label, "%g" % amax, fmt(r90, 3), fmt(r15, 3),
+                     ", ".join("%g" % x for x, _ in fin)])
+    T.table(["curve", "angle of maximum [deg]", "E90 / Emax", "E15 / Emax", "angles with a value"], rows)
+
+    # the two mechanisms
+    T.add("### What leaves by which mechanism (r_s %g um): cutting alone against cutting + "
+          "critical strain\n" % a.cut_split_rs)
+    rows = []
+    for ang in a.cut_angles:
+        c, b = S[(a.cut_split_rs, 35.0, ang, CUT[0])], S[(a.cut_split_rs, 35.0, ang, CCS[0])]
+        rows.append(["%g" % ang, fmt(ev(c) * MM3_PER_G), fmt(ev(b) * MM3_PER_G),
+                     fmt(ev(c) / ev(b), 3) if ev(b) > 0 else "-",
+                     fmt(b["share_flow"] * 100, 3) if "error" not in b else "-"])
+    T.table(["angle [deg]", "EV, cutting [mm^3/g]", "EV, cutting + critical strain [mm^3/g]",
+             "cutting's share", "removed / displaced per impact, 2nd half [%]"], rows)
+
+    # speed
+    T.add("### Velocity exponent and incubation (r_s %g um)\n" % a.cut_speed_rs)
+    rows, expo = [], {}
+    for ang in a.cut_speed_angles:
+        os_ = [S[(a.cut_speed_rs, v, ang, CCS[0])] for v in a.cut_speeds]
+        evs = [ev(o) for o in os_]
+        n = fit_power(a.cut_speeds, evs)
+        inc = [o.get("first_removal", -1) if "error" not in o else -1 for o in os_]
+        ninc = fit_power(a.cut_speeds, [float(i) if i > 0 else NAN for i in inc])
+        expo[ang] = (n, ninc)
+        rows.append(["%g" % ang, ", ".join("%g" % v for v in a.cut_speeds),
+                     ", ".join(fmt(e * MM3_PER_G, 3) for e in evs), fmt(n, 3),
+                     ", ".join(str(i) for i in inc), fmt(ninc, 3)])
+    T.table(["angle [deg]", "speeds [m/s]", "EV, 2nd half [mm^3/g]", "exponent n",
+             "impacts before 1st removal", "incubation exponent"], rows)
+
+    # verdict
+    T.add("### Verdict against issue 26's anchors (cutting + critical strain, eps_c %g)\n" % DEFAULT_EPS)
+    rows = []
+    for label, (amax, r90) in shape.items():
+        lo, hi = ANCHORS["angle"]
+        rows.append(["angle of maximum erosion, %s" % label, "20-30 deg (Hutchings); 34.7 DNV, 36.3 Oka",
+                     "%g deg" % amax, "yes" if lo <= amax <= 37.5 else "no"])
+        rows.append(["E90 / Emax, %s" % label, "1/3 (Hutchings) to 0.74 (Oka)", fmt(r90, 3),
+                     "yes" if ANCHORS["ratio90"][0] * 0.9 <= r90 <= ANCHORS["ratio90"][1] else "no"])
+    for ang, (n, ninc) in expo.items():
+        rows.append(["velocity exponent, %g deg" % ang, "2.3-2.9 (3 Hutchings)", fmt(n, 3),
+                     "yes" if 2.3 <= n <= 3.0 else "no"])
+        rows.append(["incubation impacts ~ V^k, %g deg" % ang, "k = -2", fmt(ninc, 3),
+                     "yes" if math.isfinite(ninc) and -2.5 <= ninc <= -1.5 else "no"])
+    o90 = S.get((rungs[-1], 35.0, 90.0, CCS[0]), {})
+    if "share_limit" in o90:
+        sh = o90["share_limit"]
+        rows.append(["removed share of the displaced volume at 90 deg (r_s %g um)" % rungs[-1], "0.5-3 %",
+                     "%s %% of m V^2 / 2H" % fmt(sh * 100, 3), "yes" if 0.005 <= sh <= 0.03 else "no"])
+    T.table(["observation", "ductile metals", "model", "reproduced"], rows)
+    results["cutting"] = dict(
+        streams={"%g|%g|%g|%s" % k: {kk: vv for kk, vv in o.items() if kk != "cum"} for k, o in S.items()},
+        limits={"%g" % k: v for k, v in limits.items()}, shape=shape,
+        exponents={"%g" % k: v for k, v in expo.items()}, verdict=rows)
+
+
 def long_streams(a, runner, T, results, checks):
     """Longer streams at 90 deg (eps_c 0.2): the streams of 200 impacts at the lower speeds are
     still speeding up at their end, so their second half overstates the velocity exponent."""
@@ -680,7 +824,7 @@ def main():
     ap.add_argument("--wearsim", default=os.path.join(REPO, "build", "bin", "wearsim"))
     ap.add_argument("--out", default="out/build_up")
     ap.add_argument("--quick", action="store_true")
-    ap.add_argument("--parts", default="ladders,scratch,streams,long")
+    ap.add_argument("--parts", default="ladders,scratch,streams,long,cutting")
     ap.add_argument("--fig5-rungs", type=floats, default=[100, 50, 25, 12.5, 6.25, 3.125])
     ap.add_argument("--fig4-rungs", type=floats, default=[100, 50, 25, 12.5])
     ap.add_argument("--aims", type=int, default=2, help="aims per Fig. 5 rung")
@@ -701,6 +845,15 @@ def main():
     ap.add_argument("--long-speeds", type=floats, default=[20, 35], help="m/s, at 90 deg")
     ap.add_argument("--long-impacts", type=int, default=600)
     ap.add_argument("--start-gap", type=float, default=80.0, help="um (the scene's is 10)")
+    ap.add_argument("--cut-rungs", type=floats, default=[50, 25, 12.5], help="um")
+    ap.add_argument("--cut-angles", type=floats, default=[15, 22.5, 30, 37.5, 45, 60, 75, 90])
+    ap.add_argument("--cut-impacts", type=int, default=200)
+    ap.add_argument("--cut-fine-rungs", type=floats, default=[6.25], help="um")
+    ap.add_argument("--cut-fine-angles", type=floats, default=[30, 90])
+    ap.add_argument("--cut-split-rs", type=float, default=25.0, help="um")
+    ap.add_argument("--cut-speed-rs", type=float, default=12.5, help="um")
+    ap.add_argument("--cut-speeds", type=floats, default=[20, 35, 60])
+    ap.add_argument("--cut-speed-angles", type=floats, default=[30, 90])
     a = ap.parse_args()
     if a.quick:
         a.fig5_rungs, a.fig4_rungs, a.aims, a.ladder_eps = [200, 100, 50], [400, 200, 100], 1, [0.05]
@@ -709,6 +862,8 @@ def main():
         a.stream_speeds, a.stream_speed_angles, a.stream_eps_angles = [20, 35], [90], [90]
         a.stream_ladder_rungs, a.stream_ladder_impacts = [], 0
         a.long_speeds, a.long_impacts = [20], 30
+        a.cut_rungs, a.cut_angles, a.cut_impacts = [200, 100, 50], [30, 90], 20
+        a.cut_fine_rungs, a.cut_split_rs, a.cut_speed_rs, a.cut_speeds = [], 100.0, 100.0, [20, 35]
     os.makedirs(a.out, exist_ok=True)
     runner, T, results, checks = Runner(a.wearsim, a.out), Tables(), {}, []
     t0 = time.time()
@@ -721,6 +876,8 @@ def main():
         streams(a, runner, T, results, checks)
     if "long" in parts:
         long_streams(a, runner, T, results, checks)
+    if "cutting" in parts:
+        cutting_streams(a, runner, T, results, checks)
     bad = [m for ok, m in checks if not ok]
     T.add("%d runs, %.0f s of CPU in runs made or resumed (wall %.0f s this time); %d checks, %d failed" % (
         runner.runs, runner.cpu, time.time() - t0, len(checks), len(bad)))
