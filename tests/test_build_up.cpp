@@ -233,6 +233,58 @@ TEST(BuildUp, ScratchReportsItsNetLoss) {
     EXPECT_LT(r.removed_rate, r.wear_rate);
 }
 
+// A clump's ring is around its spheres in contact (build_up.hpp record_clump_pile). A clump of
+// one sphere at its centre of mass gets the sphere's ring (the box of one centre is the
+// centre, its velocity the body's), so it piles as the sphere does: the same volumes to the
+// 1e-12 to which the one-sphere clump gives the sphere's wear (tests/test_clump.cpp).
+TEST(BuildUp, OneSphereClumpPilesAsTheSphere) {
+    for (const StepLoop loop : {StepLoop::neighbour_list, StepLoop::reference}) {
+        Scene sphere = fine_fig5(BuildUp::pile_up, loop);
+        sphere.execution.rotation = wearsim::Rotation::always;  // (a clump always spins)
+        sphere.model.removal = Removal::cutting_and_critical_strain;
+        sphere.model.critical_strain = 0.01;
+        Scene one = sphere;
+        one.projectile.shape = "one_sphere.csv";
+        one.projectile.spheres = {{0.0, 0.0, 0.0, sphere.projectile.radius}};
+        const ImpactResult a = wearsim::run_impact(sphere), b = wearsim::run_impact(one);
+        ASSERT_TRUE(a.build_up && b.build_up);
+        const auto &x = *a.build_up, &y = *b.build_up;
+        EXPECT_GT(x.removed, 0.0);
+        EXPECT_NEAR(y.displaced, x.displaced, 1e-12 * x.displaced);
+        EXPECT_NEAR(y.piled, x.piled, 1e-12 * x.displaced);
+        EXPECT_NEAR(y.removed, x.removed, 1e-12 * x.displaced);
+        EXPECT_NEAR(y.max_pile_height, x.max_pile_height, 1e-12 * x.max_pile_height);
+        EXPECT_NEAR(b.cor, a.cor, 1e-12);
+    }
+}
+
+// A tilted, spinning dimer (two spheres of 1.5 mm) with pile_up and both removals: volume kept
+// to rounding, and both drivers give the same steps and volumes (1e-12, as above).
+TEST(BuildUp, DimerInBothDrivers) {
+    Scene s = fine_fig5(BuildUp::pile_up, StepLoop::neighbour_list);
+    s.projectile.shape = "dimer";
+    s.projectile.radius = 1.5e-3;
+    s.projectile.orientation_axis = {1, 1, 0};
+    s.projectile.orientation_angle = 0.6;
+    s.projectile.spin = {300, -500, 200};
+    s.model.removal = Removal::cutting_and_critical_strain;
+    s.model.critical_strain = 0.01;
+    const ImpactResult fast = wearsim::run_impact(s);
+    s.execution.step_loop = StepLoop::reference;
+    const ImpactResult ref = wearsim::run_impact(s);
+    ASSERT_TRUE(fast.build_up && ref.build_up);
+    const auto &f = *fast.build_up, &r = *ref.build_up;
+    EXPECT_GT(r.displaced, 0.0);
+    EXPECT_GT(r.piled, 0.0);
+    EXPECT_NEAR(r.displaced - r.piled, r.removed, 1e-12 * r.displaced);
+    EXPECT_EQ(fast.steps, ref.steps);
+    EXPECT_NEAR(f.displaced, r.displaced, 1e-12 * r.displaced);
+    EXPECT_NEAR(f.piled, r.piled, 1e-12 * r.displaced);
+    EXPECT_NEAR(f.removed, r.removed, 1e-12 * r.displaced);
+    EXPECT_NEAR(fast.cor, ref.cor, 1e-12);
+    EXPECT_LT(ref.energy_balance_error, 1e-3);
+}
+
 // With the elastic half-space (the reference driver's HalfSpace response): a normal impact of
 // the half-space study's (R = 1 cm rigid, E = 100 GPa, H = 1 GPa, V = 5 V_y, d = 72 um) conserves
 // volume with the pile and closes its energy balance as the half-space alone does (1 %).

@@ -247,11 +247,6 @@ static void validate_build_up(const Scene& scene) {
     require(std::isfinite(m.critical_strain) && m.critical_strain > 0.0, "wear.critical_strain",
             [&] { return number(m.critical_strain); },
             [] { return std::string("a finite plastic strain > 0 (dimensionless)"); });
-    if (m.build_up == BuildUp::none) return;
-    require(!detail::is_clump(scene), "wear.build_up", quoted(kBuildUps, m.build_up), [&] {
-        return "\"none\" with a clump projectile (projectile.shape = " +
-               detail::quote(scene.projectile.shape) + "): the pile-up of a clump is not built yet";
-    });
 }
 
 std::vector<std::string> scene_warnings(const Scene& scene) {

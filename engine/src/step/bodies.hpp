@@ -103,10 +103,14 @@ public:
     // the depth of its lowest point below the sphere tops now [m]
     double depth() const { return rs_ - lowest_; }
     // no contact is possible any more once the bounding sphere is above every sphere top (no
-    // sphere is ever above r_s: wear only lowers them); with v_z > 0 it only rises
+    // sphere centre is ever above the surface's top, 0 unless build-up raised one); with
+    // v_z > 0 it only rises
     bool clear_of_surface() const {
-        return state_.particle.x.z() - body_.bounding > rs_;
+        return state_.particle.x.z() - body_.bounding > rs_ + *top_;
     }
+    // The surface whose top bounds the sphere centres (the drivers' constructors tell it).
+    void watch_top(const double& top) { top_ = &top; }
+    double top() const { return *top_; }
     const Eigen::Quaterniond& orientation() const { return q_; }
     const Eigen::Vector3d& angular_momentum() const { return L_; }
 
@@ -150,6 +154,8 @@ protected:
     Eigen::Vector3d L_;
     std::vector<Eigen::Vector3d> xk_, vk_;  // clump spheres' centres and velocities (half step)
     double lowest_ = INFINITY;
+    static constexpr double kFlat = 0.0;
+    const double* top_ = &kFlat;  // the surface's top (Surface::top)
 
 private:
     void update_positions() {

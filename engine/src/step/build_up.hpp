@@ -46,7 +46,6 @@ struct BuildUpRule {
     double critical_strain = 0;  // eps_c
     double spacing = 0;          // d
     double area_per_sphere = 0;  // a_s
-    double reach = 0;            // r = R_p + r_s
 
     explicit BuildUpRule(const Scene& scene)
         : pile_up(scene.model.build_up == BuildUp::pile_up),
@@ -56,8 +55,7 @@ struct BuildUpRule {
                   scene.model.removal == Removal::cutting_and_critical_strain),
           critical_strain(scene.model.critical_strain),
           spacing(scene.surface.spacing),
-          area_per_sphere(kernels::lattice_area_per_sphere(scene.surface.spacing)),
-          reach(scene.projectile.radius + scene.surface.sphere_radius) {}
+          area_per_sphere(kernels::lattice_area_per_sphere(scene.surface.spacing)) {}
 
     kernels::PileRing ring(const PendingPile& p) const {
         return kernels::pile_ring(p.cx, p.cy, p.contact_radius2, spacing, p.ex, p.ey);
@@ -87,6 +85,47 @@ inline void record_pile(RunState& st, const BuildUpRule& rule, double px, double
     const double step = 0.125 * rule.spacing;
     const double a = std::ceil((std::sqrt(patch_radius2) + shift) / step) * step;
     const auto e = pile_direction(ws.ex, ws.ey);
+    st.pile = PendingPile{cx, cy, a * a, e[0], e[1], rule.area_per_sphere * sum_normal,
+                          rule.area_per_sphere * sum_scratch};
+}
+
+// Step 5 of a clump (RigidClump): its spheres in contact as one contact region. The centre c is
+// the midpoint of the box of their horizontal centres, on the d/4 grid; the inner radius a
+// bounds every contact's distance from c: the farthest of those centres from c plus the step's
+// largest distance of a contact from its clump sphere (patch_radius2), rounded up to d/8; the
+// direction is the horizontal full-step velocity of the clump sphere with the most contacts (the
+// lowest k of a tie). Every input is the same in both drivers (no sum in contact order).
+// contacts(k): clump sphere k's contacts in the step. (Right for one contact region, the
+// usual case; two regions far apart share one wide ring.)
+template <class Body, class Contacts>
+void record_clump_pile(RunState& st, const BuildUpRule& rule, const Body& body,
+                       Contacts&& contacts, double patch_radius2, double sum_normal,
+                       double sum_scratch) {
+    constexpr double kInf = std::numeric_limits<double>::infinity();
+    double x0 = kInf, x1 = -kInf, y0 = kInf, y1 = -kInf;
+    std::size_t lead = 0;
+    std::int64_t most = 0;
+    for (std::size_t k = 0; k < body.spheres(); ++k) {
+        const auto n = static_cast<std::int64_t>(contacts(k));
+        if (n == 0) continue;
+        const Vec3& xk = body.centre(k);
+        x0 = std::min(x0, xk.x()), x1 = std::max(x1, xk.x());
+        y0 = std::min(y0, xk.y()), y1 = std::max(y1, xk.y());
+        if (n > most) most = n, lead = k;
+    }
+    if (most == 0) return;  // (no contact, no flow)
+    const double cx = rule.snap(0.5 * (x0 + x1)), cy = rule.snap(0.5 * (y0 + y1));
+    double far = 0.0;
+    for (std::size_t k = 0; k < body.spheres(); ++k) {
+        if (contacts(k) == 0) continue;
+        const double dx = body.centre(k).x() - cx, dy = body.centre(k).y() - cy;
+        far = std::max(far, std::sqrt(dx * dx + dy * dy));
+    }
+    const double step = 0.125 * rule.spacing;
+    const double a = std::ceil((std::sqrt(patch_radius2) + far) / step) * step;
+    const Vec3 v = body.full_step_velocity(lead);
+    const double vh = std::sqrt(v.x() * v.x() + v.y() * v.y());
+    const auto e = pile_direction(vh > 0.0 ? v.x() / vh : 0.0, vh > 0.0 ? v.y() / vh : 0.0);
     st.pile = PendingPile{cx, cy, a * a, e[0], e[1], rule.area_per_sphere * sum_normal,
                           rule.area_per_sphere * sum_scratch};
 }

@@ -226,16 +226,18 @@ public:
         state_.pending = pending;
     }
 
-    // f(sphere, dz iV, dz_x iL) for each move of the last wear evaluation, in contact order (a
-    // single body: build-up, build_up.hpp).
+    // f(sphere, dz iV, dz_x iL) for each move of the last wear evaluation, body sphere by body
+    // sphere in contact order (build-up, build_up.hpp).
     template <class F>
-    void for_each_pending_move(F&& f) const
-        requires kSingle
-    {
-        const ContactBuffers& cb = *wear_[0];
-        for (std::int64_t c = 0; c < state_.pending; ++c)
-            f(cb.sphere[c], cb.dz_normal[c], cb.dz_scratch[c]);
+    void for_each_pending_move(F&& f) const {
+        for (std::size_t k = 0; k < body_.spheres(); ++k) {
+            const ContactBuffers& cb = *wear_[k];
+            const std::int64_t n = kSingle ? state_.pending : pending_[k];
+            for (std::int64_t c = 0; c < n; ++c) f(cb.sphere[c], cb.dz_normal[c], cb.dz_scratch[c]);
+        }
     }
+    // Body sphere k's contacts in the last contact pass (build-up's clump ring).
+    std::size_t contacts_of(std::size_t k) const { return force_[k]->sphere.size(); }
 
     // The wear still to apply (PendingWear) of a single body: the last step's contacts in
     // contact order.
@@ -346,7 +348,9 @@ public:
                     ContactBuffers* buffers, const BodyArgs&... body)
         : Body(scene, state, body...),
           response_(scene, surface, laws, state, static_cast<const Body&>(*this), buffers),
-          state_(state), surface_(surface), build_up_(scene), k_(scene) {}
+          state_(state), surface_(surface), build_up_(scene), k_(scene) {
+        if constexpr (!Body::single) Body::watch_top(surface_.top);
+    }
 
     // One step, n -> n+1 (the sequence of the header).
     template <class Motion>
@@ -416,19 +420,27 @@ private:
             if (build_up_.removal)
                 sp.plastic_strain[i] += kernels::strain_increment(dzn + dzs, inv_a);
         });
-        const Vec3& x = Body::centre(0);
-        const kernels::WearStep ws = wear_step(Body::full_step_velocity(0), dt, Body::reach(0),
-                                               surface_.area_per_sphere, k_.hardness,
-                                               k_.shear_hardness);
-        record_pile(state_, build_up_, x.x(), x.y(), sums.patch_radius2, ws, normal, scratch);
+        if constexpr (Body::single) {
+            const Vec3& x = Body::centre(0);
+            const kernels::WearStep ws = wear_step(Body::full_step_velocity(0), dt, Body::reach(0),
+                                                   surface_.area_per_sphere, k_.hardness,
+                                                   k_.shear_hardness);
+            record_pile(state_, build_up_, x.x(), x.y(), sums.patch_radius2, ws, normal, scratch);
+        } else {
+            record_clump_pile(state_, build_up_, static_cast<const Body&>(*this),
+                              [&](std::size_t k) { return response_.contacts_of(k); },
+                              sums.patch_radius2, normal, scratch);
+        }
     }
     // Build-up, step 1: the last step's pile into the ledger; before the contact test: the
     // ledger onto the ring's sites if one could be within reach (build_up.hpp).
     WEARSIM_OUT_OF_LINE void pile_step() {
         pile_into_ledger(ring_sites_, surface_, state_, build_up_, ring_view());
     }
+    // (the body's reach about its centre: R_p + r_s, a clump's bounding R_b + r_s)
     WEARSIM_OUT_OF_LINE void settle_pile_before_contacts() {
-        if (ledger_within_reach(ring_sites_, state_.ledger, Body::centre(0), build_up_.reach))
+        if (ledger_within_reach(ring_sites_, state_.ledger, state_.particle.x,
+                                Body::bounding_reach()))
             apply_ledger(ring_sites_, surface_, state_, build_up_, ring_view());
     }
     SurfaceSites ring_view() { return {ring_sites_, surface_.spheres}; }

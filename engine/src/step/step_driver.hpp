@@ -167,15 +167,16 @@ public:
     // sphere that had no contact in the last step (no spring to clear) and has no candidate
     // within its reach would find nothing and change nothing: it is left out, and in flight
     // with it the search and the flow rule of the whole step. A centre higher than r_k above
-    // the sphere centres' plane (no sphere is ever above it: wear only lowers them) has none
-    // (the contact test's dz = z_k - z_i >= z_k > r_k), so that needs no list either (nor its
-    // rebuilds); else the list says (masked_any_within: the contact test alone, a fraction of
-    // the contact law's cost).
+    // the surface's top (no sphere centre is ever above it: 0 unless build-up raised one) has
+    // none (the contact test's dz = z_k - z_i >= z_k - top > r_k), so that needs no list either
+    // (nor its rebuilds); else the list says (masked_any_within: the contact test alone, a
+    // fraction of the contact law's cost).
     bool prepare(Surface& surface) {
         const std::size_t K = body_.spheres();
         bool any_pass = false;
         for (std::size_t k = 0; k < K; ++k) {
-            active_[k] = !(body_.centre(k).z() > body_.reach(k) && contacts_[k] == 0);
+            const bool above = body_.centre(k).z() > body_.reach(k) + surface.top;
+            active_[k] = !(above && contacts_[k] == 0);
             any_pass = any_pass || active_[k];
         }
         if (!any_pass) return false;
@@ -193,6 +194,8 @@ public:
         return any_pass;
     }
     bool active(std::size_t k) const { return active_[k]; }
+    // Clump sphere k's contacts in the last contact pass (0 if it was left out).
+    int contacts(std::size_t k) const { return contacts_[k]; }
 
     // Pass k's columns; each pass reads the spheres' wear velocities of step 1 (the contact
     // loop clears them off its own contacts).
@@ -280,7 +283,9 @@ private:
         const std::size_t K = body_.spheres();
         carried_.clear();
         carried_springs_.clear();
-        if (L.built)
+        // (from any working set there is: one that build-up's rises made stale, built = false,
+        // still holds the last step's contacts)
+        if (L.np > 0)
             for (std::int32_t j = 0; j < L.np; ++j) {
                 if (L.contact[j] == 0.0) continue;
                 carried_.emplace_back(L.index[j], static_cast<std::int32_t>(carried_.size()));
@@ -337,6 +342,7 @@ public:
         : Body(scene, state, body...), k_(scene), laws_(laws), surface_(surface), state_(state),
           list_(list), set_(static_cast<const Body&>(*this), state, list), build_up_(scene) {
         if (build_up_.pile_up) list_.track_slots = true;  // (the ring sites' slots)
+        if constexpr (!kSingle) Body::watch_top(surface_.top);
     }
 
     // One step, n -> n+1 (the sequence of the header).
@@ -523,26 +529,20 @@ private:
 
     // Build-up (build_up.hpp), step 1: the last step's pile into the ledger; before the contact
     // test: the ledger onto the ring's sites if one could be within reach.
-    WEARSIM_OUT_OF_LINE void pile_step(double)
-        requires kSingle
-    {
+    WEARSIM_OUT_OF_LINE void pile_step(double) {
         pile_into_ledger(ring_sites_, surface_, state_, build_up_, ring_view());
     }
-    [[gnu::cold, gnu::noinline]] void pile_step(double) {
-        throw RunError("wear.build_up: not available with a clump");
-    }
+    // (the body's reach about its centre: R_p + r_s, a clump's bounding R_b + r_s)
     WEARSIM_OUT_OF_LINE void settle_pile_before_contacts() {
-        if constexpr (kSingle)
-            if (ledger_within_reach(ring_sites_, state_.ledger, state_.particle.x, build_up_.reach))
-                apply_ledger(ring_sites_, surface_, state_, build_up_, ring_view());
+        if (ledger_within_reach(ring_sites_, state_.ledger, state_.particle.x,
+                                Body::bounding_reach()))
+            apply_ledger(ring_sites_, surface_, state_, build_up_, ring_view());
     }
 
 public:
     // The ledger's rises applied (the end of a run: the surface complete with its pile).
     void settle_pile() {
-        if constexpr (kSingle)
-            if (build_up_.pile_up)
-                apply_ledger(ring_sites_, surface_, state_, build_up_, ring_view());
+        if (build_up_.pile_up) apply_ledger(ring_sites_, surface_, state_, build_up_, ring_view());
     }
 
 private:
@@ -550,23 +550,24 @@ private:
 
     // Step 5 with build-up: the step's ring and displaced volumes (the flow's lane sums) and
     // each flowing site's strain.
-    WEARSIM_OUT_OF_LINE void record_step_pile(const StepSums& sums, double dt)
-        requires kSingle
-    {
+    WEARSIM_OUT_OF_LINE void record_step_pile(const StepSums& sums, double dt) {
         NeighbourList& L = list_;
         if (build_up_.removal)
             kernels::add_flow_strains(L.np, L.contact.data(), L.dz_normal.data(),
                                       L.dz_scratch.data(), 1.0 / std::sqrt(sums.patch_radius2),
                                       L.plastic_strain.data());
-        const Vec3& x = Body::centre(0);
-        const kernels::WearStep ws = wear_step(Body::full_step_velocity(0), dt, Body::reach(0),
-                                               surface_.area_per_sphere, k_.hardness,
-                                               k_.shear_hardness);
-        record_pile(state_, build_up_, x.x(), x.y(), sums.patch_radius2, ws, pending_.normal,
-                    pending_.scratch);
-    }
-    [[gnu::cold, gnu::noinline]] void record_step_pile(const StepSums&, double) {
-        throw RunError("wear.build_up: not available with a clump");
+        if constexpr (kSingle) {
+            const Vec3& x = Body::centre(0);
+            const kernels::WearStep ws = wear_step(Body::full_step_velocity(0), dt, Body::reach(0),
+                                                   surface_.area_per_sphere, k_.hardness,
+                                                   k_.shear_hardness);
+            record_pile(state_, build_up_, x.x(), x.y(), sums.patch_radius2, ws, pending_.normal,
+                        pending_.scratch);
+        } else {
+            record_clump_pile(state_, build_up_, static_cast<const Body&>(*this),
+                              [&](std::size_t k) { return set_.contacts(k); }, sums.patch_radius2,
+                              pending_.normal, pending_.scratch);
+        }
     }
 
     const StepConstants k_;
