@@ -106,7 +106,8 @@ void BM_contact_cost(benchmark::State& state) {
 BENCHMARK(BM_contact_cost)->ArgName("scene")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Build-up's cost (wear.build_up, docs/build_up_study.md, "Cost"): the same impact with build-up
-// 0 = none (the paper model), 1 = pile_up, 2 = pile_up with removal at eps_c = 0.05, on the
+// 0 = none (the paper model), 1 = pile_up, 2 = pile_up with removal at eps_c = 0.05, 3 = pile_up
+// with cutting and the critical strain at its default 0.2 (the study's streams), on the
 // lattices where the pile is resolved: scene 0 = Fig. 5 at r_s = 25 um, 1 = Fig. 4 at r_s = 50 um
 // (both unbounded, dt = "auto"). The goal: pile_up at most 1.3 times none.
 //   build/bench/wearsim_bench --benchmark_filter=BM_build_up --benchmark_repetitions=5
@@ -123,9 +124,10 @@ void BM_build_up(benchmark::State& state) {
         s.model.removal = wearsim::Removal::critical_strain;
         s.model.critical_strain = 0.05;
     }
+    if (state.range(1) == 3) s.model.removal = wearsim::Removal::cutting_and_critical_strain;
     run(state, s);
 }
-BENCHMARK(BM_build_up)->ArgNames({"scene", "build_up"})->ArgsProduct({{0, 1}, {0, 1, 2}})
+BENCHMARK(BM_build_up)->ArgNames({"scene", "build_up"})->ArgsProduct({{0, 1}, {0, 1, 2, 3}})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // What each compile-time specialisation of the fast loop saves (engine/src/step/step_driver.hpp),
