@@ -36,6 +36,26 @@ inline Scene fig5_oblique(double angle_deg = 45.0, double speed = 35.0, double m
     return s;
 }
 
+// Fig. 10 (scene C of the LAMMPS anchor): the paper's indenter (R = 1 cm, 8 g/cm^3) and surface
+// (H = 1.7 GPa, mu_a = 0.25, the paper's patch), indented at 2 us steps to 5 kN, then scratched
+// at 0.2 m/s over `distance` [m] with dt = 1 us.
+inline Scene fig10_scratch(double distance) {
+    Scene s;
+    s.projectile.radius = 0.01;
+    s.projectile.density = 8000;
+    s.surface.hardness = 1.7e9;
+    s.surface.shear_hardness_ratio = 0.25;
+    s.surface.rows = 179;  // the paper's patch
+    s.surface.columns = 28;
+    s.run.dt = 1e-6;
+    s.indentation.emplace();
+    s.indentation->dt = 2e-6;
+    s.scratch.emplace();
+    s.scratch->loads = {5000};
+    s.scratch->distance = distance;
+    return s;
+}
+
 // A rigid steel-like sphere (R = 1 cm, 8000 kg/m^3) hitting head-on a surface of E = 200 GPa,
 // nu = 0.3 (E* = 219.8 GPa), unbounded, frictionless, with the half-space on.
 inline Scene half_space_impact(double spacing, double speed, double hardness) {

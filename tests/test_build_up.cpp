@@ -209,17 +209,9 @@ TEST(BuildUp, CuttingRemovesTheLateralFlowsVolume) {
 // lattice, cutting: displaced - piled = removed to rounding; what leaves is the lateral flow's
 // chip, so the removed rate is positive and below the rate of the whole flow (wear_rate).
 TEST(BuildUp, ScratchReportsItsNetLoss) {
-    Scene s;
-    s.projectile.radius = 0.01;
-    s.projectile.density = 8000;
-    s.surface.hardness = 1.7e9;
-    s.surface.shear_hardness_ratio = 0.25;
-    s.run.dt = 1e-6;
-    s.indentation.emplace();
-    s.indentation->dt = 2e-6;
-    s.scratch.emplace();
-    s.scratch->loads = {5000};
-    s.scratch->distance = 2e-3;
+    Scene s = wearsim::test::fig10_scratch(2e-3);
+    s.surface.rows.reset();
+    s.surface.columns.reset();
     s.model.build_up = BuildUp::pile_up;
     s.model.removal = Removal::cutting;
     const wearsim::ScratchStudy study = wearsim::run_scratch_study(s, 1);

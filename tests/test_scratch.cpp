@@ -14,6 +14,7 @@
 #include <string>
 
 #include "model/resolution.hpp"
+#include "paper_scenes.hpp"
 #include "wearsim/error.hpp"
 #include "wearsim/scene_file.hpp"
 #include "wearsim/scratch.hpp"
@@ -24,22 +25,7 @@ namespace {
 std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
 
 // Scene C of the LAMMPS anchor: the paper's indenter and surface, scratch at 0.2 m/s.
-wearsim::Scene scene_c(double distance) {
-    wearsim::Scene s;
-    s.projectile.radius = 0.01;
-    s.projectile.density = 8000;
-    s.surface.hardness = 1.7e9;
-    s.surface.shear_hardness_ratio = 0.25;
-    s.surface.rows = 179;  // the paper's patch
-    s.surface.columns = 28;
-    s.run.dt = 1e-6;
-    s.indentation.emplace();
-    s.indentation->dt = 2e-6;
-    s.scratch.emplace();
-    s.scratch->loads = {5000};
-    s.scratch->distance = distance;
-    return s;
-}
+wearsim::Scene scene_c(double distance) { return wearsim::test::fig10_scratch(distance); }
 
 std::map<std::string, double> anchor() {
     std::ifstream in(std::string(WEARSIM_TEST_DATA) + "/lammps_anchor_scratch.csv");
