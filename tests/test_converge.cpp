@@ -210,20 +210,10 @@ TEST(AutoTimeStep, FineLatticeRuleMeetsTheTolerance) {
 // The Fig. 10 scratch (tests: 10 mm at 5 and 21 kN, fit 5-10 mm; docs/accuracy.md: 30 mm, fit 10-30 mm):
 // dt = "auto" is 1.58 us, set by the indenter's frequency on its contacts at 21 kN.
 wearsim::Scene fig10_short(double distance, std::array<double, 2> window) {
-    wearsim::Scene s;
-    s.projectile.radius = 0.01;
-    s.projectile.density = 8000;
-    s.surface.hardness = 1.7e9;
-    s.surface.shear_hardness_ratio = 0.25;
-    s.surface.rows = 179;  // the paper's patch
-    s.surface.columns = 28;
+    wearsim::Scene s = wearsim::test::fig10_scratch(distance);
     s.run.dt.reset();
-    s.indentation.emplace();
-    s.indentation->dt = 2e-6;
     s.indentation->aim = {-40e-3, 0.0};
-    s.scratch.emplace();
     s.scratch->loads = {5000, 21000};
-    s.scratch->distance = distance;
     s.scratch->fit_window = window;
     return s;
 }
