@@ -24,7 +24,8 @@ add_executable(wearsim_tests
   test_rigid_body.cpp
   test_clump.cpp
   test_build_up.cpp
-  test_erosion_laws.cpp)
+  test_erosion_laws.cpp
+  test_adaptive_dt.cpp)
 target_link_libraries(wearsim_tests PRIVATE wearsim::wearsim wearsim_internal GTest::gtest_main)
 target_compile_options(wearsim_tests PRIVATE ${WEARSIM_CODEGEN_FLAGS})  # the library's (WEARSIM_ARCH)
 target_compile_definitions(wearsim_tests PRIVATE
@@ -41,7 +42,8 @@ target_compile_definitions(wearsim_tests PRIVATE
 # Entries are gtest suites (Suite matches Suite.*, */Suite.* and Suite/*) or test patterns.
 set(WEARSIM_UNIT_TESTS Kernels Simd Lattice GridVsBruteForce HertzClosedForm text RigidBody
   HalfSpace scene_units scene_file scene_overrides scene_validate scene_echo scene_output
-  scene_kind sweep_spec sweep_plan sweep_aims BadCorpus LammpsAnchorData ErosionLaws)
+  scene_kind sweep_spec sweep_plan sweep_aims BadCorpus LammpsAnchorData ErosionLaws
+  AdaptiveStepKernel)
 set(WEARSIM_VALIDATION_TESTS LammpsAnchor LammpsClump ScratchAnchor ScratchLoads Fig4Ratio
   Fig5Oblique sweep_paper_claims StabilityMatrix SampledStabilityMatrix
   AutoStepOnTheStabilityMatrix ResolutionLadder AutoTimeStep

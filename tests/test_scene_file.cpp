@@ -250,7 +250,12 @@ TEST(scene_file, WordsRigidAndAuto) {
 
     auto e = parse_error(with_line("dt", "dt = \"automatic\""));
     EXPECT_EQ(e.key(), "run.dt");
-    EXPECT_NE(what(e).find("or \"auto\""), std::string::npos) << what(e);
+    EXPECT_NE(what(e).find("\"auto\" or \"adaptive\""), std::string::npos) << what(e);
+    s = wearsim::parse_scene(with_line("dt", "dt = \"adaptive\""));
+    EXPECT_FALSE(s.run.dt.has_value());
+    EXPECT_TRUE(s.run.dt_adaptive);
+    s = wearsim::parse_scene(with_line("dt", "dt = \"10 ns\""));
+    EXPECT_FALSE(s.run.dt_adaptive);
     e = parse_error(with_line("density", "density = \"2500 kg/m^3\"\nyoungs_modulus = \"stiff\""));
     EXPECT_EQ(e.key(), "projectile.youngs_modulus");
     EXPECT_NE(what(e).find("or \"rigid\""), std::string::npos) << what(e);

@@ -85,6 +85,9 @@ struct ImpactSpec {
 
 struct RunSpec {
     std::optional<double> dt;                 // time step [s]; empty: "auto" (see auto_time_step)
+    // run.dt = "adaptive" (dt empty): an impact's step follows its state, step by step
+    // (kernels/adaptive_step.hpp; docs/accuracy.md, "dt = adaptive"). Impacts only.
+    bool dt_adaptive = false;
     double start_gap = 10e-6;                 // particle bottom above the sphere tops at t=0 [m]
     std::int64_t max_steps = 20'000'000;      // step cap: a run that has not ended stops with an error
     int history_every = 1;                    // record one history sample every N steps

@@ -192,11 +192,15 @@ double quantity_from_text(std::string_view text_in, Dimension dim, std::string_v
 }
 
 // A TOML value -> SI: a string with a unit, or a bare number (SI). `word`, if given, is the one
-// word the key also accepts ("rigid", "auto"); it is handled by the caller, named here.
+// word the key also accepts ("rigid", "auto"); it is handled by the caller, named here (and
+// `word2`, a second word: run.dt's "adaptive").
 double quantity(const toml::node& n, Dimension dim, std::string_view key,
-                std::string_view word = {}) {
+                std::string_view word = {}, std::string_view word2 = {}) {
     std::string what = describe(dim);
-    if (!word.empty()) what += ", or " + quote(word);
+    if (!word2.empty())
+        what += ", " + quote(word) + " or " + quote(word2);
+    else if (!word.empty())
+        what += ", or " + quote(word);
     if (const auto* s = n.as_string())
         return quantity_from_text(s->get(), dim, key, /*unit_required=*/true, what);
     if (n.is_number()) {
@@ -541,20 +545,25 @@ Conversion spacing_of(double SurfaceSpec::*member, bool with_auto) {
             }};
 }
 
-// run.dt: a time, or "auto" (auto_time_step()).
+// run.dt: a time, "auto" (auto_time_step()) or "adaptive" (RunSpec::dt_adaptive).
 Conversion time_or_auto() {
-    return {describe(Dimension::time) + ", or \"auto\"",
+    return {describe(Dimension::time) + ", \"auto\" or \"adaptive\"",
             [](Scene& s, const toml::node& n, std::string_view key) {
-                if (is_word(n, "auto"))
+                s.run.dt_adaptive = false;
+                if (is_word(n, "auto")) {
                     s.run.dt.reset();
-                else
-                    s.run.dt = quantity(n, Dimension::time, key, "auto");
+                } else if (is_word(n, "adaptive")) {
+                    s.run.dt.reset();
+                    s.run.dt_adaptive = true;
+                } else {
+                    s.run.dt = quantity(n, Dimension::time, key, "auto", "adaptive");
+                }
             },
             [](const Scene& s, toml::table& t, const std::string& name) {
                 if (s.run.dt)
                     put(t, name, *s.run.dt);
                 else
-                    put(t, name, std::string_view("auto"));
+                    put(t, name, std::string_view(s.run.dt_adaptive ? "adaptive" : "auto"));
             }};
 }
 

@@ -8,6 +8,7 @@
 #include "wearsim/kernels/contact.hpp"
 #include "wearsim/kernels/wear.hpp"
 #include "wearsim/scene.hpp"
+#include "model/adaptive_step.hpp"
 #include "model/clump.hpp"
 #include "model/normal_laws.hpp"
 
@@ -230,5 +231,28 @@ double particle_mass(const Scene& s) {
 }
 
 double time_step(const Scene& s) { return s.run.dt ? *s.run.dt : auto_time_step(s); }
+
+// dt = "adaptive" (docs/accuracy.md, "dt = adaptive"): the terms of impact_time_step above, each
+// times the impact speed, so that kernels::adaptive_time_step divides them by the current speeds.
+kernels::AdaptiveStepBounds detail::adaptive_step_bounds(const Scene& s) {
+    const ContactMaterial cm = contact_material(s);
+    return detail::with_normal_evaluator(s, cm, [&](const auto& normal) {
+        kernels::AdaptiveStepBounds b;
+        b.contact_time_step = normal.contact_time(particle_mass(s), s.impact.speed) / 1000.0;
+        b.lateral_weight = std::sqrt(2.0 * plastic_penetration(s) / s.projectile.radius);
+        kernels::AdaptiveStepState first;  // the particle at its first contact
+        first.vz = -s.impact.speed * std::sin(s.impact.angle);
+        // (a normal impact, within 1e-12 of pi/2, starts with no horizontal velocity:
+        // step/dispatch.hpp is_normal_impact)
+        const bool normal_impact = std::abs(s.impact.angle - kPi / 2) < 1e-12;
+        first.vh = normal_impact ? 0.0 : s.impact.speed * std::cos(s.impact.angle);
+        b.first_flow_speed = kernels::adaptive_flow_speed(first, b.lateral_weight);
+        b.flow_length = s.run.tolerance / impact_flow_error_constant(s) *
+                        normal.overlap_at(flow_force(s)) / s.impact.speed * b.first_flow_speed;
+        b.travel = 0.05 * s.surface.sphere_radius;
+        b.omega_dt = std::sqrt(s.run.tolerance);
+        return b;
+    });
+}
 
 }  // namespace wearsim

@@ -465,6 +465,34 @@ static void validate_run(const RunSpec& r) {
                         "under-resolved)"; });
 }
 
+// run.dt = "adaptive" (kernels/adaptive_step.hpp): where it is built. Its rule is derived for a
+// sphere's impact on the local-contact lattice; a scratch drives the indenter at a set speed
+// (dt = "auto" is already its flow term at that speed); a stream's impacts would run, but its
+// checkpoint and waves are not checked with it yet; a clump or the half-space would need bounds
+// of their own (a clump's lowest point turns; the half-space has no flow overlap). A sweep of an
+// impact scene runs each case as an impact, so it takes "adaptive" as it is.
+static void validate_adaptive_dt(const Scene& scene) {
+    const auto adaptive = [] { return std::string("\"adaptive\""); };
+    switch (scene.kind()) {
+    case SceneKind::impact: break;
+    case SceneKind::scratch:
+        throw InputError("run.dt", adaptive(),
+                         "a time or \"auto\" in a scratch scene (\"adaptive\" steps impacts only)");
+    case SceneKind::stream:
+        throw InputError("run.dt", adaptive(),
+                         "a time or \"auto\" in a stream scene (\"adaptive\" steps single "
+                         "impacts only so far)");
+    }
+    require(!detail::is_clump(scene), "run.dt", adaptive, [] {
+        return std::string("a time or \"auto\" for a clump (\"adaptive\" steps a sphere's "
+                           "impact only so far)");
+    });
+    require(scene.model.elasticity == SurfaceElasticity::none, "run.dt", adaptive, [] {
+        return std::string("a time or \"auto\" with surface.elasticity = \"half_space\" "
+                           "(\"adaptive\" steps the local contacts only so far)");
+    });
+}
+
 const char* scene_kind_name(SceneKind kind) {
     switch (kind) {
     case SceneKind::impact: return "impact";
@@ -549,6 +577,7 @@ void validate(const Scene& scene) {
     case SceneKind::stream: validate_stream(scene); validate_run(scene.run); break;
     }
     if (s.sphere_radius_auto) validate_auto_lattice(scene);  // (needs the rest valid)
+    if (!scene.run.dt && scene.run.dt_adaptive) validate_adaptive_dt(scene);
     if (scene.model.elasticity == SurfaceElasticity::half_space) {
         const auto name = [] { return std::string("\"half_space\""); };
         switch (scene.kind()) {

@@ -12,6 +12,7 @@
 #include <optional>
 #include <sstream>
 
+#include "model/adaptive_step.hpp"
 #include "model/clump.hpp"
 #include "model/resolution.hpp"
 #include "step/bodies.hpp"
@@ -40,7 +41,12 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
                        std::vector<std::int32_t>* touched, HistoryObserver* history,
                        double max_travel = std::numeric_limits<double>::infinity()) {
     const auto t_start = std::chrono::steady_clock::now();
-    const double dt = time_step(scene);
+    // run.dt = "adaptive": each step's dt from the state the last one left (next_dt below); a
+    // time or "auto": one dt for the whole impact.
+    const bool adaptive = adaptive_time_step_on(scene);
+    const kernels::AdaptiveStepBounds bounds =
+        adaptive ? adaptive_step_bounds(scene) : kernels::AdaptiveStepBounds{};
+    double dt = time_step(scene);
     const double rs = scene.surface.sphere_radius;
     // r = R_p + r_s: contact distance; a clump's lowest point touches at this COM height
     const double reach = touch_height(scene);
@@ -64,9 +70,29 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
     st.energy.kinetic_translational = kernels::kinetic_energy(p.mass, p.v.x(), p.v.y(), p.v.z());
     st.initial_energy = st.energy.total();
 
+    // The adaptive step from the state at the end of a step (or at t = 0: free flight): a pure
+    // function of the particle, the step's contact counts and stiffness, and whether the impact
+    // has touched yet, so both loops, any thread and a resumed run choose the same steps.
+    const auto next_dt = [&](const StepSums& sums, bool touched_yet) {
+        kernels::AdaptiveStepState a;
+        a.vz = p.v.z();
+        a.vh = std::sqrt(p.v.x() * p.v.x() + p.v.y() * p.v.y());
+        a.omega = std::sqrt(sums.stiffness / p.mass);
+        a.gap = p.x.z() - reach - surface.top;
+        a.before_first_contact = !touched_yet;
+        a.contacts = sums.contacts;
+        a.flowing_vertical = sums.flowing_vertical;
+        a.flowing_lateral = sums.flowing_lateral;
+        return kernels::adaptive_time_step(bounds, a);
+    };
+    if (adaptive) dt = next_dt(StepSums{}, false);
+    double dt_min = dt;  // the adaptive run's shortest step (ImpactResult::dt)
+    double first_contact_time = 0, last_contact_time = 0;  // (adaptive) start, end of contact
+
     // A particle that moves more than a tenth of a sphere radius per step could pass between
-    // contacts before the contact law sees them.
-    if (scene.impact.speed * dt > 0.1 * rs) {
+    // contacts before the contact law sees them. (The adaptive step keeps the travel a step
+    // makes in contact to 0.05 r_s, and in flight ends every step above the sphere tops.)
+    if (!adaptive && scene.impact.speed * dt > 0.1 * rs) {
         std::ostringstream m;
         m << "the particle moves " << scene.impact.speed * dt * 1e6 << " um per step, more "
           << "than a tenth of surface.sphere_radius: it could pass through contacts; use a time "
@@ -95,7 +121,7 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
     auto sample = [&](const StepSums& sums) {
         HistorySample h;
         h.step = st.step;
-        h.time = static_cast<double>(st.step) * dt;
+        h.time = adaptive ? st.time : static_cast<double>(st.step) * dt;
         for (int k = 0; k < 3; ++k) {
             h.position[k] = p.x[k];
             h.velocity[k] = p.v[k];
@@ -119,7 +145,8 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
     const std::int64_t surface_every = history ? history->surface_every() : 0;
     auto surface_sample = [&] {
         stepper.finish();
-        history->on_surface(st.step, static_cast<double>(st.step) * dt, snapshot(surface));
+        history->on_surface(st.step, adaptive ? st.time : static_cast<double>(st.step) * dt,
+                            snapshot(surface));
     };
     if (surface_every > 0) surface_sample();
 
@@ -154,8 +181,12 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         res.counters.contacts += sums.contacts;
         res.counters.candidates += sums.candidates;
         if (sums.contacts > 0) {
-            if (first_contact < 0) first_contact = st.step;
+            if (first_contact < 0) {
+                first_contact = st.step;
+                first_contact_time = st.time - dt;
+            }
             last_contact = st.step;
+            last_contact_time = st.time;
         }
         if (sums.contacts > 0 && !in_contact) ++res.contact_intervals;  // a spinning clump can
         in_contact = sums.contacts > 0;                                // come down again
@@ -178,6 +209,10 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         if (history && (done || st.step % scene.run.history_every == 0)) sample(sums);
         if (surface_every > 0 && (done || st.step % surface_every == 0)) surface_sample();
         if (done) break;
+        if (adaptive) {
+            dt = next_dt(sums, first_contact >= 0);
+            dt_min = std::min(dt_min, dt);
+        }
     }
 
     stepper.settle_pile();  // build-up's rises still in its ledger (step/build_up.hpp)
@@ -213,7 +248,10 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         res.rebound_angular_momentum = {L.x(), L.y(), L.z()};
     }
     res.contact_time =
-        first_contact < 0 ? 0.0 : static_cast<double>(last_contact - first_contact + 1) * dt;
+        first_contact < 0 ? 0.0
+        : adaptive        ? last_contact_time - first_contact_time
+                          : static_cast<double>(last_contact - first_contact + 1) * dt;
+    if (adaptive) res.dt = dt_min;
     for (int k = 0; k < 3; ++k) {
         res.rebound_velocity[k] = p.v[k];
         res.rebound_angular_velocity[k] = p.w[k];

@@ -307,6 +307,7 @@ ConvergeStudy run_convergence(const Scene& input, const ConvergeOptions& o) {
 std::vector<AutoStepCheck> check_auto_time_step(const Scene& scene, ConvergeOptions o) {
     Scene s = scene;
     s.run.dt.reset();
+    s.run.dt_adaptive = false;  // the check of "auto"
     o.resolution_levels = 0;
     if (o.dt_levels < 3)
         throw InputError("--dt-levels", std::to_string(o.dt_levels),
