@@ -105,6 +105,19 @@ void BM_contact_cost(benchmark::State& state) {
 }
 BENCHMARK(BM_contact_cost)->ArgName("scene")->Arg(0)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 
+// run.dt = "auto" against "adaptive" (docs/accuracy.md, "dt = adaptive"): the Fig. 5 impact on
+// the paper's lattice (scene 0) and at r_s = 7.8 um (scene 1, BM_contact_cost's scene 1), with
+// dt 0 = "auto", 1 = "adaptive"; steps_per_impact and wear_volume_mm3 say what the time bought.
+//   build/bench/wearsim_bench --benchmark_filter=BM_impact_dt --benchmark_repetitions=3
+void BM_impact_dt(benchmark::State& state) {
+    wearsim::Scene s = state.range(0) == 0 ? fig5_scene() : refined(fig5_scene(), 250e-6 / 32, 5e-3, 2.5e-3);
+    s.run.dt.reset();
+    s.run.dt_adaptive = state.range(1) == 1;
+    run(state, s);
+}
+BENCHMARK(BM_impact_dt)->ArgNames({"scene", "adaptive"})->ArgsProduct({{0, 1}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+
 // Build-up's cost (wear.build_up, docs/build_up_study.md, "Cost"): the same impact with build-up
 // 0 = none (the paper model), 1 = pile_up, 2 = pile_up with removal at eps_c = 0.05, on the
 // lattices where the pile is resolved: scene 0 = Fig. 5 at r_s = 25 um, 1 = Fig. 4 at r_s = 50 um
