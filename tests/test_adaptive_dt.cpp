@@ -70,11 +70,15 @@ TEST(AdaptiveStepKernel, EachStateByHand) {
     // flow: w = sqrt(6^2 + (0.1 * 8)^2)
     s.flowing_vertical = 1;
     EXPECT_DOUBLE_EQ(adaptive_time_step(b, s), 2e-9 / std::sqrt(36.0 + 0.64));
-    // flowing laterally while moving up: only the lateral part, w = 0.8
+    // flowing laterally while moving up: only the lateral part, w = 0.1 * 20
     s.vz = 2;
+    s.vh = 20;
     s.flowing_vertical = 0;
     s.flowing_lateral = 2;
-    EXPECT_DOUBLE_EQ(adaptive_time_step(b, s), 2e-9 / 0.8);
+    EXPECT_DOUBLE_EQ(adaptive_time_step(b, s), 2e-9 / 2.0);
+    // ... but w at least kappa w_0 = 1: the step at most 1 / kappa times the first contact's
+    s.vh = 8;
+    EXPECT_DOUBLE_EQ(adaptive_time_step(b, s), 2e-9 / 1.0);
     // unloading: moving up, nothing flowing: the travel bound 1e-6 / |v| binds
     s.flowing_lateral = 0;
     EXPECT_DOUBLE_EQ(adaptive_time_step(b, s), 1e-6 / std::sqrt(4.0 + 64.0));

@@ -52,7 +52,12 @@ inline double adaptive_flow_speed(const AdaptiveStepState& s, double kappa) {
 //  - flow (a contact flows): (tol delta_f / (c V)) (w_0 / w) = flow_length / w, dt = "auto"'s
 //    flow term made longer as the flow speed w falls from its value w_0 at the first contact:
 //    each step's overshoot w dt over the caps, and so the error it adds, stays what it was at
-//    the first contact;
+//    the first contact. w is taken at least kappa w_0 (the step at most 1 / kappa times
+//    "auto"'s): when a flow ends, as a normal impact's does when V_z reaches 0, its last
+//    overshoot stays in the spheres and comes back in the rebound, so it is kept to kappa times
+//    the first contact's (measured: the 90 deg Fig. 5 impact at r_s = 7.8 um, COR +2.9e-3
+//    without the floor, +1.1e-3 with it, in 1 % more steps); an oblique impact's lateral flow
+//    keeps w near kappa |V_h| anyway;
 //  - approach (in contact, moving down, nothing flowing): flow_length / w_0, dt = "auto"'s flow
 //    term. The next step may start a flow, and whether a contact near its cap flows at all
 //    depends on how far the step overshoots it: one such decision is a sphere's share of WV where
@@ -73,7 +78,8 @@ inline double adaptive_time_step(const AdaptiveStepBounds& b, const AdaptiveStep
     if (s.omega > 0.0) dt = std::fmin(dt, b.omega_dt / s.omega);
     const bool flowing = s.flowing_vertical > 0 || s.flowing_lateral > 0;
     if (flowing) {
-        const double w = adaptive_flow_speed(s, b.lateral_weight);
+        const double w =
+            std::fmax(adaptive_flow_speed(s, b.lateral_weight), b.lateral_weight * b.first_flow_speed);
         if (w > 0.0) dt = std::fmin(dt, b.flow_length / w);
     } else if (s.contacts == 0 || s.vz < 0.0) {
         dt = std::fmin(dt, b.flow_length / b.first_flow_speed);
