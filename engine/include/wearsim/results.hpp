@@ -117,7 +117,8 @@ struct ImpactResult {
     double crater_depth = 0;         // max_i (z0 - z_i) at the end [m]
     double contact_time = 0;         // (last - first contact step + 1) dt [s]
     std::int64_t steps = 0;          // steps taken
-    double dt = 0;                   // time step used [s]
+    double dt = 0;                   // time step used [s] (run.dt = "adaptive": the shortest)
+    double end_time = 0;             // t at the last step [s]: steps * dt, or the sum of the steps
     int max_contacts = 0;
     int max_flowing_vertical = 0;
     int max_flowing_lateral = 0;

@@ -214,7 +214,7 @@ void VtkRecorder::on_surface(std::int64_t step, double time, const SurfaceSnapsh
 }
 
 void VtkRecorder::finish(const ImpactResult& result) {
-    const double time = static_cast<double>(result.steps) * result.dt;
+    const double time = result.end_time;
     write_surface_vtu(dir_ / "surface.vtu", result.surface, result.resolution.sphere_radius, time,
                       result.steps);
     write_trajectory_vtp(dir_ / "trajectory.vtp", samples_, projectile_radius_);

@@ -252,6 +252,7 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         : adaptive        ? last_contact_time - first_contact_time
                           : static_cast<double>(last_contact - first_contact + 1) * dt;
     if (adaptive) res.dt = dt_min;
+    res.end_time = adaptive ? st.time : static_cast<double>(res.steps) * dt;
     for (int k = 0; k < 3; ++k) {
         res.rebound_velocity[k] = p.v[k];
         res.rebound_angular_velocity[k] = p.w[k];
