@@ -695,9 +695,10 @@ def cutting_streams(a, runner, T, results, checks):
         lim, order, mark = richardson2(vals)
         limits[ang] = (lim, order, mark)
         whole = S[(rungs[-1], 35.0, ang, CCS[0])]
+        run_vals = [x for x in vals if not math.isnan(x)]  # (the rungs run at this angle)
         rows.append(["%g" % ang] + [fmt(x) for x in vals] +
                     ["%s (order %s%s)" % (fmt(lim), fmt(order, 3), ", " + mark if mark else ""),
-                     verdict(vals, lim, order, mark),
+                     verdict(run_vals, lim, order, mark),
                      fmt(whole["ev"] * MM3_PER_G) if "error" not in whole else "-"])
     T.table(["angle [deg]"] + ["r_s %g um" % r for r in all_rungs] +
             ["limit", "ladder", "whole stream, r_s %g um" % rungs[-1]], rows)
