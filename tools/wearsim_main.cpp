@@ -85,8 +85,10 @@ void print_summary(const fs::path& scene_file, const wearsim::Scene& scene, cons
     std::printf("  max depth             %.6g um (crater depth %.6g um)\n", r.max_depth * 1e6,
                 r.crater_depth * 1e6);
     std::printf("  contact time          %.6g us\n", r.contact_time * 1e6);
+    // (adaptive: dt is the shortest step taken)
     std::printf("  steps                 %lld (dt %.6g ns%s)\n", static_cast<long long>(r.steps),
-                r.dt * 1e9, scene.run.dt ? "" : ", auto");
+                r.dt * 1e9,
+                scene.run.dt ? "" : scene.run.dt_adaptive ? " shortest, adaptive" : ", auto");
     std::printf("  energy balance error  %.3g (max over the run %.3g)\n", r.energy_balance_error,
                 r.energy_balance_error_max);
     if (std::isfinite(r.resolution.estimated_error))
