@@ -336,6 +336,38 @@ TEST(Stream, SteadyStateRule) {
     EXPECT_FALSE(sum.steady_erosion_value || sum.incubation_impacts);
 }
 
+// With a removal (wear.build_up), the windows before the first removal's are incubation even
+// when a noisy rate's tolerance admits them: 100 impacts, nothing removed in the first 35, then
+// windows of 10 alternating 0.5 and 5.5 a impact. The last five windows' 2 sd (5.5) admits the
+// zero windows, so without the clause the stream is steady from the start; with it the steady
+// part starts at the window of the first removal (impacts 31-40). An incubation past half the
+// stream (first removal at impact 71): no steady value.
+TEST(Stream, SteadyStateWaitsForTheFirstRemoval) {
+    Scene s = tiny_stream(1, 1e-3);
+    s.model.build_up = wearsim::BuildUp::pile_up;
+    s.model.removal = wearsim::Removal::critical_strain;
+    std::vector<double> wear;
+    for (int k = 0; k < 100; ++k) wear.push_back(k < 35 ? 0.0 : (k / 10) % 2 ? 0.5 : 5.5);
+    std::vector<StreamImpact> rows = rows_of(wear);
+    for (StreamImpact& r : rows) r.removed_volume = r.wear_volume;
+    wearsim::StreamSummary sum = wearsim::summarize_stream(s, rows);
+    ASSERT_TRUE(sum.build_up && sum.incubation_impacts && sum.steady_erosion_value);
+    EXPECT_EQ(sum.build_up->first_removal_impact, 36);
+    EXPECT_EQ(*sum.incubation_impacts, 30);  // the window of the first removal: 31-40
+    s.model.build_up = wearsim::BuildUp::none;  // (without it the rule admits the zero windows)
+    s.model.removal = wearsim::Removal::none;
+    EXPECT_LT(*wearsim::summarize_stream(s, rows).incubation_impacts, 30);
+    // the first removal at impact 71: no steady value, 70 impacts of incubation
+    s.model.build_up = wearsim::BuildUp::pile_up;
+    s.model.removal = wearsim::Removal::critical_strain;
+    for (std::size_t k = 0; k < rows.size(); ++k)
+        rows[k].removed_volume = k < 70 ? 0.0 : 1.0;
+    sum = wearsim::summarize_stream(s, rows);
+    EXPECT_FALSE(sum.steady_erosion_value);
+    ASSERT_TRUE(sum.incubation_impacts);
+    EXPECT_EQ(*sum.incubation_impacts, 70);
+}
+
 TEST(Stream, SceneFileKeysAndErrors) {
     // the command-line tests' stream without its area, and with 40 impacts
     std::ifstream in(std::string(WEARSIM_SOURCE_DIR) + "/tests/cli/tiny_stream.toml");

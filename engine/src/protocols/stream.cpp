@@ -219,6 +219,19 @@ StreamSummary summarize_stream(const Scene& scene, const std::vector<StreamImpac
     const double tol = std::max(0.1 * std::abs(ref), 2.0 * std::sqrt(var));
     int first = kWindows - 1;
     for (int w = kWindows - 1; w >= 0 && std::abs(ev[w] - ref) <= tol; --w) first = w;
+    // With a removal, the windows before the first removal's are incubation whatever their
+    // scatter (a noisy steady rate's 2 sd admitted them, though nothing left the surface there).
+    // Past the stream's first half that is an incubation the stream did not outlast: no steady
+    // value.
+    if (s.build_up && s.build_up->first_removal_impact > 0) {
+        const auto w = static_cast<int>(std::min<std::int64_t>(
+            (s.build_up->first_removal_impact - 1) / static_cast<std::int64_t>(per), kWindows - 1));
+        if (w > kWindows / 2) {
+            s.incubation_impacts = static_cast<std::int64_t>(w * per);
+            return s;
+        }
+        first = std::max(first, w);
+    }
     // (every one of the last five is within 2 sd of their mean: first <= 5)
     double sw = 0, sm = 0;
     for (int w = first; w < kWindows; ++w) sw += wear[w], sm += mass[w];
@@ -498,8 +511,11 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
             row.radius = w.scene.projectile.radius;
             row.mass = particle_mass(w.scene);
             // (the first impact's is the single impact's wear volume, bit for bit: the same
-            // spheres in the same order, z0 = 0)
+            // spheres in the same order, z0 = 0; with build-up the volume removed, summed as it
+            // left: a_s sum (z0 - z) is that to rounding, and its rounding made a stream that
+            // removed nothing erode by -1e-25 mm^3/g)
             row.wear_volume = surface.area_per_sphere * sum;
+            if (build_up) row.wear_volume = r.build_up ? r.build_up->removed : 0.0;
             row.wear_volume_normal = r.wear_volume_normal;
             row.wear_volume_scratch = r.wear_volume_scratch;
             cumulative += row.wear_volume;
