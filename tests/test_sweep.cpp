@@ -20,6 +20,7 @@
 #include "wearsim/impact.hpp"
 #include "wearsim/output.hpp"
 #include "wearsim/scene_file.hpp"
+#include "wearsim/stream.hpp"
 #include "wearsim/sweep.hpp"
 #include "studies/sweep_table.hpp"
 #include "temp_path.hpp"
@@ -359,6 +360,76 @@ TEST(sweep_run, RowsEqualSingleRunsForAnyThreadCount) {
         });
         EXPECT_EQ(row.back(), "ok");
     }
+    fs::remove_all(dir);
+}
+
+// With wear.build_up the tables have the build-up's columns (build_up.*), the numbers of the
+// case's own run; a sweep that varies wear.build_up has NaN there for the cases without it,
+// and a sweep without build-up has none of these columns.
+TEST(sweep_run, BuildUpColumnsAreTheCasesVolumes) {
+    const fs::path dir = scratch_dir();
+    const std::vector<wearsim::Override> base{{"wear.removal", "\"cutting\""}};
+    const SweepPlan plan(kFig5, {{"wear.build_up", "\"pile_up\""}, base[0]},
+                         axes({"impact.angle=30,90 deg"}), 2);
+    ASSERT_TRUE(plan.build_up_columns());
+    ASSERT_TRUE(sweep(plan, dir / "on", 2).complete);
+    const SweepTable t = wearsim::read_sweep_table(dir / "on" / "results.csv");
+    ASSERT_EQ(t.rows.size(), plan.cases());
+    double cut = 0;  // removed by the 30 deg cases
+    for (std::size_t id = 0; id < plan.cases(); ++id) {
+        const auto& row = t.rows[id];
+        ASSERT_EQ(row.back(), "ok");
+        const wearsim::ImpactResult r =
+            wearsim::run_impact(wearsim::load_scene(kFig5, plan.case_overrides(id)));
+        ASSERT_TRUE(r.build_up);
+        const auto value = [&](const std::string& name) {
+            return std::strtod(row[t.column("build_up." + name)].c_str(), nullptr);
+        };
+        wearsim::visit_build_up_volumes(*r.build_up, [&](const std::string& name, double v) {
+            EXPECT_EQ(value(name), v) << "case " << id << ", " << name;
+        });
+        // displaced - piled = removed to rounding (the pile conserves volume); the oblique
+        // cases cut something, so the check is not 0 = 0
+        EXPECT_NEAR(value("displaced_volume") - value("piled_volume"), value("removed_volume"),
+                    1e-12 * value("displaced_volume"));
+        if (id < plan.samples_per_point()) cut += value("removed_volume");
+    }
+    EXPECT_GT(cut, 0.0);
+    const SweepTable points = wearsim::read_sweep_table(dir / "on" / "points.csv");
+    EXPECT_NO_THROW(points.column("build_up.removed_volume.mean"));
+
+    // varied: the cases without build-up have NaN in its columns
+    const SweepPlan varied(kFig5, {}, axes({"wear.build_up=none,pile_up"}), 1);
+    ASSERT_TRUE(varied.build_up_columns());
+    ASSERT_TRUE(sweep(varied, dir / "varied", 1).complete);
+    ASSERT_EQ(sweep(varied, dir / "varied", 1).progress.failed, 0u);
+    const SweepTable v = wearsim::read_sweep_table(dir / "varied" / "results.csv");
+    ASSERT_EQ(v.rows.size(), 2u);
+    EXPECT_TRUE(std::isnan(std::strtod(v.rows[0][v.column("build_up.displaced_volume")].c_str(), nullptr)));
+    EXPECT_GT(std::strtod(v.rows[1][v.column("build_up.displaced_volume")].c_str(), nullptr), 0.0);
+
+    // a sweep of streams: its summary's build-up
+    const fs::path stream_scene = fs::path(WEARSIM_SOURCE_DIR) / "scenes" / "stream_fig5.toml";
+    const SweepPlan streams(stream_scene, {{"wear.build_up", "\"pile_up\""}, base[0], {"stream.impacts", "10"}},
+                            axes({"stream.angle=30 deg"}), 0);
+    ASSERT_TRUE(sweep(streams, dir / "streams", 1).complete);
+    const SweepTable st = wearsim::read_sweep_table(dir / "streams" / "results.csv");
+    ASSERT_EQ(st.rows.size(), 1u);
+    wearsim::StreamOptions one;
+    one.threads = 1;
+    const wearsim::StreamSummary ss =
+        wearsim::run_stream(wearsim::load_scene(stream_scene, streams.case_overrides(0)), one).summary;
+    ASSERT_TRUE(ss.build_up);
+    EXPECT_GT(ss.build_up->removed_volume, 0.0);
+    wearsim::visit_stream_build_up(*ss.build_up, [&](const std::string& name, auto x) {
+        EXPECT_EQ(std::strtod(st.rows[0][st.column("build_up." + name)].c_str(), nullptr),
+                  static_cast<double>(x)) << name;
+    });
+
+    // without build-up: no such column
+    const SweepPlan off(kFig5, {}, axes({"impact.angle=30 deg"}), 0);
+    EXPECT_FALSE(off.build_up_columns());
+    for (const std::string& c : off.results_columns()) EXPECT_FALSE(c.starts_with("build_up")) << c;
     fs::remove_all(dir);
 }
 

@@ -57,6 +57,17 @@ void visit_resolution(const Resolution& r, F&& f) {
     f("spacing", r.spacing);
 }
 
+// The volumes of build-up (wear.build_up) in summary.json order: f(name, value) [m^3, m].
+// The one list behind summary.json's "build_up" object, a scratch's, and the sweep tables'
+// build_up.* columns.
+template <class F>
+void visit_build_up_volumes(const BuildUpVolumes& b, F&& f) {
+    f("displaced_volume", b.displaced);
+    f("piled_volume", b.piled);
+    f("removed_volume", b.removed);
+    f("max_pile_height", b.max_pile_height);
+}
+
 // The terms of EnergyTerms in summary.json order, the total last: f(name, value).
 template <class F>
 void visit_energy_terms(const EnergyTerms& e, F&& f) {

@@ -116,6 +116,19 @@ void visit_stream_summary(const StreamSummary& s, F&& f) {
     f("steps", s.steps);
 }
 
+// A stream's build-up in summary.json order: f(name, value), a double or std::int64_t
+// (first_removal_impact). The one list behind summary.json's "build_up" and a sweep's build_up.*
+// columns.
+template <class F>
+void visit_stream_build_up(const StreamBuildUp& b, F&& f) {
+    f("displaced_volume", b.displaced_volume);
+    f("piled_volume", b.piled_volume);
+    f("removed_volume", b.removed_volume);
+    f("displaced_value", b.displaced_value);
+    f("removed_share", b.removed_share);
+    f("first_removal_impact", b.first_removal_impact);
+}
+
 // The closed-form laws' scalars of a StreamSummary in summary.json order, f(name, value), none
 // without erosion_laws. (Not in visit_stream_summary: a sweep's results.csv has the same columns
 // for every case, and does not carry them.)

@@ -79,6 +79,9 @@ public:
     // A sweep of a stream scene: one row per case with the stream's summary
     // (visit_stream_summary), each stream on one thread (docs/streams.md).
     bool stream() const { return stream_; }
+    // The tables have the build-up's columns (build_up.*, after the results): the scene has
+    // wear.build_up, or the sweep varies it (a case without it then has NaN there).
+    bool build_up_columns() const { return build_up_; }
     std::uint64_t seed() const { return seed_; }
 
     std::size_t points() const { return points_; }
@@ -107,7 +110,7 @@ public:
     // overrides, axes, aims, number of cases. A resumed sweep must have the same lines.
     std::vector<std::string> header() const;
     // Columns of results.csv: case, the varied keys, [aim, aim_x, aim_y], the scalar results
-    // (visit_scalar_results), wall_time, status.
+    // (visit_scalar_results, or visit_stream_summary), [the build-up's], wall_time, status.
     std::vector<std::string> results_columns() const;
 
 private:
@@ -125,6 +128,7 @@ private:
     std::size_t points_ = 1;
     double base_spacing_ = 0;  // surface.spacing with the base overrides
     bool stream_ = false;      // the scene has a [stream] table
+    bool build_up_ = false;    // build_up_columns()
 };
 
 struct SweepProgress {

@@ -93,11 +93,11 @@ std::string summary_json(const Scene& scene, const ImpactResult& r) {
                       {"rebound_angular_momentum", vector_json(r.rebound_angular_momentum)},
                       {"contact_intervals", r.contact_intervals}};
     }
-    if (r.build_up)  // wear.build_up (docs/model.md, Build-up and removal)
-        j["build_up"] = {{"displaced_volume", r.build_up->displaced},
-                         {"piled_volume", r.build_up->piled},
-                         {"removed_volume", r.build_up->removed},
-                         {"max_pile_height", r.build_up->max_pile_height}};
+    if (r.build_up) {  // wear.build_up (docs/model.md, Build-up and removal)
+        Json b = Json::object();
+        visit_build_up_volumes(*r.build_up, [&](const char* name, double v) { b[name] = v; });
+        j["build_up"] = std::move(b);
+    }
     j["wall_time"] = r.wall_time;
     j["scene"] = scene_json(scene);
     return j.dump(2) + "\n";

@@ -64,12 +64,12 @@ std::string scratch_summary_json(const Scene& scene, const ScratchStudy& study) 
                         {"steps", r.steps},
                         {"dt", r.dt},
                         {"wall_time", r.wall_time}};
-        if (r.build_up)  // wear.build_up (docs/model.md, Build-up and removal)
-            one["build_up"] = {{"displaced_volume", r.build_up->displaced},
-                               {"piled_volume", r.build_up->piled},
-                               {"removed_volume", r.build_up->removed},
-                               {"max_pile_height", r.build_up->max_pile_height},
-                               {"removed_rate", r.removed_rate}};
+        if (r.build_up) {  // wear.build_up (docs/model.md, Build-up and removal)
+            Json b = Json::object();
+            visit_build_up_volumes(*r.build_up, [&](const char* name, double v) { b[name] = v; });
+            b["removed_rate"] = r.removed_rate;
+            one["build_up"] = std::move(b);
+        }
         list.push_back(std::move(one));
     }
     j["scratch"] = list;

@@ -82,13 +82,14 @@ std::string stream_summary_json(const Scene& scene, const StreamSummary& s) {
             });
     });
     if (s.build_up) {  // wear.build_up (docs/model.md, Build-up and removal)
-        const StreamBuildUp& b = *s.build_up;
-        t["build_up"] = {{"displaced_volume", number(b.displaced_volume)},
-                         {"piled_volume", number(b.piled_volume)},
-                         {"removed_volume", number(b.removed_volume)},
-                         {"displaced_value", number(b.displaced_value)},
-                         {"removed_share", number(b.removed_share)},
-                         {"first_removal_impact", b.first_removal_impact}};
+        Json b = Json::object();
+        visit_stream_build_up(*s.build_up, [&](const char* name, auto v) {
+            if constexpr (std::is_same_v<decltype(v), double>)
+                b[name] = number(v);
+            else
+                b[name] = v;
+        });
+        t["build_up"] = std::move(b);
     }
     t["wall_time"] = s.wall_time;
     j["stream"] = t;

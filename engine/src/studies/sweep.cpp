@@ -9,6 +9,7 @@
 #include "wearsim/stream.hpp"
 
 #include <algorithm>
+#include <array>
 #include <charconv>
 #include <chrono>
 #include <cmath>
@@ -56,19 +57,44 @@ using detail::write_all;
 constexpr std::size_t kMaxCases = 10'000'000;
 
 // The result columns of an impact sweep (visit_scalar_results) or of a sweep of streams
-// (visit_stream_summary).
-const std::vector<std::string>& result_names(bool stream) {
-    static const std::vector<std::string> impact = [] {
+// (visit_stream_summary), and with build_up the build-up's after them, "build_up." and the
+// names of visit_build_up_volumes (impacts) or visit_stream_build_up (streams).
+const std::vector<std::string>& result_names(bool stream, bool build_up) {
+    const auto make = [](bool streams, bool volumes) {
         std::vector<std::string> names;
-        visit_scalar_results(ImpactResult{}, [&](const std::string& name, auto) { names.push_back(name); });
+        const auto add = [&](std::string_view name, auto) { names.emplace_back(name); };
+        const auto add_build_up = [&](std::string_view name, auto) {
+            names.push_back("build_up." + std::string(name));
+        };
+        if (streams) {
+            visit_stream_summary(StreamSummary{}, add);
+            if (volumes) visit_stream_build_up(StreamBuildUp{}, add_build_up);
+        } else {
+            visit_scalar_results(ImpactResult{}, add);
+            if (volumes) visit_build_up_volumes(BuildUpVolumes{}, add_build_up);
+        }
         return names;
-    }();
-    static const std::vector<std::string> streams = [] {
-        std::vector<std::string> names;
-        visit_stream_summary(StreamSummary{}, [&](std::string_view name, auto) { names.emplace_back(name); });
-        return names;
-    }();
-    return stream ? streams : impact;
+    };
+    static const std::array<std::vector<std::string>, 4> names{make(false, false), make(false, true),
+                                                               make(true, false), make(true, true)};
+    return names[(stream ? 2 : 0) + (build_up ? 1 : 0)];
+}
+
+// The build-up columns of a row (results_row): the case's volumes, NaN for a case without
+// build-up (a sweep that varies wear.build_up), nothing for a failed case (its row's fields
+// stay empty).
+void append_build_up(std::string& line, const std::optional<BuildUpVolumes>& b) {
+    visit_build_up_volumes(b.value_or(BuildUpVolumes{}), [&](std::string_view, double v) {
+        detail::append_csv(line, b ? v : std::nan(""));
+    });
+}
+void append_build_up(std::string& line, const std::optional<StreamBuildUp>& b) {
+    visit_stream_build_up(b.value_or(StreamBuildUp{}), [&](std::string_view, auto v) {
+        if (b)
+            detail::append_csv(line, v);
+        else
+            detail::append_csv(line, std::nan(""));
+    });
 }
 
 std::optional<std::size_t> parse_case_id(std::string_view field) {
@@ -234,10 +260,10 @@ std::size_t sample_columns(const SweepPlan& plan) {
 // the keys and the results (sample_columns above); the result columns of a sweep of streams when
 // `stream`.
 void write_points(const std::vector<std::string>& header, const std::vector<std::string>& keys,
-                  std::size_t samples, std::size_t sample_columns, bool stream,
+                  std::size_t samples, std::size_t sample_columns, bool stream, bool build_up,
                   const fs::path& results, const fs::path& points) {
     const std::size_t first_result = 1 + keys.size() + sample_columns;
-    const std::vector<std::string>& names = result_names(stream);
+    const std::vector<std::string>& names = result_names(stream, build_up);
     std::vector<std::string> columns{"point"};
     columns.insert(columns.end(), keys.begin(), keys.end());
     columns.insert(columns.end(), {"cases", "ok"});
@@ -343,12 +369,15 @@ std::string results_row(const SweepPlan& plan, std::size_t id, const CaseOutcome
         line += "," + std::to_string(id % plan.samples_per_point());
         for (double c : plan.orientation_of(id)) detail::append_csv(line, c);
     }
-    if (outcome.result)
+    if (outcome.result) {
         visit_scalar_results(*outcome.result, [&](const std::string&, auto v) { detail::append_csv(line, v); });
-    else if (outcome.stream)
+        if (plan.build_up_columns()) append_build_up(line, outcome.result->build_up);
+    } else if (outcome.stream) {
         visit_stream_summary(*outcome.stream, [&](std::string_view, auto v) { detail::append_csv(line, v); });
-    else
-        line.append(result_names(plan.stream()).size(), ',');
+        if (plan.build_up_columns()) append_build_up(line, outcome.stream->build_up);
+    } else {
+        line.append(result_names(plan.stream(), plan.build_up_columns()).size(), ',');
+    }
     line += "," + format_g(outcome.wall_time, 6);
     (line += ',') += csv_field(outcome.status);
     return line + '\n';
@@ -379,6 +408,7 @@ SweepPlan::SweepPlan(fs::path scene, std::vector<Override> base, std::vector<Swe
                          "an impact scene: a sweep runs impacts, and this scene has a [scratch] table");
     case SceneKind::stream: stream_ = true; break;
     }
+    build_up_ = base_scene.model.build_up != BuildUp::none;  // (or a varied wear.build_up, below)
     if (stream_ && aims_ > 0)
         throw InputError("--aims", std::to_string(aims_),
                          "0 for a stream scene (a stream draws its own aims: stream.area, stream.seed)");
@@ -405,6 +435,7 @@ SweepPlan::SweepPlan(fs::path scene, std::vector<Override> base, std::vector<Swe
                 throw InputError(axis.option, key,
                                  "no projectile.orientation together with --orientations (they set it)");
             varied_keys_.push_back(key);
+            if (key == "wear.build_up") build_up_ = true;
             // An unknown key would fail every case: report it now. Its InputError names the
             // key with no value ("did you mean ..."); other errors of this one value are left
             // to the cases, since another combination may be valid.
@@ -501,7 +532,8 @@ std::vector<std::string> SweepPlan::results_columns() const {
     if (orientations_ > 0)
         c.insert(c.end(), {"orientation", "orientation_axis_x", "orientation_axis_y",
                            "orientation_axis_z", "orientation_angle"});
-    c.insert(c.end(), result_names(stream_).begin(), result_names(stream_).end());
+    const std::vector<std::string>& results = result_names(stream_, build_up_);
+    c.insert(c.end(), results.begin(), results.end());
     c.insert(c.end(), {"wall_time", "status"});
     return c;
 }
@@ -569,7 +601,8 @@ SweepSummary run_sweep(const SweepPlan& plan, const SweepOptions& options) {
         sort_results(results, head);
         if (options.shards == 1)
             write_points(plan.header(), plan.varied_keys(), plan.samples_per_point(),
-                         sample_columns(plan), plan.stream(), results, points);
+                         sample_columns(plan), plan.stream(), plan.build_up_columns(), results,
+                         points);
     }
     return summary;
 }
@@ -735,9 +768,11 @@ MergeSummary merge_sweeps(const std::vector<fs::path>& dirs, const fs::path& out
     }
     const std::vector<std::string> names = *split_csv_line(head.back());
     // an impact sweep's first result column, or a sweep of streams'
-    auto first = std::find(names.begin(), names.end(), result_names(false).front());
+    auto first = std::find(names.begin(), names.end(), result_names(false, false).front());
     const bool stream = first == names.end();
-    if (stream) first = std::find(names.begin(), names.end(), result_names(true).front());
+    if (stream) first = std::find(names.begin(), names.end(), result_names(true, false).front());
+    const bool build_up =
+        std::find(names.begin(), names.end(), result_names(stream, true).back()) != names.end();
     // the sample columns before the results: orientation (5) after aim (3), as sample_columns
     const bool orientation_columns = first - names.begin() >= 6 && *(first - 5) == "orientation";
     const auto before_orientation = first - (orientation_columns ? 5 : 0);
@@ -746,7 +781,7 @@ MergeSummary merge_sweeps(const std::vector<fs::path>& dirs, const fs::path& out
         throw InputError((dirs[0] / "results.csv").string(), head.back(), "the columns of a sweep's results.csv");
     const std::vector<std::string> keys(names.begin() + 1, before_orientation - (aim_columns ? 3 : 0));
     write_points(header, keys, aims * orientations, (aim_columns ? 3 : 0) + (orientation_columns ? 5 : 0),
-                 stream, results, out / "points.csv");
+                 stream, build_up, results, out / "points.csv");
     return summary;
 }
 
