@@ -5,6 +5,7 @@ include(GoogleTest)
 add_executable(wearsim_tests
   test_kernels.cpp
   test_grid.cpp
+  test_shape_lattice.cpp
   test_impact_physics.cpp
   test_lammps_anchor.cpp
   test_scene_file.cpp
