@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <numbers>
 
 #include <wearsim/impact.hpp>
@@ -19,6 +20,7 @@
 #include <wearsim/scene.hpp>
 
 #include "bench_scenes.hpp"
+#include "protocols/impact_run.hpp"
 
 namespace {
 
@@ -116,6 +118,32 @@ void BM_impact_dt(benchmark::State& state) {
     run(state, s);
 }
 BENCHMARK(BM_impact_dt)->ArgNames({"scene", "adaptive"})->ArgsProduct({{0, 1}, {0, 1}})
+    ->Unit(benchmark::kMillisecond)->UseRealTime();
+
+// The neighbour list's skin (engine/src/step/step_driver.hpp kSkinPerSphereRadius, 0.25 r_s):
+// a tighter candidate shell against more list builds, on BM_contact_cost's fine Fig. 5 scene
+// (scene 1) with dt 0 = "auto", 1 = "adaptive", skin in hundredths of r_s. Results do not
+// depend on the skin (tests/test_step_loops.cpp); candidates_per_step and list_builds say what
+// it traded (docs/performance.md, "The cost per contact at a thousand contacts").
+//   taskset -c 1 build/bench/wearsim_bench --benchmark_filter=BM_list_skin --benchmark_repetitions=3
+void BM_list_skin(benchmark::State& state) {
+    wearsim::Scene s = refined(fig5_scene(), 250e-6 / 32, 5e-3, 2.5e-3);
+    s.run.dt.reset();
+    s.run.dt_adaptive = state.range(0) == 1;
+    auto storage = std::make_unique<wearsim::detail::ImpactStorage>();
+    storage->skin_per_sphere_radius = static_cast<double>(state.range(1)) / 100.0;
+    const auto one = [&] { return wearsim::detail::run_impact_in(s, storage, nullptr); };
+    one();  // set-up, not timed
+    wearsim::ImpactResult r;
+    std::int64_t steps = 0;
+    for (auto _ : state) {
+        r = one();
+        benchmark::DoNotOptimize(static_cast<const wearsim::ImpactResult&>(r));
+        steps += r.steps;
+    }
+    report(state, steps, r);
+}
+BENCHMARK(BM_list_skin)->ArgNames({"adaptive", "skin"})->ArgsProduct({{0, 1}, {25, 10, 5}})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // Build-up's cost (wear.build_up, docs/build_up_study.md, "Cost"): the same impact with build-up
