@@ -24,7 +24,7 @@ target_compile_options(wearsim_profile_impact PRIVATE -Wall -Wextra)
 if(WEARSIM_BUILD_TESTS)
   add_test(NAME bench_smoke
     COMMAND wearsim_bench --benchmark_min_time=0.01 --benchmark_repetitions=1
-            --benchmark_filter=-scratch)
+            --benchmark_filter=-scratch|list_skin)  # (list_skin: six fine-lattice impacts, BM_contact_cost covers the path)
   set_tests_properties(bench_smoke PROPERTIES LABELS bench TIMEOUT 300)
   # A 4-case version (2 angles x 2 aims, one repetition), so that the tool keeps working.
   add_test(NAME bench_sweep_scaling_smoke
