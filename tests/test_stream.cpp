@@ -18,6 +18,7 @@
 #include "wearsim/stream.hpp"
 #include "wearsim/sweep.hpp"
 #include "studies/sweep_table.hpp"
+#include "model/clump.hpp"
 
 namespace {
 
@@ -249,6 +250,82 @@ TEST(Stream, StopAndResumeIsTheUninterruptedStream) {
         EXPECT_THROW(wearsim::run_stream(other, o), wearsim::InputError);
         std::filesystem::remove(file);
     }
+}
+
+// A stream of clumps (docs/streams.md, "Clumps"): tetrahedra of projectile.radius, each impact
+// its own orientation, uniform on SO(3) from the stream's seed and the impact's number. The
+// first impact is the single impact of its scene bit for bit; 1 and 2 threads (impacts at once
+// where their footprints, from the clump's bounding radius, do not meet) and a stop and resume
+// give the same stream.
+TEST(Stream, StreamsOfClumps) {
+    Scene s = tiny_stream(20, 60e-3);  // (footprints of about 7 mm: most impacts at once)
+    s.projectile.shape = "tetrahedron";
+    s.projectile.orientation_random = true;
+    const wearsim::StreamResult whole = wearsim::run_stream(s);
+    ASSERT_EQ(whole.impacts.size(), 20u);
+    EXPECT_GT(whole.summary.wear_volume, 0.0);
+    const Scene first = wearsim::stream_impact_scene(s, 1), second = wearsim::stream_impact_scene(s, 2);
+    const Eigen::Quaterniond q1 = wearsim::detail::scene_orientation(first.projectile),
+                             q2 = wearsim::detail::scene_orientation(second.projectile);
+    EXPECT_GT(q1.angularDistance(q2), 1e-3);  // (a chance of about 1e-9 to fail for uniform draws)
+    EXPECT_EQ(q1.coeffs(), wearsim::detail::scene_orientation(wearsim::stream_impact_scene(s, 1).projectile).coeffs());
+    {
+        Scene one = s;
+        one.stream->impacts = 1;
+        const wearsim::StreamResult a = wearsim::run_stream(one);
+        const wearsim::ImpactResult single = wearsim::run_impact(first);
+        expect_same_impact(a.impacts[0], single);
+        EXPECT_EQ(a.impacts[0].mass, wearsim::particle_mass(first));  // the clump's mass
+    }
+    wearsim::StreamOptions two;
+    two.threads = 2;
+    const wearsim::StreamResult b = wearsim::run_stream(s, two);
+    expect_same_rows(whole, b);
+    EXPECT_GT(b.largest_wave, 2) << "the impacts did not run at once";
+
+    const std::filesystem::path file = std::filesystem::temp_directory_path() / "wearsim_test_stream_clumps.state";
+    std::filesystem::remove(file);
+    std::atomic<bool> stop{false};
+    wearsim::StreamOptions o;
+    o.threads = 1;  // (stops after an impact; two threads stop after a window of 128)
+    o.checkpoint = file;
+    o.stop = &stop;
+    o.on_impact = [&](const StreamImpact& r) { if (r.impact == 7) stop = true; };
+    ASSERT_FALSE(wearsim::run_stream(s, o).complete);
+    stop = false;
+    o.on_impact = nullptr;
+    expect_same_rows(whole, wearsim::run_stream(s, o));
+    std::filesystem::remove(file);
+
+    // with build-up (its impacts one at a time): the pile conserves the displaced volume
+    Scene piled = s;
+    piled.stream->impacts = 4;
+    piled.model.build_up = wearsim::BuildUp::pile_up;
+    const wearsim::StreamResult p = wearsim::run_stream(piled);
+    ASSERT_TRUE(p.summary.build_up);
+    EXPECT_GT(p.summary.build_up->displaced_volume, 0.0);
+    EXPECT_NEAR(p.summary.build_up->displaced_volume - p.summary.build_up->piled_volume,
+                p.summary.build_up->removed_volume, 1e-12 * p.summary.build_up->displaced_volume);
+
+    // what a stream of clumps refuses, naming the key
+    const auto key_of = [](const Scene& bad) {
+        try {
+            wearsim::run_stream(bad);
+        } catch (const wearsim::InputError& e) {
+            return e.key();
+        }
+        return std::string("(no error)");
+    };
+    Scene laws = s;
+    laws.stream->erosion_laws = true;
+    laws.surface.density = 7800;
+    EXPECT_EQ(key_of(laws), "stream.erosion_laws");
+    Scene csv = s;
+    csv.projectile.shape = "two.csv";
+    csv.projectile.spheres = {{0, 0, 0, 1e-3}, {1.5e-3, 0, 0, 1e-3}};
+    EXPECT_EQ(key_of(csv), "stream.radius_sd");
+    csv.stream->radius_sd = 0;
+    EXPECT_EQ(key_of(csv), "(no error)");
 }
 
 // A sweep of a stream scene: one row per case, its results the stream's own summary.

@@ -150,7 +150,9 @@ void validate_stream(const Scene& scene) {
                                     "impacts so far)"); });
     if (!scene.surface.unbounded()) {
         const SurfaceSpec& sf = scene.surface;
-        const double margin = scene.projectile.radius + 3.0 * st.radius_sd;
+        // (a clump's: its bounding radius R_b about the centre of mass)
+        const double reach = detail::is_clump(scene) ? detail::make_clump(scene).bounding : scene.projectile.radius;
+        const double margin = reach + 3.0 * st.radius_sd;
         const int rows = *sf.rows, columns = *sf.columns;
         const double pitch = sf.spacing * std::sqrt(3.0) / 2.0;
         const double x0 = -(rows / 2) * pitch, x1 = (rows - 1 - rows / 2) * pitch;
@@ -159,7 +161,7 @@ void validate_stream(const Scene& scene) {
                           -half_y - margin >= y0 && half_y + margin <= y1;
         require(fits, st.area ? "stream.area" : "stream.jet_diameter",
                 [&] { return st.area ? area_text() : with_unit(*st.jet_diameter, "m"); }, [&] {
-                    return "a region that lies, with a margin of R_p + 3 stream.radius_sd = " +
+                    return "a region that lies, with a margin of R_p (a clump's R_b) + 3 stream.radius_sd = " +
                            with_unit(margin, "m") + ", on the surface patch (x in [" +
                            with_unit(x0, "m") + ", " + with_unit(x1, "m") + "], y in [" +
                            with_unit(y0, "m") + ", " + with_unit(y1, "m") + "]; a jet's aims lie within one "
@@ -410,9 +412,19 @@ static void validate_clump(const Scene& scene) {
     case SceneKind::scratch:
         throw InputError("projectile.shape", detail::quote(p.shape),
                          "\"sphere\" in a scratch scene (clumps are impact projectiles)");
-    case SceneKind::stream:  // (a stream's footprints bound a sphere's travel, from projectile.radius)
-        throw InputError("projectile.shape", detail::quote(p.shape),
-                         "\"sphere\" in a stream scene (streams of clumps are not supported yet)");
+    case SceneKind::stream: {
+        // Every impact of a stream of clumps is the scene's clump (docs/streams.md, "Clumps"):
+        // stream.radius_sd scales a dimer or tetrahedron of projectile.radius; a CSV shape's
+        // spheres have the file's sizes.
+        const StreamSpec& st = *scene.stream;
+        require(builtin || st.radius_sd == 0.0, "stream.radius_sd", with_unit(st.radius_sd, "m"),
+                "0 for a clump of a CSV file (its spheres' sizes are the file's; a dimer's or a "
+                "tetrahedron's scale with projectile.radius)");
+        require(!st.erosion_laws, "stream.erosion_laws", "true",
+                "false for a stream of clumps (the closed-form laws take one particle diameter, "
+                "and which of a clump's they should take is not settled)");
+        break;
+    }
     }
     require(scene.model.elasticity != SurfaceElasticity::half_space, "projectile.shape",
             detail::quote(p.shape), "\"sphere\" with surface.elasticity = \"half_space\"");

@@ -156,6 +156,13 @@ Scene stream_impact_scene(const Scene& stream_scene, std::int64_t k) {
         [](double v) { return v > 0.0 && v <= std::numbers::pi / 2; }, "stream.angle_sd");
     s.projectile.radius = truncated_normal(rng, stream_scene.projectile.radius, st.radius_sd,
                                            [](double v) { return v > 0.0; }, "stream.radius_sd");
+    // A clump of projectile.orientation = "random": its own orientation, uniform on SO(3) from
+    // the stream's seed and k (engine/src/model/clump.cpp scene_orientation), so it depends on
+    // nothing else either.
+    if (s.projectile.orientation_random) {
+        s.projectile.orientation_seed = static_cast<std::uint64_t>(st.seed);
+        s.projectile.orientation_index = static_cast<std::uint64_t>(k);
+    }
     return s;
 }
 
@@ -391,12 +398,18 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
             // before its aim and may move a further R_p along the surface (else the impact
             // stops); its list holds spheres within R_p + r_s + r_s/4 of it, and it moves at
             // most 0.1 r_s a step (the tunnelling guard) past the point where travel is checked.
-            const double th = w.scene.impact.angle, rp = w.scene.projectile.radius;
+            // A clump reaches R_b (its bounding radius) about its centre of mass and may move 2 R_b:
+            // one that rebounds low and spinning can still touch until it has risen R_b, and
+            // moves along the surface meanwhile (docs/streams.md, Clumps: 1.01 R_b, of 4 probed).
+            const bool clump = detail::is_clump(w.scene);
+            const double th = w.scene.impact.angle,
+                         reach = clump ? detail::make_clump(w.scene).bounding : w.scene.projectile.radius,
+                         along = clump ? 2.0 * reach : reach;
             const double cot = detail::is_normal_impact(w.scene.impact) ? 0.0 : std::cos(th) / std::sin(th);
             // (start_gap above the highest sphere: surface.top, 0 but with build-up, whose impacts
             // run one at a time, so it is the top this impact meets)
-            w.travel = (w.scene.run.start_gap + surface.top) * cot + rp;
-            w.footprint = w.travel + rp + rs * (1.0 + skin_per_rs + 0.2);
+            w.travel = (w.scene.run.start_gap + surface.top) * cot + along;
+            w.footprint = w.travel + reach + rs * (1.0 + skin_per_rs + 0.2);
             // it runs after every earlier impact of the window whose footprint it meets; its
             // depth is one more than theirs
             w.wave = 0;
