@@ -161,7 +161,8 @@ void validate_stream(const Scene& scene) {
                           -half_y - margin >= y0 && half_y + margin <= y1;
         require(fits, st.area ? "stream.area" : "stream.jet_diameter",
                 [&] { return st.area ? area_text() : with_unit(*st.jet_diameter, "m"); }, [&] {
-                    return "a region that lies, with a margin of R_p (a clump's R_b) + 3 stream.radius_sd = " +
+                    return std::string("a region that lies, with a margin of ") +
+                           (detail::is_clump(scene) ? "the clump's R_b" : "R_p") + " + 3 stream.radius_sd = " +
                            with_unit(margin, "m") + ", on the surface patch (x in [" +
                            with_unit(x0, "m") + ", " + with_unit(x1, "m") + "], y in [" +
                            with_unit(y0, "m") + ", " + with_unit(y1, "m") + "]; a jet's aims lie within one "
