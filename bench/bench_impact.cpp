@@ -109,15 +109,18 @@ BENCHMARK(BM_contact_cost)->ArgName("scene")->Arg(0)->Arg(1)->Arg(2)->Unit(bench
 
 // run.dt = "auto" against "adaptive" (docs/accuracy.md, "dt = adaptive"): the Fig. 5 impact on
 // the paper's lattice (scene 0) and at r_s = 7.8 um (scene 1, BM_contact_cost's scene 1), with
-// dt 0 = "auto", 1 = "adaptive"; steps_per_impact and wear_volume_mm3 say what the time bought.
+// dt 0 = "auto", 1 = "adaptive", 2 = "adaptive" at run.tolerance = 1.5e-3 (its WV within
+// 2e-3 of the dt-ladder limit at 7.8 um, issue 28's bound: docs/accuracy.md, "dt = adaptive");
+// steps_per_impact and wear_volume_mm3 say what the time bought.
 //   build/bench/wearsim_bench --benchmark_filter=BM_impact_dt --benchmark_repetitions=3
 void BM_impact_dt(benchmark::State& state) {
     wearsim::Scene s = state.range(0) == 0 ? fig5_scene() : refined(fig5_scene(), 250e-6 / 32, 5e-3, 2.5e-3);
     s.run.dt.reset();
-    s.run.dt_adaptive = state.range(1) == 1;
+    s.run.dt_adaptive = state.range(1) >= 1;
+    if (state.range(1) == 2) s.run.tolerance = 1.5e-3;
     run(state, s);
 }
-BENCHMARK(BM_impact_dt)->ArgNames({"scene", "adaptive"})->ArgsProduct({{0, 1}, {0, 1}})
+BENCHMARK(BM_impact_dt)->ArgNames({"scene", "adaptive"})->ArgsProduct({{0, 1}, {0, 1, 2}})
     ->Unit(benchmark::kMillisecond)->UseRealTime();
 
 // The neighbour list's skin (engine/src/step/step_driver.hpp kSkinPerSphereRadius, 0.25 r_s):
