@@ -102,7 +102,9 @@ add_library(wearsim STATIC
   engine/src/protocols/stream.cpp
   engine/src/io/stream_output.cpp
   engine/src/protocols/stream_state.cpp
-  engine/src/lattice/half_space.cpp)
+  engine/src/lattice/half_space.cpp
+  engine/src/lattice/mesh_sites.cpp
+  engine/src/io/stl.cpp)
 add_library(wearsim::wearsim ALIAS wearsim)
 target_include_directories(wearsim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/engine/include>

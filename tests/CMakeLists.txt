@@ -25,7 +25,8 @@ add_executable(wearsim_tests
   test_clump.cpp
   test_build_up.cpp
   test_erosion_laws.cpp
-  test_adaptive_dt.cpp)
+  test_adaptive_dt.cpp
+  test_stl.cpp)
 target_link_libraries(wearsim_tests PRIVATE wearsim::wearsim wearsim_internal GTest::gtest_main)
 target_compile_options(wearsim_tests PRIVATE ${WEARSIM_CODEGEN_FLAGS})  # the library's (WEARSIM_ARCH)
 target_compile_definitions(wearsim_tests PRIVATE
@@ -43,7 +44,7 @@ target_compile_definitions(wearsim_tests PRIVATE
 set(WEARSIM_UNIT_TESTS Kernels Simd Lattice GridVsBruteForce HertzClosedForm text RigidBody
   HalfSpace scene_units scene_file scene_overrides scene_validate scene_echo scene_output
   scene_kind sweep_spec sweep_plan sweep_aims BadCorpus LammpsAnchorData ErosionLaws
-  AdaptiveStepKernel)
+  AdaptiveStepKernel Stl MeshSites)
 set(WEARSIM_VALIDATION_TESTS LammpsAnchor LammpsClump ScratchAnchor ScratchLoads Fig4Ratio
   Fig5Oblique sweep_paper_claims StabilityMatrix SampledStabilityMatrix
   AutoStepOnTheStabilityMatrix ResolutionLadder AutoTimeStep

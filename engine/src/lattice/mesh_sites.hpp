@@ -1,0 +1,60 @@
+// Surface sites on a triangle mesh (issue 27, step 1; docs/shapes.md, "Meshes (STL)"): the
+// sites of surface.mesh_sites = "vertices", one per vertex with a normal and an area, and the
+// mesh's area and enclosed volume. Pure geometry (no I/O); not yet used by runs.
+//
+// The default rule is LAMMPS's fix rigid/abrade's (the paper's model on triangulated bodies):
+// a vertex's normal is the normalised sum of its facets' unnormalised normals
+// (v1 - v0) x (v2 - v0), i.e. the facets weighted by their areas; its area is a third of each
+// facet's it is a corner of (barycentric). The area-weighted sum is the gradient of the
+// enclosed volume with respect to the vertex (times 3): moving a vertex by delta along it
+// changes the volume by delta |sum_f A_f| / 3 to first order, A_f the facets' area vectors
+// (tests/test_stl.cpp checks it). The alternatives are here for comparison (docs/shapes.md):
+// the angle-weighted normal (Thuermer & Wuethrich 1998), which does not depend on how a flat
+// polygon is split into triangles, and the mixed-Voronoi area (Meyer et al. 2003).
+#pragma once
+
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "lattice/triangle_mesh.hpp"
+
+namespace wearsim {
+
+struct MeshSites {
+    std::vector<Eigen::Vector3d> position;  // [m], the vertices
+    std::vector<Eigen::Vector3d> normal;    // unit, outward (the winding's side)
+    std::vector<double> area;               // [m^2]; they sum to the mesh's area
+};
+
+// Each facet's area vector: half the cross product of its winding, |A_f| its area.
+std::vector<Eigen::Vector3d> facet_area_vectors(const TriangleMesh& mesh);
+
+// Unit vertex normals: the normalised sum of the adjacent facets' area vectors (fix
+// rigid/abrade's), or of their unit normals weighted by the facets' angles at the vertex
+// (Thuermer & Wuethrich 1998). InputError (surface.mesh_sites) naming the vertex where the sum
+// vanishes (facets that cancel, such as a fin of zero thickness).
+std::vector<Eigen::Vector3d> vertex_normals_area_weighted(const TriangleMesh& mesh);
+std::vector<Eigen::Vector3d> vertex_normals_angle_weighted(const TriangleMesh& mesh);
+
+// Vertex areas: a third of each adjacent facet's (barycentric, fix rigid/abrade's), or the
+// mixed-Voronoi area of Meyer et al. (2003): a facet's Voronoi region of the vertex where the
+// facet has no obtuse angle, else half the facet's area at its obtuse corner and a quarter at
+// the others. Either partitions the mesh's area among the vertices.
+std::vector<double> vertex_areas_barycentric(const TriangleMesh& mesh);
+std::vector<double> vertex_areas_mixed_voronoi(const TriangleMesh& mesh);
+
+// The sites of surface.mesh_sites = "vertices": area-weighted normals, barycentric areas.
+MeshSites vertex_sites(const TriangleMesh& mesh);
+
+// The sum of the facets' areas [m^2].
+double mesh_area(const TriangleMesh& mesh);
+
+// The divergence theorem's volume, sum_f (a - o) . ((b - o) x (c - o)) / 6 over the facets
+// (a, b, c), o the centre of the vertices' bounding box [m^3]: the enclosed volume of a closed
+// mesh, positive when the windings are counter-clockwise seen from outside, negative for an
+// inward-facing one (a cavity, whose particles come from inside). For an open patch the signed
+// volume of the cones from o to its facets, which depends on o.
+double enclosed_volume(const TriangleMesh& mesh);
+
+}  // namespace wearsim
