@@ -294,6 +294,8 @@ TEST(Stl, MissingFilesAndWrongFormats) {
     std::filesystem::remove(dir);
     EXPECT_HAS(error_of(ascii_stl(cube(1, {0, 0, 0})), 0.0), "scale");
     EXPECT_HAS(error_of(ascii_stl(cube(1, {0, 0, 0})), std::nan("")), "scale");
+    EXPECT_HAS(error_of(ascii_stl(cube(1, {0, 0, 0})), 1e51), "must be from 1e-50 to 1e50, not 1e+51");
+    EXPECT_NO_THROW(read("scaled.stl", ascii_stl(cube(1, {0, 0, 0})), 1e-50));
 }
 
 TEST(Stl, TruncatedFiles) {
@@ -363,6 +365,13 @@ TEST(Stl, CoordinatesMustBeFinite) {
     s = cube(1.0, {0, 0, 0});
     s[2][0][0] = std::numeric_limits<double>::infinity();
     EXPECT_HAS(error_of(binary_stl(s)), "facet 3 (at byte 184): vertex 1 (inf, 0, 1)");
+    // Finite but so large that areas and volumes would overflow.
+    EXPECT_HAS(error_of(replace(text, "vertex 0 0 0", "vertex 0 0 -2e50")),
+               "facet 1 (line 2): vertex 1 (0, 0, -2e+50) has a coordinate beyond 1e50 in magnitude");
+    EXPECT_TRUE(read("large.stl", ascii_stl(cube(1e49, {0, 0, 0}))).mesh.closed);
+    EXPECT_TRUE(read("small.stl", ascii_stl(cube(1e-49, {0, 0, 0}))).mesh.closed);
+    EXPECT_HAS(error_of(ascii_stl(cube(1e-51, {0, 0, 0}))),
+               "facet 1 (line 2): its edges are shorter than 1e-50");
 }
 
 TEST(Stl, DegenerateFacets) {

@@ -28,6 +28,10 @@ constexpr const char* kKey = "surface.mesh";
 constexpr const char* kWhat = "an ASCII or binary STL file of an oriented triangle mesh";
 // A facet is degenerate when its area is below this fraction of its longest edge squared.
 constexpr double kDegenerate = 1e-12;
+// Bounds that keep every product of the mesh's geometry (areas, volumes, cotangents) within
+// the range of doubles, far beyond any physical part: coordinates at most 1e50 in magnitude and
+// edges at least 1e-50 long (file units), a scale from 1e-50 to 1e50 metres per file unit.
+constexpr double kLargest = 1e50, kShortest = 1e-50;
 
 InputError mesh_error(const std::string& file, const std::string& why) {
     return InputError(kKey, quote(file), std::string(kWhat) + ": " + why);
@@ -80,10 +84,10 @@ public:
         const std::string where = describe(k);
         for (int i = 0; i < 3; ++i)
             for (double c : v[static_cast<std::size_t>(i)])
-                if (!std::isfinite(c))
+                if (!(std::abs(c) <= kLargest))
                     throw fail(where + ": vertex " + std::to_string(i + 1) + " " +
-                               point_text(v[static_cast<std::size_t>(i)]) +
-                               " has a coordinate that is not finite");
+                               point_text(v[static_cast<std::size_t>(i)]) + " has a coordinate " +
+                               (std::isfinite(c) ? "beyond 1e50 in magnitude" : "that is not finite"));
         for (double c : stated)
             if (!std::isfinite(c))
                 throw fail(where + ": its normal " + point_text(stated) +
@@ -100,6 +104,9 @@ public:
         const Eigen::Vector3d n = (b - a).cross(c - a);
         const double longest2 =
             std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
+        if (longest2 < kShortest * kShortest)
+            throw fail(where + ": its edges are shorter than 1e-50 (its corners " + point_text(v[0]) +
+                       ", " + point_text(v[1]) + ", " + point_text(v[2]) + ")");
         if (!(0.5 * n.norm() > kDegenerate * longest2))
             throw fail(where + ": its area is zero (its corners " + point_text(v[0]) + ", " +
                        point_text(v[1]) + ", " + point_text(v[2]) + " lie on one line)");
@@ -345,8 +352,8 @@ bool looks_ascii(std::string_view bytes) {
 }  // namespace
 
 StlFile parse_stl(std::string_view bytes, const std::string& file, double scale) {
-    if (!(scale > 0.0) || !std::isfinite(scale))
-        throw mesh_error(file, "the scale (metres per file unit) must be positive and finite, not " +
+    if (!(scale >= 1e-50 && scale <= 1e50))
+        throw mesh_error(file, "the scale (metres per file unit) must be from 1e-50 to 1e50, not " +
                                    shortest_number(scale));
     if (bytes.empty()) throw mesh_error(file, "the file is empty");
     if (bytes.size() >= 84) {

@@ -26,9 +26,10 @@
 // file or the facet, counted from 1, of a binary one; tests/test_stl.cpp has one case each):
 // a missing or unreadable file; a truncated file (a binary size that does not match its facet
 // count, an ASCII file ending before endloop, endfacet or endsolid); a word where a number or
-// keyword belongs; a non-finite coordinate or normal; a facet with a repeated vertex; a facet of
-// zero area (less than 1e-12 of its longest edge squared: its vertices on one line); two facets
-// on the same three vertices; an edge of more than two facets (not a manifold); an edge that two
+// keyword belongs; a non-finite coordinate or normal, a coordinate beyond 1e50 in magnitude or
+// a facet whose edges are all below 1e-50 (file units; bounds that keep areas and volumes within
+// the range of doubles); a facet with a repeated vertex; a facet of zero area (less than 1e-12
+// of its longest edge squared: its vertices on one line); two facets on the same three vertices; an edge of more than two facets (not a manifold); an edge that two
 // facets traverse in the same direction (their windings disagree: the orientation flips); no
 // facet at all. An open patch (edges of one facet, its boundary) is allowed; `closed` says
 // whether the mesh has none.
@@ -48,7 +49,7 @@ struct StlFile {
     std::string name;  // the ASCII solid's name (the first solid's) or the binary header, trimmed
 };
 
-// The STL file `file` (InputError as above). `scale`: metres per file unit, positive and finite.
+// The STL file `file` (InputError as above). `scale`: metres per file unit, 1e-50 to 1e50.
 StlFile read_stl(const std::filesystem::path& file, double scale = 1.0);
 
 // The same from the file's bytes; `file` names it in messages.
