@@ -1,7 +1,7 @@
 # libFuzzer targets (WEARSIM_FUZZ=ON, clang): one executable per input the program reads.
 # Run: build-fuzz/tests/fuzz/fuzz_<name> -max_total_time=60 tests/fuzz/corpus/<name>
 # (docs/validation.md, "Fuzzing").
-foreach(name scene sweep_spec state resume stream_state clump_csv)
+foreach(name scene sweep_spec state resume stream_state clump_csv stl)
   add_executable(fuzz_${name} fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} PRIVATE wearsim::wearsim wearsim_internal)
   target_compile_definitions(fuzz_${name} PRIVATE WEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
