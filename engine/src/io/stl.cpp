@@ -69,34 +69,43 @@ struct EdgeUse {
     std::uint8_t count = 0;
 };
 
-// Welds the vertices and checks each facet as it comes, and the edges between facets; `where`
+// Welds the vertices and checks each facet as it comes, and the edges between facets; describe()
 // names a facet in messages ("facet 3 (line 17)").
 class MeshBuilder {
 public:
     MeshBuilder(std::string file, bool binary) : file_(std::move(file)), binary_(binary) {}
 
-    std::size_t facet_count() const { return facets_.size(); }
+    // Room for about `facets` facets (a closed mesh has half as many vertices and 1.5 x as many
+    // edges): the maps do not rehash as they grow.
+    void reserve(std::size_t facets) {
+        facets_.reserve(facets);
+        lines_.reserve(facets);
+        points_.reserve(facets / 2 + 3);
+        index_.reserve(facets / 2 + 3);
+        corners_.reserve(facets);
+        edges_.reserve(facets + facets / 2 + 3);
+    }
 
     // Facet number `facets_.size() + 1`, at line `line` of an ASCII file (unused for binary).
     void add(const std::array<Point, 3>& v, const Point& stated, std::size_t line) {
         lines_.push_back(line);
         const std::size_t k = facets_.size();
-        const std::string where = describe(k);
+        const auto where = [&] { return describe(k); };
         for (int i = 0; i < 3; ++i)
             for (double c : v[static_cast<std::size_t>(i)])
                 if (!(std::abs(c) <= kLargest))
-                    throw fail(where + ": vertex " + std::to_string(i + 1) + " " +
+                    throw fail(where() + ": vertex " + std::to_string(i + 1) + " " +
                                point_text(v[static_cast<std::size_t>(i)]) + " has a coordinate " +
                                (std::isfinite(c) ? "beyond 1e50 in magnitude" : "that is not finite"));
         for (double c : stated)
             if (!std::isfinite(c))
-                throw fail(where + ": its normal " + point_text(stated) +
+                throw fail(where() + ": its normal " + point_text(stated) +
                            " is not finite (write 0 0 0 for none)");
 
         std::array<std::uint32_t, 3> f{};
         for (std::size_t i = 0; i < 3; ++i) f[i] = weld(v[i]);
         if (f[0] == f[1] || f[1] == f[2] || f[0] == f[2])
-            throw fail(where + ": it has a repeated vertex " +
+            throw fail(where() + ": it has a repeated vertex " +
                        point_text(f[0] == f[1] || f[0] == f[2] ? v[0] : v[1]) +
                        " (a facet has three distinct corners)");
 
@@ -105,14 +114,14 @@ public:
         const double longest2 =
             std::max({(b - a).squaredNorm(), (c - b).squaredNorm(), (a - c).squaredNorm()});
         if (longest2 < kShortest * kShortest)
-            throw fail(where + ": its edges are shorter than 1e-50 (its corners " + point_text(v[0]) +
+            throw fail(where() + ": its edges are shorter than 1e-50 (its corners " + point_text(v[0]) +
                        ", " + point_text(v[1]) + ", " + point_text(v[2]) + ")");
         if (!(0.5 * n.norm() > kDegenerate * longest2))
-            throw fail(where + ": its area is zero (its corners " + point_text(v[0]) + ", " +
+            throw fail(where() + ": its area is zero (its corners " + point_text(v[0]) + ", " +
                        point_text(v[1]) + ", " + point_text(v[2]) + " lie on one line)");
         const Eigen::Vector3d s = vec(stated);
         if (s != Eigen::Vector3d::Zero() && !(s.dot(n) > 0.0))
-            throw fail(where + ": its stated normal " + point_text(stated) +
+            throw fail(where() + ": its stated normal " + point_text(stated) +
                        " points against the normal of its winding (" +
                        "counter-clockwise seen from outside: " +
                        point_text({n.x(), n.y(), n.z()}) +
@@ -123,7 +132,7 @@ public:
         std::sort(sorted.begin(), sorted.end());
         const auto [same, fresh] = corners_.try_emplace(sorted, static_cast<std::uint32_t>(k));
         if (!fresh)
-            throw fail(where + ": it has the same three corners as " + describe(same->second) +
+            throw fail(where() + ": it has the same three corners as " + describe(same->second) +
                        " (a surface of no thickness)");
 
         for (std::size_t i = 0; i < 3; ++i) add_edge(f[i], f[(i + 1) % 3], k);
@@ -167,19 +176,19 @@ private:
         EdgeUse& e = edges_[(std::uint64_t{lo} << 32) | hi];
         const bool forward = from < to;
         const auto facet = static_cast<std::uint32_t>(k);
-        const std::string edge = point_text(points_[from]) + " - " + point_text(points_[to]);
+        const auto edge = [&] { return point_text(points_[from]) + " - " + point_text(points_[to]); };
         if (e.count == 0) {
             e.first = facet;
             e.first_forward = forward;
         } else if (e.count == 1) {
             if (e.first_forward == forward)
-                throw fail(describe(k) + " traverses its edge " + edge + " in the same direction as " +
+                throw fail(describe(k) + " traverses its edge " + edge() + " in the same direction as " +
                            describe(e.first) +
                            ": their windings disagree (the orientation flips between them; "
                            "every facet's corners go counter-clockwise seen from outside)");
             e.second = facet;
         } else {
-            throw fail(describe(k) + " is the third facet on the edge " + edge + " (with " +
+            throw fail(describe(k) + " is the third facet on the edge " + edge() + " (with " +
                        describe(e.first) + " and " + describe(e.second) +
                        "): an edge bounds at most two facets (the mesh is not a manifold)");
         }
@@ -236,6 +245,7 @@ private:
 
 StlFile parse_ascii(std::string_view text, const std::string& file, double scale) {
     MeshBuilder mesh(file, false);
+    mesh.reserve(text.size() / 256);  // a facet's seven lines are some 250 bytes
     Words words(text);
     const auto at = [&](std::size_t line) { return "line " + std::to_string(line) + ": "; };
     std::size_t facet_line = 0;
@@ -324,6 +334,7 @@ StlFile parse_binary(std::string_view bytes, const std::string& file, double sca
     header = header.substr(0, header.find('\0'));
     out.name = std::string(detail::trim(header));
     const std::uint32_t n = little_u32(bytes.data() + 80);
+    mesh.reserve(n);  // the file's size matched it
     for (std::uint32_t k = 0; k < n; ++k) {
         const char* p = bytes.data() + 84 + 50 * std::size_t{k};
         Point normal{};
