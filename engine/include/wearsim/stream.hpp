@@ -134,6 +134,7 @@ struct StreamResult {
     bool complete = true;               // false: stopped (StreamOptions::stop), checkpoint written
     std::int64_t resumed = 0;           // impacts restored from a checkpoint
     std::int64_t largest_wave = 0;      // the most impacts of one dependency depth: that could run at once (1: in sequence)
+    std::int64_t impacts_alone = 0;     // (threads > 1) impacts that ran with none at the same time, storing no footprint ahead
     std::vector<StreamImpact> impacts;  // in order
     StreamSummary summary;
     SurfaceSnapshot surface;  // the final surface (results.hpp)

@@ -302,6 +302,7 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
     std::vector<WindowImpact> window;
     std::vector<std::size_t> before;               // by impact of the window: how many it waits for
     std::vector<std::vector<std::size_t>> after;   // and which wait for it
+    std::vector<std::uint64_t> ancestors;          // (below)
 
     const auto run_one = [&](WindowImpact& w, detail::StepLoopBuffers& loops) {
         try {
@@ -382,6 +383,10 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
         std::vector<int> waves_size;         // impacts per dependency depth (largest_wave)
         before.assign(static_cast<std::size_t>(n), 0);
         after.assign(static_cast<std::size_t>(n), {});
+        // (threads > 1) by impact of the window: the earlier ones it waits for, directly or
+        // through others, as a bit set of `words` words
+        const std::size_t words = (static_cast<std::size_t>(n) + 63) / 64;
+        ancestors.assign(threads > 1 ? static_cast<std::size_t>(n) * words : 0, 0);
         for (std::int64_t j = 0; j < n; ++j) {
             WindowImpact& w = window[static_cast<std::size_t>(j)];
             w.scene = stream_impact_scene(scene, start + j);
@@ -407,6 +412,10 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
                     const double dy = v.scene.impact.aim[1] - w.scene.impact.aim[1];
                     const double r = v.footprint + w.footprint;
                     if (dx * dx + dy * dy < r * r) {
+                        std::uint64_t* mine = &ancestors[static_cast<std::size_t>(j) * words];
+                        const std::uint64_t* theirs = &ancestors[static_cast<std::size_t>(i) * words];
+                        for (std::size_t u = 0; u < words; ++u) mine[u] |= theirs[u];
+                        mine[static_cast<std::size_t>(i) / 64] |= std::uint64_t{1} << (i % 64);
                         w.wave = std::max(w.wave, v.wave + 1);
                         after[static_cast<std::size_t>(i)].push_back(static_cast<std::size_t>(j));
                         ++before[static_cast<std::size_t>(j)];
@@ -432,9 +441,26 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
                 }
             }
         } else {
-            // every sphere an impact can reach stored first: the impacts store nothing
-            for (const WindowImpact& w : window)
-                store_sites_within(surface, w.scene.impact.aim[0], w.scene.impact.aim[1], w.footprint);
+            // Every sphere an impact that may run at the same time as another can reach is
+            // stored first: those impacts store nothing. An impact that waits for every earlier
+            // impact of the window and that every later one waits for (directly or through
+            // others) runs alone, and stores the spheres it reaches as it goes, as on one thread:
+            // where every footprint meets the one before it (a stream over a few mm, the craters
+            // overlapping) nothing is stored ahead, which on a fine lattice is most of a
+            // footprint's sites and of the run's time (docs/streams.md, Speed).
+            const auto waits_for = [&](std::size_t k, std::size_t i) {
+                return (ancestors[k * words + i / 64] >> (i % 64)) & 1u;
+            };
+            for (std::size_t j = 0; j < window.size(); ++j) {
+                bool alone = true;
+                for (std::size_t i = 0; i < j && alone; ++i) alone = waits_for(j, i);
+                for (std::size_t k = j + 1; k < window.size() && alone; ++k) alone = waits_for(k, j);
+                const WindowImpact& w = window[j];
+                if (!alone)
+                    store_sites_within(surface, w.scene.impact.aim[0], w.scene.impact.aim[1], w.footprint);
+                else
+                    ++out.impacts_alone;
+            }
             const auto waiting = std::make_unique<std::atomic<int>[]>(window.size());
             for (std::size_t j = 0; j < window.size(); ++j)
                 waiting[j].store(static_cast<int>(before[j]), std::memory_order_relaxed);
