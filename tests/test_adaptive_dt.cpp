@@ -211,8 +211,8 @@ TEST(AdaptiveDt, BothStepLoopsTakeTheSameStepsAndAgree) {
 }
 
 // Impacts on a reused workspace (after another impact), on other threads at once, and again:
-// the same bits. (An impact has no saved state to resume from: saved states are the scratch's
-// and the stream's, where "adaptive" is refused; the step is a function of the particle, the
+// the same bits. (An impact has no saved state to resume from: a stream's resume is tested in
+// tests/test_stream.cpp and tests/test_build_up.cpp; the step is a function of the particle, the
 // step's contacts and whether the impact has touched yet, all of which a run recomputes.)
 TEST(AdaptiveDt, SameBitsOnAReusedWorkspaceAndOnOtherThreads) {
     const Scene s = adaptive(wearsim::test::fig5_oblique(45));
@@ -256,7 +256,7 @@ TEST(AdaptiveDt, RefusedWhereItIsNotBuilt) {
     stream.stream = st;
     stream.surface.rows.reset();
     stream.surface.columns.reset();
-    expect_refused(stream, "stream");
+    EXPECT_NO_THROW(wearsim::validate(stream));  // (tests/test_stream.cpp, "AdaptiveDt")
     EXPECT_NO_THROW(wearsim::validate(adaptive(wearsim::test::fig5_oblique(45))));
 }
 

@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <cmath>
+#include <cstdio>
 #include <filesystem>
 
 #include "paper_scenes.hpp"
@@ -322,17 +323,10 @@ TEST(BuildUp, DefaultIsThePaperModel) {
 
 // A stream with build-up and removal continues from its checkpoint bit for bit (the pending
 // pile, the strains, the removed volume and the surface's top are in the saved image).
-TEST(BuildUp, StreamResumesBitForBit) {
-    Scene s = wearsim::test::fig5_oblique();
-    s.surface.rows.reset();
-    s.surface.columns.reset();
-    s.model.build_up = BuildUp::pile_up;
-    s.model.removal = Removal::critical_strain;
-    s.model.critical_strain = 0.002;
-    s.stream = stream_of(12, 2e-3, 45.0, 3);
+void expect_build_up_stream_resumes(const Scene& s, const std::string& tag) {
     const wearsim::StreamResult whole = wearsim::run_stream(s);
     const std::filesystem::path file =
-        std::filesystem::temp_directory_path() / "wearsim_test_build_up_stream.state";
+        std::filesystem::temp_directory_path() / ("wearsim_test_build_up_stream" + tag + ".state");
     std::filesystem::remove(file);
     std::atomic<bool> stop{false};
     wearsim::StreamOptions o;
@@ -371,7 +365,55 @@ TEST(BuildUp, StreamResumesBitForBit) {
     EXPECT_GT(b.first_removal_impact, 0);
     EXPECT_GT(whole.summary.wear_volume, 0.0);  // removal took something
     EXPECT_EQ(resumed.summary.wear_volume, whole.summary.wear_volume);
+    EXPECT_EQ(resumed.summary.steps, whole.summary.steps);
     std::filesystem::remove(file);
+}
+
+Scene build_up_stream() {
+    Scene s = wearsim::test::fig5_oblique();
+    s.surface.rows.reset();
+    s.surface.columns.reset();
+    s.model.build_up = BuildUp::pile_up;
+    s.model.removal = Removal::critical_strain;
+    s.model.critical_strain = 0.002;
+    s.stream = stream_of(12, 2e-3, 45.0, 3);
+    return s;
+}
+
+TEST(BuildUp, StreamResumesBitForBit) { expect_build_up_stream_resumes(build_up_stream(), ""); }
+
+// The same with run.dt = "adaptive": each impact's steps follow it, the free flight's from the
+// gap to the surface's top, which the piles raise and the checkpoint keeps.
+TEST(BuildUp, AdaptiveDtStreamResumesBitForBit) {
+    Scene s = build_up_stream();
+    s.run.dt.reset();
+    s.run.dt_adaptive = true;
+    expect_build_up_stream_resumes(s, "_adaptive");
+}
+
+// An adaptive stream with build-up takes fewer steps than the "auto" one and removes about as
+// much (the tolerance's order: its piles and removals are threshold decisions of the steps).
+TEST(BuildUp, AdaptiveDtStreamTakesFewerSteps) {
+    Scene s = fine_fig5(BuildUp::pile_up, StepLoop::neighbour_list);
+    s.model.removal = Removal::cutting;
+    s.stream = stream_of(6, 1.5e-3, 45.0, 5);
+    s.impact = {};
+    const wearsim::StreamResult a = wearsim::run_stream(s);
+    s.run.dt_adaptive = true;
+    const wearsim::StreamResult b = wearsim::run_stream(s);
+    ASSERT_EQ(b.impacts.size(), 6u);
+    EXPECT_LT(b.summary.steps, a.summary.steps);
+    ASSERT_TRUE(a.summary.build_up && b.summary.build_up);
+    std::printf("build-up stream: auto %lld steps, displaced %.6g, removed %.6g; adaptive %lld "
+                "steps, displaced %.6g, removed %.6g\n",
+                static_cast<long long>(a.summary.steps), a.summary.build_up->displaced_volume,
+                a.summary.build_up->removed_volume, static_cast<long long>(b.summary.steps),
+                b.summary.build_up->displaced_volume, b.summary.build_up->removed_volume);
+    EXPECT_NEAR(b.summary.build_up->displaced_volume, a.summary.build_up->displaced_volume,
+                0.02 * a.summary.build_up->displaced_volume);
+    EXPECT_GT(b.summary.build_up->removed_volume, 0.0);
+    EXPECT_NEAR(b.summary.build_up->removed_volume, a.summary.build_up->removed_volume,
+                0.02 * a.summary.build_up->removed_volume);
 }
 
 }  // namespace

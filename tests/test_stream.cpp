@@ -199,7 +199,7 @@ void expect_same_rows(const wearsim::StreamResult& a, const wearsim::StreamResul
 // sequential one. Over a large area (most impacts in parallel) and a small one (most in
 // sequence), over several windows (128 impacts each with two threads).
 TEST(Stream, OneAndTwoThreadsGiveTheSameStreamAndSurface) {
-    for (const double side : {40e-3, 3e-3}) {
+    for (const double side : {40e-3, 8e-3, 3e-3}) {
         SCOPED_TRACE("area side " + std::to_string(side * 1e3) + " mm");
         const Scene s = tiny_stream(300, side);
         wearsim::StreamOptions one, two;
@@ -210,18 +210,25 @@ TEST(Stream, OneAndTwoThreadsGiveTheSameStreamAndSurface) {
         EXPECT_GT(a.summary.wear_volume, 0.0);
         EXPECT_EQ(a.largest_wave, 1);
         if (side > 10e-3) EXPECT_GT(b.largest_wave, 10) << "the impacts did not run at once";
+        // impacts that run alone store no footprint ahead: over the small area all but few
+        // (every footprint meets every other), over the large one few
+        if (side > 10e-3) EXPECT_LT(b.impacts_alone, 30);
+        if (side < 5e-3) EXPECT_GT(b.impacts_alone, 250);
+        std::printf("area %g mm: largest wave %lld, impacts alone %lld\n", side * 1e3,
+                    static_cast<long long>(b.largest_wave), static_cast<long long>(b.impacts_alone));
+        EXPECT_EQ(a.impacts_alone, 0) << "(one thread stores nothing ahead)";
     }
 }
 
 // A stream stopped between impacts and resumed from its checkpoint is the uninterrupted
 // stream, bit for bit, with one thread (stopped after an impact) and with two (after a window).
-TEST(Stream, StopAndResumeIsTheUninterruptedStream) {
-    const Scene s = tiny_stream(300, 6e-3);
+void expect_resumes_as_uninterrupted(const Scene& s, const std::string& tag) {
+    const auto impacts = static_cast<std::size_t>(s.stream->impacts);
     const wearsim::StreamResult whole = wearsim::run_stream(s);
     for (const int threads : {1, 2}) {
         SCOPED_TRACE(std::to_string(threads) + " threads");
         const std::filesystem::path file = std::filesystem::temp_directory_path() /
-            ("wearsim_test_stream_" + std::to_string(threads) + ".state");
+            ("wearsim_test_stream_" + tag + std::to_string(threads) + ".state");
         std::filesystem::remove(file);
         std::atomic<bool> stop{false};
         wearsim::StreamOptions o;
@@ -232,7 +239,7 @@ TEST(Stream, StopAndResumeIsTheUninterruptedStream) {
         const wearsim::StreamResult first = wearsim::run_stream(s, o);
         ASSERT_FALSE(first.complete);
         ASSERT_TRUE(std::filesystem::exists(file));
-        EXPECT_LT(first.impacts.size(), 300u);
+        EXPECT_LT(first.impacts.size(), impacts);
         EXPECT_GE(first.impacts.size(), 7u);
         stop = false;
         std::vector<StreamImpact> seen;  // the restored rows come first
@@ -240,15 +247,89 @@ TEST(Stream, StopAndResumeIsTheUninterruptedStream) {
         const wearsim::StreamResult rest = wearsim::run_stream(s, o);
         ASSERT_TRUE(rest.complete);
         EXPECT_EQ(rest.resumed, static_cast<std::int64_t>(first.impacts.size()));
-        ASSERT_EQ(seen.size(), 300u);
+        ASSERT_EQ(seen.size(), impacts);
         expect_same_rows(whole, rest);
         EXPECT_EQ(whole.summary.steady_erosion_value, rest.summary.steady_erosion_value);
+        EXPECT_EQ(whole.summary.steps, rest.summary.steps);
         // another scene's checkpoint is refused
         Scene other = s;
         other.stream->seed = 99;
         EXPECT_THROW(wearsim::run_stream(other, o), wearsim::InputError);
         std::filesystem::remove(file);
     }
+}
+
+TEST(Stream, StopAndResumeIsTheUninterruptedStream) {
+    expect_resumes_as_uninterrupted(tiny_stream(300, 6e-3), "");
+}
+
+// ---- run.dt = "adaptive" in a stream -----------------------------------------------------------
+
+Scene adaptive(Scene s) {
+    s.run.dt.reset();
+    s.run.dt_adaptive = true;
+    return s;
+}
+
+// Each impact of an adaptive stream takes the adaptive step from its own draws: the first is the
+// single adaptive impact bit for bit, in both step loops; the stream takes fewer steps than the
+// "auto" one and its wear agrees with it to the tolerance's order.
+TEST(Stream, AdaptiveDtFirstImpactIsTheSingleImpactBitForBit) {
+    for (const auto loop : {wearsim::StepLoop::neighbour_list, wearsim::StepLoop::reference}) {
+        Scene s = adaptive(tiny_stream(1, 4e-3));
+        s.execution.step_loop = loop;
+        const wearsim::StreamResult stream = wearsim::run_stream(s);
+        const wearsim::ImpactResult single = wearsim::run_impact(wearsim::stream_impact_scene(s, 1));
+        ASSERT_EQ(stream.impacts.size(), 1u);
+        ASSERT_GT(single.wear_volume, 0.0);
+        expect_same_impact(stream.impacts[0], single);
+        expect_same_surface(stream.surface, single.surface);
+    }
+}
+
+TEST(Stream, AdaptiveDtTakesFewerStepsThanAuto) {
+    const Scene s = tiny_stream(20, 1e-3);  // the craters overlap
+    const wearsim::StreamResult a = wearsim::run_stream(s), b = wearsim::run_stream(adaptive(s));
+    ASSERT_EQ(b.impacts.size(), 20u);
+    EXPECT_LT(b.summary.steps, a.summary.steps);
+    EXPECT_NEAR(b.summary.erosion_value, a.summary.erosion_value, 0.05 * a.summary.erosion_value);
+    for (std::size_t k = 0; k < a.impacts.size(); ++k) EXPECT_LT(b.impacts[k].steps, a.impacts[k].steps) << k;
+}
+
+// The two step loops take the same steps on the worn surface and agree to rounding, as they do
+// with "auto" (BothStepLoopsGoOnFromTheWornSurfaceAlike).
+TEST(Stream, AdaptiveDtBothStepLoopsGoOnFromTheWornSurfaceAlike) {
+    Scene fast = adaptive(tiny_stream(5, 0.4e-3));
+    Scene reference = fast;
+    reference.execution.step_loop = wearsim::StepLoop::reference;
+    const wearsim::StreamResult a = wearsim::run_stream(fast), b = wearsim::run_stream(reference);
+    ASSERT_EQ(a.impacts.size(), b.impacts.size());
+    for (std::size_t k = 0; k < a.impacts.size(); ++k) {
+        EXPECT_EQ(a.impacts[k].steps, b.impacts[k].steps) << k;
+        EXPECT_NEAR(a.impacts[k].wear_volume, b.impacts[k].wear_volume, 1e-10 * a.impacts[k].wear_volume);
+        EXPECT_NEAR(a.impacts[k].cor, b.impacts[k].cor, 1e-10);
+    }
+}
+
+// Any thread count gives the same bits (over a large area most impacts run at once, over a
+// small one in sequence, between the two a mix), and so does a resume.
+TEST(Stream, AdaptiveDtOneAndTwoThreadsGiveTheSameStreamAndSurface) {
+    for (const double side : {40e-3, 8e-3, 3e-3}) {
+        SCOPED_TRACE("area side " + std::to_string(side * 1e3) + " mm");
+        const Scene s = adaptive(tiny_stream(200, side));
+        wearsim::StreamOptions one, two;
+        one.threads = 1;
+        two.threads = 2;
+        const wearsim::StreamResult a = wearsim::run_stream(s, one), b = wearsim::run_stream(s, two);
+        expect_same_rows(a, b);
+        EXPECT_EQ(a.summary.steps, b.summary.steps);
+        EXPECT_GT(a.summary.wear_volume, 0.0);
+        if (side > 10e-3) EXPECT_GT(b.largest_wave, 10) << "the impacts did not run at once";
+    }
+}
+
+TEST(Stream, AdaptiveDtStopAndResumeIsTheUninterruptedStream) {
+    expect_resumes_as_uninterrupted(adaptive(tiny_stream(300, 6e-3)), "adaptive_");
 }
 
 // A sweep of a stream scene: one row per case, its results the stream's own summary.

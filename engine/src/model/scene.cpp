@@ -462,10 +462,12 @@ static void validate_run(const RunSpec& r) {
 
 // run.dt = "adaptive" (kernels/adaptive_step.hpp): where it is built. Its rule is derived for a
 // sphere's impact on the local-contact lattice; a scratch drives the indenter at a set speed
-// (dt = "auto" is already its flow term at that speed); a stream's impacts would run, but its
-// checkpoint and waves are not checked with it yet; a clump or the half-space would need bounds
-// of their own (a clump's lowest point turns; the half-space has no flow overlap). A sweep of an
-// impact scene runs each case as an impact, so it takes "adaptive" as it is.
+// (dt = "auto" is already its flow term at that speed); a clump or the half-space would need
+// bounds of their own (a clump's lowest point turns; the half-space has no flow overlap). A
+// sweep of an impact scene runs each case as an impact, so it takes "adaptive" as it is; a
+// stream's impacts each take it from their own draws (docs/streams.md: its steps keep every
+// impact inside the footprint that lets impacts run at once, and its only read of the shared
+// surface.top is of a value no concurrent impact writes).
 static void validate_adaptive_dt(const Scene& scene) {
     const auto adaptive = [] { return std::string("\"adaptive\""); };
     switch (scene.kind()) {
@@ -473,10 +475,7 @@ static void validate_adaptive_dt(const Scene& scene) {
     case SceneKind::scratch:
         throw InputError("run.dt", adaptive(),
                          "a time or \"auto\" in a scratch scene (\"adaptive\" steps impacts only)");
-    case SceneKind::stream:
-        throw InputError("run.dt", adaptive(),
-                         "a time or \"auto\" in a stream scene (\"adaptive\" steps single "
-                         "impacts only so far)");
+    case SceneKind::stream: break;
     }
     require(!detail::is_clump(scene), "run.dt", adaptive, [] {
         return std::string("a time or \"auto\" for a clump (\"adaptive\" steps a sphere's "
