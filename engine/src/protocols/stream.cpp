@@ -451,15 +451,34 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
             const auto waits_for = [&](std::size_t k, std::size_t i) {
                 return (ancestors[k * words + i / 64] >> (i % 64)) & 1u;
             };
+            std::vector<std::size_t> ahead;  // the impacts whose footprints are stored
             for (std::size_t j = 0; j < window.size(); ++j) {
                 bool alone = true;
                 for (std::size_t i = 0; i < j && alone; ++i) alone = waits_for(j, i);
                 for (std::size_t k = j + 1; k < window.size() && alone; ++k) alone = waits_for(k, j);
+                if (!alone) ahead.push_back(j);
+                else ++out.impacts_alone;
+            }
+            // (room for them first: one allocation of each array instead of a doubling's
+            // copies; the count is an upper bound where footprints overlap)
+            if (surface.unbounded() && !ahead.empty()) {
+                std::size_t missing = 0;
+                for (const std::size_t j : ahead) {
+                    const WindowImpact& w = window[j];
+                    for_each_site_within(surface.lattice, w.scene.impact.aim[0], w.scene.impact.aim[1],
+                                         w.footprint, [&](std::int64_t I, std::int64_t J) {
+                                             missing += !surface.slot_of_site.contains(site_key(I, J));
+                                         });
+                }
+                const std::size_t want = surface.spheres.size() + missing;
+                surface.spheres.for_each_array([&](auto& v) {
+                    if (v.capacity() < want) v.reserve(std::max(want, v.capacity() + v.capacity() / 2));
+                });
+                surface.slot_of_site.reserve(want);
+            }
+            for (const std::size_t j : ahead) {
                 const WindowImpact& w = window[j];
-                if (!alone)
-                    store_sites_within(surface, w.scene.impact.aim[0], w.scene.impact.aim[1], w.footprint);
-                else
-                    ++out.impacts_alone;
+                store_sites_within(surface, w.scene.impact.aim[0], w.scene.impact.aim[1], w.footprint);
             }
             const auto waiting = std::make_unique<std::atomic<int>[]>(window.size());
             for (std::size_t j = 0; j < window.size(); ++j)
