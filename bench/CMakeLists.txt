@@ -4,7 +4,7 @@
 find_package(benchmark REQUIRED)
 
 add_executable(wearsim_bench bench_kernels.cpp bench_simd.cpp bench_impact.cpp bench_scratch.cpp bench_sweep.cpp
-  bench_half_space.cpp)
+  bench_half_space.cpp bench_stream.cpp)
 target_link_libraries(wearsim_bench PRIVATE wearsim::wearsim wearsim_internal benchmark::benchmark_main)
 target_compile_options(wearsim_bench PRIVATE -Wall -Wextra ${WEARSIM_CODEGEN_FLAGS})  # the library's (WEARSIM_ARCH)
 target_compile_definitions(wearsim_bench PRIVATE WEARSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")  # scenes/
