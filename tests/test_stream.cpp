@@ -214,9 +214,40 @@ TEST(Stream, OneAndTwoThreadsGiveTheSameStreamAndSurface) {
         // (every footprint meets every other), over the large one few
         if (side > 10e-3) EXPECT_LT(b.impacts_alone, 30);
         if (side < 5e-3) EXPECT_GT(b.impacts_alone, 250);
-        std::printf("area %g mm: largest wave %lld, impacts alone %lld\n", side * 1e3,
-                    static_cast<long long>(b.largest_wave), static_cast<long long>(b.impacts_alone));
+        std::printf("area %g mm: largest wave %lld, impacts alone %lld, windows run again %lld\n",
+                    side * 1e3, static_cast<long long>(b.largest_wave),
+                    static_cast<long long>(b.impacts_alone), static_cast<long long>(b.windows_rerun));
         EXPECT_EQ(a.impacts_alone, 0) << "(one thread stores nothing ahead)";
+        EXPECT_EQ(b.windows_rerun, 0) << "(on this coarse lattice the tight footprint is the footprint)";
+    }
+}
+
+// On a lattice fine against R_p (r_s = R_p / 20) impacts run in tight footprints, so more of
+// them at once; where tight footprints no impact stays in are asked for (scale 0), each window
+// with impacts at once is put back and run again one impact at a time. The same bits every way,
+// with dt = "auto" and "adaptive".
+TEST(Stream, TightFootprintsGiveTheSameStreamAndRunAgainWhenLeft) {
+    for (const bool adaptive_dt : {false, true}) {
+        SCOPED_TRACE(adaptive_dt ? "adaptive" : "auto");
+        Scene s = tiny_stream(150, 12e-3);  // two windows of 128 on two threads
+        s.surface.sphere_radius = 50e-6;
+        s.surface.spacing = 120e-6;
+        if (adaptive_dt) s.run.dt_adaptive = true;
+        wearsim::StreamOptions one, two, left;
+        one.threads = 1;
+        two.threads = left.threads = 2;
+        left.tight_footprint_scale = 0;
+        const wearsim::StreamResult a = wearsim::run_stream(s, one), b = wearsim::run_stream(s, two),
+                                    c = wearsim::run_stream(s, left);
+        expect_same_rows(a, b);
+        expect_same_rows(a, c);
+        EXPECT_EQ(b.windows_rerun, 0);
+        EXPECT_EQ(c.windows_rerun, 2);
+        EXPECT_GT(b.largest_wave, 5);
+        std::printf("r_s = R_p / 20 over 12 mm: largest wave %lld, impacts alone %lld; with scale 0 "
+                    "%lld windows run again\n",
+                    static_cast<long long>(b.largest_wave), static_cast<long long>(b.impacts_alone),
+                    static_cast<long long>(c.windows_rerun));
     }
 }
 

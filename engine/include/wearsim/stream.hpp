@@ -135,6 +135,7 @@ struct StreamResult {
     std::int64_t resumed = 0;           // impacts restored from a checkpoint
     std::int64_t largest_wave = 0;      // the most impacts of one dependency depth: that could run at once (1: in sequence)
     std::int64_t impacts_alone = 0;     // (threads > 1) impacts that ran with none at the same time, storing no footprint ahead
+    std::int64_t windows_rerun = 0;     // (threads > 1) windows run again one impact at a time: an impact left its tight footprint
     std::vector<StreamImpact> impacts;  // in order
     StreamSummary summary;
     SurfaceSnapshot surface;  // the final surface (results.hpp)
@@ -170,6 +171,10 @@ struct StreamOptions {
     // order, the first argument the impact's number; for VTK time series (run.vtk_every).
     std::int64_t surface_every = 0;
     std::function<void(std::int64_t, const SurfaceSnapshot&)> on_surface;
+    // The allowances of the tight footprints impacts run in at the same time (docs/streams.md,
+    // Concurrency), scaled: results never depend on it, only how often a window runs again one
+    // impact at a time (0: every window with an impact that reaches the surface; for tests).
+    double tight_footprint_scale = 1;
 };
 
 // Validates the scene (InputError; it must have a [stream] table), runs the stream and returns

@@ -32,14 +32,23 @@ namespace wearsim::detail {
 // closes to a few 1e-3 or better): it stops rather than return its numbers.
 inline constexpr double kImpactBalanceLimit = 0.02;
 
+// Thrown by integrate when the particle leaves the tight footprint a stream ran the impact in
+// at the same time as others (soft_travel, soft_floor below): not an error of the impact; the
+// stream runs it again where it runs alone (engine/src/protocols/stream.cpp, docs/streams.md).
+struct OutsideFootprint {};
+
 // One impact with the step driver that make_stepper(run_state) builds (reference_driver.hpp or
 // step_driver.hpp); `touched`, when given, lists the only spheres that can have changed.
 // `max_travel`: the run stops (RunError) when the particle's centre gets further than this
 // horizontally from the aim point (a stream's footprint, engine/src/protocols/stream.cpp).
+// `soft_travel` (<= max_travel) and `soft_floor`: it stops with OutsideFootprint when the
+// centre gets further than soft_travel from the aim, or lower than soft_floor.
 template <class MakeStepper>
 ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_stepper,
                        std::vector<std::int32_t>* touched, HistoryObserver* history,
-                       double max_travel = std::numeric_limits<double>::infinity()) {
+                       double max_travel = std::numeric_limits<double>::infinity(),
+                       double soft_travel = std::numeric_limits<double>::infinity(),
+                       double soft_floor = -std::numeric_limits<double>::infinity()) {
     const auto t_start = std::chrono::steady_clock::now();
     // run.dt = "adaptive": each step's dt from the state the last one left (next_dt below); a
     // time or "auto": one dt for the whole impact.
@@ -117,6 +126,9 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         std::sqrt(2.0 * scene.projectile.radius * plastic_penetration(scene)));
     const double z_floor = -2.0 * rs - 2.0 * p.radius;  // centre below this: passed through
     const double max_travel2 = max_travel * max_travel;  // (infinite: no limit)
+    // (one test each for the hard and the soft bounds: the soft ones are inside the hard ones)
+    const double travel_test2 = std::min(max_travel2, soft_travel * soft_travel);
+    const double floor_test = std::max(z_floor, soft_floor);
 
     auto sample = [&](const StepSums& sums) {
         HistorySample h;
@@ -190,13 +202,15 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         }
         if (sums.contacts > 0 && !in_contact) ++res.contact_intervals;  // a spinning clump can
         in_contact = sums.contacts > 0;                                // come down again
-        if (p.x.z() < z_floor) {
+        if (p.x.z() < floor_test) {
+            if (!(p.x.z() < z_floor)) throw OutsideFootprint{};
             throw RunError("the particle passed through the sphere layer at step " +
                            std::to_string(st.step) + "; reduce run.dt (now " +
                            shortest_number(dt) + " s)");
         }
         const double ax = p.x.x() - scene.impact.aim[0], ay = p.x.y() - scene.impact.aim[1];
-        if (ax * ax + ay * ay > max_travel2) {
+        if (ax * ax + ay * ay > travel_test2) {
+            if (!(ax * ax + ay * ay > max_travel2)) throw OutsideFootprint{};
             std::ostringstream m;
             m << "the particle moved more than " << max_travel * 1e3 << " mm along the surface "
               << "from its aim point by step " << st.step << ", beyond the footprint a stream "
@@ -340,7 +354,9 @@ template <class Laws>
 ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuffers& loops,
                                double skin_per_sphere_radius, const Laws& laws,
                                HistoryObserver* history,
-                               double max_travel = std::numeric_limits<double>::infinity()) {
+                               double max_travel = std::numeric_limits<double>::infinity(),
+                               double soft_travel = std::numeric_limits<double>::infinity(),
+                               double soft_floor = -std::numeric_limits<double>::infinity()) {
     if (loops.list) loops.list->clear();  // this impact's touched set, a new list
     const std::size_t spheres = surface.spheres.size();
     const double reach = scene.projectile.radius + scene.surface.sphere_radius;
@@ -365,7 +381,8 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
             return StepDriver<Laws, SphereBody, decltype(energy), decltype(spin)>(
                 scene, surface, laws, st, list);
         };
-        return integrate(scene, surface, make, &list.touched, history, max_travel);
+        return integrate(scene, surface, make, &list.touched, history, max_travel, soft_travel,
+                         soft_floor);
     };
     // The buffers of the reference and half-space loops, ready for this particle.
     const auto buffers = [&]() -> ContactBuffers& {
@@ -395,14 +412,16 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
                 return StepDriver<Laws, RigidClump, decltype(energy), kernels::WithSpin>(
                     scene, surface, laws, st, list, body);
             };
-            return integrate(scene, surface, make, &list.touched, history, max_travel);
+            return integrate(scene, surface, make, &list.touched, history, max_travel, soft_travel,
+                         soft_floor);
         };
         const auto reference_clump = [&] {
             loops.all_touched = true;
             auto make = [&](RunState& st) {
                 return ReferenceDriver<Laws, RigidClump>(scene, surface, laws, st, nullptr, body);
             };
-            return integrate(scene, surface, make, nullptr, history, max_travel);
+            return integrate(scene, surface, make, nullptr, history, max_travel, soft_travel,
+                         soft_floor);
         };
         // (scene validation refuses a clump on the half-space surface)
         const auto no_half_space = [&]() -> ImpactResult {
@@ -418,7 +437,8 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
         auto make = [&](RunState& st) {
             return ReferenceDriver<Laws, SphereBody>(scene, surface, laws, st, &b);
         };
-        return integrate(scene, surface, make, nullptr, history, max_travel);
+        return integrate(scene, surface, make, nullptr, history, max_travel, soft_travel,
+                         soft_floor);
     };
     // surface.elasticity = "half_space": the reference driver with the half-space response
     // (engine/src/step/half_space_response.hpp).
@@ -427,7 +447,8 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
         auto make = [&](RunState& st) {
             return ReferenceDriver<Laws, SphereBody, HalfSpace>(scene, surface, laws, st, &b);
         };
-        return integrate(scene, surface, make, nullptr, history, max_travel);
+        return integrate(scene, surface, make, nullptr, history, max_travel, soft_travel,
+                         soft_floor);
     };
     return with_impact_loop(scene, laws, fast, reference, half_space);
 }

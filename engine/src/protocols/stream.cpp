@@ -21,6 +21,8 @@
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
+#include <type_traits>
 #include <stdexcept>
 #include <cmath>
 #include <numbers>
@@ -252,6 +254,10 @@ struct WindowImpact {
     Scene scene;
     double travel = 0;     // the largest horizontal distance of the particle from the aim [m]
     double footprint = 0;  // the radius about the aim within which it reads and writes [m]
+    // (threads > 1) the tight footprint: the radius within which it reads and writes while
+    // its centre stays within soft_travel of the aim and above soft_floor [m]
+    double tight = 0, soft_travel = 0, soft_floor = 0;
+    bool outside = false;  // it left them (OutsideFootprint): the window runs again
     int wave = 0;          // its dependency depth in the window (largest_wave)
     ImpactResult result;
     std::vector<std::int32_t> changed;  // slots it can have changed, in site order
@@ -303,12 +309,18 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
     std::vector<std::size_t> before;               // by impact of the window: how many it waits for
     std::vector<std::vector<std::size_t>> after;   // and which wait for it
     std::vector<std::uint64_t> ancestors;          // (below)
+    std::vector<std::int32_t> kept_slots;          // (threads > 1, below)
+    std::vector<double> kept;
+    std::vector<std::uint8_t> kept_mark;
+    double lowest = 0;  // the lowest sphere so far (z only falls without build-up) [m]
 
-    const auto run_one = [&](WindowImpact& w, detail::StepLoopBuffers& loops) {
+    const auto run_one = [&](WindowImpact& w, detail::StepLoopBuffers& loops, bool tight) {
         try {
             w.result = detail::with_laws(w.scene, [&](const auto& laws) {
+                constexpr double inf = std::numeric_limits<double>::infinity();
                 return detail::impact_on_surface(w.scene, surface, loops, skin_per_rs, laws,
-                                                 nullptr, w.travel);
+                                                 nullptr, w.travel, tight ? w.soft_travel : inf,
+                                                 tight ? w.soft_floor : -inf);
             });
             if (listed) {
                 w.changed = loops.list->touched;  // (in site order: integrate sorts it)
@@ -319,6 +331,8 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
             }
             w.z_after.resize(w.changed.size());
             for (std::size_t e = 0; e < w.changed.size(); ++e) w.z_after[e] = surface.spheres.z[w.changed[e]];
+        } catch (const detail::OutsideFootprint&) {
+            w.outside = true;
         } catch (...) {
             w.error = std::current_exception();
         }
@@ -351,6 +365,7 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
         std::sort(reached_in_region.begin(), reached_in_region.end(),
                   [&](std::int32_t u, std::int32_t v) { return a.site[u] < a.site[v]; });
         z = surface.spheres.z;
+        for (const double h : z) lowest = std::min(lowest, h);
         out.impacts = std::move(c.rows);
         out.resumed = static_cast<std::int64_t>(out.impacts.size());
         if (st.erosion_laws)  // (derived from each row's numbers: not in the checkpoint)
@@ -402,15 +417,44 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
             // run one at a time, so it is the top this impact meets)
             w.travel = (w.scene.run.start_gap + surface.top) * cot + rp;
             w.footprint = w.travel + rp + rs * (1.0 + skin_per_rs + 0.2);
-            // it runs after every earlier impact of the window whose footprint it meets; its
-            // depth is one more than theirs
+            if (threads > 1) {
+                // The tight footprint (docs/streams.md, Concurrency): while its centre stays
+                // within soft_travel of the aim (the approach and 0.15 R_p) and above
+                // soft_floor (3 h_p + 4 r_s below the lowest sphere so far), the particle's
+                // list (a ball of R_l = R_p + r_s + skin about it, built at most 0.2 r_s a step
+                // past a checked point) holds spheres within soft_travel + 0.2 r_s + sqrt(R_l^2
+                // - above^2) of the aim horizontally, and a search visits sites up to two rows
+                // and two sites further; the mean height under the aim reads sqrt(2 R_p h_p) (or
+                // d) about it, as far again. Past either bound the impact stops, and the window
+                // runs again one impact at a time: results never depend on the bounds.
+                const double hp = plastic_penetration(w.scene);
+                const double list = rp + rs * (1.0 + skin_per_rs), step = 0.2 * rs;
+                const double margin = 2.0 * (surface.lattice.row_pitch + surface.lattice.spacing);
+                w.soft_travel = std::min(w.travel, (w.scene.run.start_gap + surface.top) * cot +
+                                                       0.15 * rp * options.tight_footprint_scale);
+                w.soft_floor = rp + rs + lowest - (3.0 * hp + 4.0 * rs) * options.tight_footprint_scale;
+                const double above = std::max(w.soft_floor - step - surface.top, 0.0);
+                const double reach = above < list ? std::sqrt(list * list - above * above) : 0.0;
+                w.tight = std::max(w.soft_travel + step + reach,
+                                   std::max(std::sqrt(2.0 * rp * hp), surface.lattice.spacing)) +
+                          margin;
+                // (where the sites are coarse against R_p the margin makes it no tighter: the
+                // footprint, without bounds)
+                if (!(w.tight < w.footprint)) {
+                    w.tight = w.footprint;
+                    w.soft_travel = std::numeric_limits<double>::infinity();
+                    w.soft_floor = -std::numeric_limits<double>::infinity();
+                }
+            }
+            // it runs after every earlier impact of the window whose (tight) footprint it
+            // meets; its depth is one more than theirs
             w.wave = 0;
             if (threads > 1)
                 for (std::int64_t i = 0; i < j; ++i) {
                     const WindowImpact& v = window[static_cast<std::size_t>(i)];
                     const double dx = v.scene.impact.aim[0] - w.scene.impact.aim[0];
                     const double dy = v.scene.impact.aim[1] - w.scene.impact.aim[1];
-                    const double r = v.footprint + w.footprint;
+                    const double r = v.tight + w.tight;
                     if (dx * dx + dy * dy < r * r) {
                         std::uint64_t* mine = &ancestors[static_cast<std::size_t>(j) * words];
                         const std::uint64_t* theirs = &ancestors[static_cast<std::size_t>(i) * words];
@@ -432,14 +476,17 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
         // After a failed impact only the impacts before it still count (their rows are made,
         // then the stream stops at it, as if the impacts had run one by one).
         std::atomic<std::size_t> first_failed{window.size()};
-        if (threads == 1) {
+        const auto one_at_a_time = [&] {
             for (std::size_t j = 0; j < window.size(); ++j) {
-                run_one(window[j], storage->loops);
+                run_one(window[j], storage->loops, false);
                 if (window[j].error) {
                     first_failed = j;
                     break;
                 }
             }
+        };
+        if (threads == 1) {
+            one_at_a_time();
         } else {
             // Every sphere an impact that may run at the same time as another can reach is
             // stored first: those impacts store nothing. An impact that waits for every earlier
@@ -459,49 +506,105 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
                 if (!alone) ahead.push_back(j);
                 else ++out.impacts_alone;
             }
-            // (room for them first: one allocation of each array instead of a doubling's
-            // copies; the count is an upper bound where footprints overlap)
-            if (surface.unbounded() && !ahead.empty()) {
-                std::size_t missing = 0;
+            if (ahead.empty()) {  // (every impact alone: as on one thread)
+                one_at_a_time();
+            } else {
+                const std::size_t stored_before = surface.spheres.size();
+                // (room for them first: one allocation of each array instead of a doubling's
+                // copies; the count is an upper bound where footprints overlap)
+                if (surface.unbounded() && !ahead.empty()) {
+                    std::size_t missing = 0;
+                    for (const std::size_t j : ahead) {
+                        const WindowImpact& w = window[j];
+                        for_each_site_within(surface.lattice, w.scene.impact.aim[0], w.scene.impact.aim[1],
+                                             w.tight, [&](std::int64_t I, std::int64_t J) {
+                                                 missing += !surface.slot_of_site.contains(site_key(I, J));
+                                             });
+                    }
+                    const std::size_t want = surface.spheres.size() + missing;
+                    surface.spheres.for_each_array([&](auto& v) {
+                        if (v.capacity() < want) v.reserve(std::max(want, v.capacity() + v.capacity() / 2));
+                    });
+                    surface.slot_of_site.reserve(want);
+                }
                 for (const std::size_t j : ahead) {
                     const WindowImpact& w = window[j];
-                    for_each_site_within(surface.lattice, w.scene.impact.aim[0], w.scene.impact.aim[1],
-                                         w.footprint, [&](std::int64_t I, std::int64_t J) {
-                                             missing += !surface.slot_of_site.contains(site_key(I, J));
-                                         });
+                    store_sites_within(surface, w.scene.impact.aim[0], w.scene.impact.aim[1], w.tight);
                 }
-                const std::size_t want = surface.spheres.size() + missing;
-                surface.spheres.for_each_array([&](auto& v) {
-                    if (v.capacity() < want) v.reserve(std::max(want, v.capacity() + v.capacity() / 2));
-                });
-                surface.slot_of_site.reserve(want);
-            }
-            for (const std::size_t j : ahead) {
-                const WindowImpact& w = window[j];
-                store_sites_within(surface, w.scene.impact.aim[0], w.scene.impact.aim[1], w.footprint);
-            }
-            const auto waiting = std::make_unique<std::atomic<int>[]>(window.size());
-            for (std::size_t j = 0; j < window.size(); ++j)
-                waiting[j].store(static_cast<int>(before[j]), std::memory_order_relaxed);
-            tbb::task_group group;
-            std::function<void(std::size_t)> start_impact = [&](std::size_t j) {
-                if (j < first_failed.load()) {
-                    auto& loops = loops_of.local();
-                    if (!loops) loops = std::make_unique<detail::StepLoopBuffers>();
-                    run_one(window[j], *loops);
-                    if (window[j].error) {
-                        std::size_t f = first_failed.load();
-                        while (j < f && !first_failed.compare_exchange_weak(f, j)) {}
+                // What the window can change, kept to put back if an impact leaves its tight
+                // footprint: the state of the spheres stored before it within the tight footprints
+                // (every impact of the window runs within its own); those stored since are
+                // undisturbed.
+                SurfaceArrays& a = surface.spheres;
+                kept_slots.clear();
+                kept.clear();
+                kept_mark.assign(stored_before, 0);
+                const auto keep = [&](std::int64_t I, std::int64_t J) {
+                    std::int32_t i = -1;  // (-1: not stored)
+                    if (surface.lattice.bounded) {
+                        i = surface.lattice.patch_slot(I, J);
+                    } else {
+                        const auto it = surface.slot_of_site.find(site_key(I, J));
+                        if (it != surface.slot_of_site.end()) i = it->second;
                     }
-                }
-                for (const std::size_t s : after[j])
-                    if (waiting[s].fetch_sub(1) == 1) group.run([&start_impact, s] { start_impact(s); });
-            };
-            arena.execute([&] {
+                    if (i < 0 || static_cast<std::size_t>(i) >= stored_before || kept_mark[i]) return;
+                    kept_mark[i] = 1;
+                    kept_slots.push_back(i);
+                };
+                for (const WindowImpact& w : window)
+                    for_each_site_within(surface.lattice, w.scene.impact.aim[0], w.scene.impact.aim[1],
+                                         w.tight, keep);
+                for (const std::int32_t i : kept_slots)
+                    a.for_each_dynamic_array(
+                        [&](const auto& v) { kept.push_back(static_cast<double>(v[i])); });
+                const auto waiting = std::make_unique<std::atomic<int>[]>(window.size());
                 for (std::size_t j = 0; j < window.size(); ++j)
-                    if (before[j] == 0) group.run([&start_impact, j] { start_impact(j); });
-                group.wait();
-            });
+                    waiting[j].store(static_cast<int>(before[j]), std::memory_order_relaxed);
+                tbb::task_group group;
+                std::atomic<bool> left{false};  // an impact left its tight footprint
+                std::function<void(std::size_t)> start_impact = [&](std::size_t j) {
+                    if (j < first_failed.load() && !left.load()) {
+                        auto& loops = loops_of.local();
+                        if (!loops) loops = std::make_unique<detail::StepLoopBuffers>();
+                        run_one(window[j], *loops, true);
+                        if (window[j].outside) left = true;
+                        if (window[j].error) {
+                            std::size_t f = first_failed.load();
+                            while (j < f && !first_failed.compare_exchange_weak(f, j)) {}
+                        }
+                    }
+                    for (const std::size_t s : after[j])
+                        if (waiting[s].fetch_sub(1) == 1) group.run([&start_impact, s] { start_impact(s); });
+                };
+                arena.execute([&] {
+                    for (std::size_t j = 0; j < window.size(); ++j)
+                        if (before[j] == 0) group.run([&start_impact, j] { start_impact(j); });
+                    group.wait();
+                });
+                if (left) {
+                    // The surface as it was before the window, then its impacts one at a time
+                    // without the tight bounds (storing what they reach), as on one thread.
+                    std::size_t e = 0;
+                    for (const std::int32_t i : kept_slots)
+                        a.for_each_dynamic_array([&](auto& v) {
+                            v[i] = static_cast<std::remove_reference_t<decltype(v[i])>>(kept[e++]);
+                        });
+                    for (std::size_t i = stored_before; i < a.size(); ++i) {
+                        a.for_each_dynamic_array([&](auto& v) { v[i] = 0; });
+                        a.z[i] = a.z0[i];
+                    }
+                    ++out.windows_rerun;
+                    first_failed = window.size();
+                    for (WindowImpact& w : window) {
+                        w.result = ImpactResult{};
+                        w.changed.clear();
+                        w.z_after.clear();
+                        w.error = nullptr;
+                        w.outside = false;
+                    }
+                    one_at_a_time();
+                }
+            }
         }
 
         // The rows, in impact order: each impact's wear from the heights the impacts before it
@@ -535,6 +638,7 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
             for (std::size_t e = 0; e < w.changed.size(); ++e) {
                 const std::int32_t i = w.changed[e];
                 z[i] = w.z_after[e];
+                lowest = std::min(lowest, z[i]);
                 if (!reached[i]) {
                     reached[i] = 1, reached_slots.push_back(i);
                     if (in_region(a.x[i], a.y[i], half)) fresh.push_back(i);
