@@ -222,16 +222,16 @@ TEST(Stream, OneAndTwoThreadsGiveTheSameStreamAndSurface) {
     }
 }
 
-// On a lattice fine against R_p (r_s = R_p / 20) impacts run in tight footprints, so more of
+// On a lattice fine against R_p (r_s = R_p / 16) impacts run in tight footprints, so more of
 // them at once; where tight footprints no impact stays in are asked for (scale 0), each window
 // with impacts at once is put back and run again one impact at a time. The same bits every way,
 // with dt = "auto" and "adaptive".
 TEST(Stream, TightFootprintsGiveTheSameStreamAndRunAgainWhenLeft) {
     for (const bool adaptive_dt : {false, true}) {
         SCOPED_TRACE(adaptive_dt ? "adaptive" : "auto");
-        Scene s = tiny_stream(150, 12e-3);  // two windows of 128 on two threads
-        s.surface.sphere_radius = 50e-6;
-        s.surface.spacing = 120e-6;
+        Scene s = tiny_stream(130, 12e-3);  // two windows (128 impacts, 2) on two threads
+        s.surface.sphere_radius = 62.5e-6;
+        s.surface.spacing = 150e-6;
         if (adaptive_dt) s.run.dt_adaptive = true;
         wearsim::StreamOptions one, two, left;
         one.threads = 1;
@@ -244,7 +244,7 @@ TEST(Stream, TightFootprintsGiveTheSameStreamAndRunAgainWhenLeft) {
         EXPECT_EQ(b.windows_rerun, 0);
         EXPECT_EQ(c.windows_rerun, 2);
         EXPECT_GT(b.largest_wave, 5);
-        std::printf("r_s = R_p / 20 over 12 mm: largest wave %lld, impacts alone %lld; with scale 0 "
+        std::printf("r_s = R_p / 16 over 12 mm: largest wave %lld, impacts alone %lld; with scale 0 "
                     "%lld windows run again\n",
                     static_cast<long long>(b.largest_wave), static_cast<long long>(b.impacts_alone),
                     static_cast<long long>(c.windows_rerun));
