@@ -394,6 +394,12 @@ TEST(Stream, StreamsOfClumps) {
     const wearsim::StreamResult b = wearsim::run_stream(s, two);
     expect_same_rows(whole, b);
     EXPECT_GT(b.largest_wave, 2) << "the impacts did not run at once";
+    // a clump's travel has no stop rule: past its footprint's 2 R_b (here 0) an impact stops
+    // and its window runs again one at a time, to the same bits
+    two.tight_footprint_scale = 0;
+    const wearsim::StreamResult c = wearsim::run_stream(s, two);
+    expect_same_rows(whole, c);
+    EXPECT_GT(c.windows_rerun, 0);
 
     const std::filesystem::path file = std::filesystem::temp_directory_path() / "wearsim_test_stream_clumps.state";
     std::filesystem::remove(file);

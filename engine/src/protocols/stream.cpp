@@ -418,9 +418,12 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
             // before its aim and may move a further R_p along the surface (else the impact
             // stops); its list holds spheres within R_p + r_s + r_s/4 of it, and it moves at
             // most 0.1 r_s a step (the tunnelling guard) past the point where travel is checked.
-            // A clump reaches R_b (its bounding radius) about its centre of mass and may move 2 R_b:
-            // one that rebounds low and spinning can still touch until it has risen R_b, and
-            // moves along the surface meanwhile (docs/streams.md, Clumps: 1.01 R_b, of 4 probed).
+            // A clump reaches R_b (its bounding radius) about its centre of mass. One that
+            // rebounds low and spinning can touch again until it has risen R_b, and with no
+            // gravity it may roll along the surface for millimetres first (docs/streams.md,
+            // Clumps: past 2 R_b in three of 257 impacts): its travel has no stop rule. Impacts of
+            // clumps run at once in footprints that allow 2 R_b of travel, as bounds: one that
+            // goes further stops, and its window runs again one impact at a time, without them.
             const bool clump = detail::is_clump(w.scene);
             const double th = w.scene.impact.angle,
                          reach = clump ? detail::make_clump(w.scene).bounding : w.scene.projectile.radius,
@@ -430,11 +433,13 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
             // run one at a time, so it is the top this impact meets)
             w.travel = (w.scene.run.start_gap + surface.top) * cot + along;
             w.footprint = w.travel + reach + rs * (1.0 + skin_per_rs + 0.2);
-            if (threads > 1 && clump) {
-                // (the tight bounds below are a sphere's: a clump keeps its footprint)
-                w.tight = w.footprint;
-                w.soft_travel = std::numeric_limits<double>::infinity();
+            if (clump) {
+                // (the tight bounds below are a sphere's: a clump's footprint is its bound)
+                w.soft_travel = (w.scene.run.start_gap + surface.top) * cot +
+                                along * options.tight_footprint_scale;
+                w.tight = std::min(w.footprint, w.soft_travel + reach + rs * (1.0 + skin_per_rs + 0.2));
                 w.soft_floor = -std::numeric_limits<double>::infinity();
+                w.travel = std::numeric_limits<double>::infinity();  // (no stop rule)
             } else if (threads > 1) {
                 const double rp = reach;  // (a sphere's: R_p)
                 // The tight footprint (docs/streams.md, Concurrency): while its centre stays
