@@ -87,6 +87,7 @@ add_library(wearsim STATIC
   engine/src/lattice/surface.cpp
   engine/src/lattice/neighbour_list.cpp
   engine/src/protocols/impact.cpp
+  engine/src/protocols/impact_limit.cpp
   engine/src/model/clump.cpp
   engine/src/io/scene_file.cpp
   engine/src/io/output.cpp

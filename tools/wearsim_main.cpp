@@ -77,8 +77,22 @@ void prepare_output(const fs::path& dir) {
 void print_summary(const fs::path& scene_file, const wearsim::Scene& scene, const fs::path& out,
                    const wearsim::ImpactResult& r) {
     std::printf("wearsim %s: %s\n", WEARSIM_VERSION, scene_file.string().c_str());
-    std::printf("  wear volume           %.6g mm^3 (normal %.6g mm^3, scratch %.6g mm^3)\n",
-                r.wear_volume * 1e9, r.wear_volume_normal * 1e9, r.wear_volume_scratch * 1e9);
+    if (const auto& l = r.resolution.limit) {  // surface.sphere_radius = "limit"
+        std::printf("  wear volume           %.6g mm^3 +- %.3g mm^3, the resolution limit (order %.3g, %s)\n",
+                    r.wear_volume * 1e9, l->uncertainty * 1e9, l->order,
+                    std::string(l->order_method).substr(0, 8).c_str());
+        for (const wearsim::LimitRung& g : l->rungs)
+            std::printf("    rung r_s %.4g um   WV %.6g mm^3, %lld steps, %.3g contact-steps\n",
+                        g.sphere_radius * 1e6, g.wear_volume * 1e9,
+                        static_cast<long long>(g.steps), static_cast<double>(g.contact_steps));
+        std::printf("  below: the finest rung's (r_s %.4g um)\n", r.resolution.sphere_radius * 1e6);
+        std::printf("  wear volume parts     normal %.6g mm^3, scratch %.6g mm^3 (finest rung: WV %.6g mm^3)\n",
+                    r.wear_volume_normal * 1e9, r.wear_volume_scratch * 1e9,
+                    l->rungs.back().wear_volume * 1e9);
+    } else {
+        std::printf("  wear volume           %.6g mm^3 (normal %.6g mm^3, scratch %.6g mm^3)\n",
+                    r.wear_volume * 1e9, r.wear_volume_normal * 1e9, r.wear_volume_scratch * 1e9);
+    }
     std::printf("  COR                   %.6g\n", r.cor);
     std::printf("  rebound angle         %.6g deg (deviation %.6g deg)\n", r.rebound_angle_deg,
                 r.deviation_angle_deg);
@@ -92,12 +106,16 @@ void print_summary(const fs::path& scene_file, const wearsim::Scene& scene, cons
     std::printf("  energy balance error  %.3g (max over the run %.3g)\n", r.energy_balance_error,
                 r.energy_balance_error_max);
     if (std::isfinite(r.resolution.estimated_error))
-        std::printf("  resolution            %.3g spheres across the contact, WV error <= %.3g %%%s\n",
+        std::printf(r.resolution.limit
+                        ? "  resolution            %.3g spheres across the contact, WV limit uncertainty %.3g %%%s\n"
+                        : "  resolution            %.3g spheres across the contact, WV error <= %.3g %%%s\n",
                     r.resolution.spheres_across_contact, 100 * r.resolution.estimated_error,
                     r.resolution.under_resolved ? " (under-resolved)" : "");
     std::printf("  lattice               r_s %.4g um, d %.4g um%s, %s\n",
                 r.resolution.sphere_radius * 1e6, r.resolution.spacing * 1e6,
-                scene.surface.sphere_radius_auto ? " (auto)" : "",
+                scene.surface.sphere_radius_auto    ? " (auto)"
+                : scene.surface.sphere_radius_limit ? " (limit: the finest rung)"
+                                                    : "",
                 scene.surface.unbounded() ? "unbounded" : "finite patch");
     std::printf("  wall time             %.3g s\n", r.wall_time);
     std::printf("  results in %s (summary.json, history.csv, surface.csv)\n", out.string().c_str());

@@ -80,6 +80,29 @@ struct SurfaceSnapshot {
 // How well the surface lattice resolves the contact (docs/accuracy.md, "Resolution"): the
 // lattice is a discretisation, and a contact a few spheres across gives wear volumes, CORs and
 // deviation angles that move by factors as r_s and d are refined (docs/model.md section 7).
+// surface.sphere_radius = "limit" (docs/accuracy.md, "sphere_radius = limit"): one rung of
+// the ladder the impact ran on, coarsest first.
+struct LimitRung {
+    double sphere_radius = 0, spacing = 0;  // r_s, d [m]
+    double wear_volume = 0;                 // the rung's WV [m^3]
+    std::int64_t steps = 0;
+    std::int64_t contact_steps = 0;         // contacts summed over the steps (the cost)
+    double wall_time = 0;                   // [s]
+};
+
+// What "limit" did and how sure it is. wear_volume is the limit, and so is the result's
+// wear_volume; every other output of the result is the finest rung's.
+struct ResolutionLimit {
+    std::vector<LimitRung> rungs;
+    double ratio = 0;            // r_s of one rung over the next finer one
+    double order = 0;            // the order p in r_s the extrapolation used
+    std::string_view order_method;  // "measured from 3 rungs" or the assumed order's origin
+    double wear_volume = 0;      // the Richardson limit [m^3]
+    double uncertainty = 0;      // its estimated uncertainty (absolute) [m^3]
+    std::string_view uncertainty_method;
+    std::string_view finest_rung_outputs;  // which outputs are the finest rung's
+};
+
 struct Resolution {
     // The largest contact patch of the run in sphere spacings: (2 rho_max + d) / d, with
     // rho_max the largest horizontal distance from the particle's centre of a sphere in
@@ -94,6 +117,11 @@ struct Resolution {
     bool under_resolved = false;  // estimated_error > scene.run.resolution_tolerance
     // The lattice of the run: the scene's, or the one surface.sphere_radius = "auto" chose.
     double sphere_radius = 0, spacing = 0;  // r_s, d [m]
+    // surface.sphere_radius = "limit": the ladder and its extrapolation (summary.json
+    // "resolution.limit"); the lattice above is then the finest rung's, estimated_error the
+    // limit's uncertainty over |limit|, under_resolved whether it exceeds
+    // run.resolution_tolerance.
+    std::optional<ResolutionLimit> limit;
 };
 
 // With wear.build_up = "pile_up" (docs/model.md, Build-up and removal): where the volume the

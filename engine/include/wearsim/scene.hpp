@@ -26,7 +26,12 @@ struct SurfaceSpec {
     // d = spacing_ratio r_s; sphere_radius and spacing above are then set per run
     // (resolve_lattice) and ignored here. Impacts on the unbounded lattice only.
     bool sphere_radius_auto = false;
-    double spacing_ratio = 2.4;          // d / r_s of the automatic lattice
+    // surface.sphere_radius = "limit" (impacts, docs/accuracy.md, "sphere_radius = limit"):
+    // the impact runs on a ladder of lattices at d = spacing_ratio r_s (limit_rung_scene) and
+    // its wear volume is their Richardson extrapolation; sphere_radius and spacing above are
+    // set per rung and ignored here. Impacts of a sphere on the unbounded lattice only.
+    bool sphere_radius_limit = false;
+    double spacing_ratio = 2.4;          // d / r_s of the automatic (and "limit") lattice
     // A finite patch of rows x columns spheres (the paper's is 179 x 28), or, with both empty,
     // the unbounded lattice (docs/model.md section 1): no edge, only the spheres the particle
     // reaches are stored.
@@ -225,8 +230,18 @@ double plastic_penetration(const Scene& scene);
 double auto_sphere_radius(const Scene& scene);
 
 // The scene with its lattice made explicit: sphere_radius and spacing from auto_sphere_radius
-// when sphere_radius_auto, else the scene unchanged.
+// when sphere_radius_auto, the finest rung's (limit_rung_scene) when sphere_radius_limit,
+// else the scene unchanged.
 Scene resolve_lattice(const Scene& scene);
+
+// surface.sphere_radius = "limit" (docs/accuracy.md, "sphere_radius = limit"): kLimitRungs
+// lattices at d = spacing_ratio r_s, r_s = kLimitFinest r_auto sqrt(2)^(kLimitRungs - 1 - k)
+// for rung k = 0 (coarsest) .. kLimitRungs - 1 (finest), with r_auto = auto_sphere_radius at
+// the scene's run.resolution_tolerance. limit_rung_scene is the scene on rung k, its lattice
+// explicit (sphere_radius_limit false).
+inline constexpr int kLimitRungs = 3;
+inline constexpr double kLimitFinest = 1.6;
+Scene limit_rung_scene(const Scene& scene, int k);
 
 // The constant c of the flow term tol delta_f / (c V) of an impact's automatic time step: 1
 // on a lattice with at most 20 spheres across the plastic contact (every scene of the paper's

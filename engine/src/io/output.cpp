@@ -30,6 +30,21 @@ nlohmann::ordered_json resolution_json(const Resolution& r) {
     });
     j["estimated_error_method"] = std::string(r.estimated_error_method);
     j["under_resolved"] = r.under_resolved;
+    if (const auto& l = r.limit) {  // surface.sphere_radius = "limit" (docs/output.md)
+        nlohmann::ordered_json rungs = nlohmann::ordered_json::array();
+        for (const LimitRung& g : l->rungs)
+            rungs.push_back({{"sphere_radius", g.sphere_radius}, {"spacing", g.spacing},
+                             {"wear_volume", g.wear_volume}, {"steps", g.steps},
+                             {"contact_steps", g.contact_steps}, {"wall_time", g.wall_time}});
+        j["limit"] = {{"wear_volume", l->wear_volume},
+                      {"uncertainty", l->uncertainty},
+                      {"uncertainty_method", std::string(l->uncertainty_method)},
+                      {"order", l->order},
+                      {"order_method", std::string(l->order_method)},
+                      {"ratio", l->ratio},
+                      {"rungs", std::move(rungs)},
+                      {"finest_rung_outputs", std::string(l->finest_rung_outputs)}};
+    }
     return j;
 }
 

@@ -516,18 +516,22 @@ Conversion principal_axes() {
             }};
 }
 
-// surface.sphere_radius: a length, or "auto" (auto_sphere_radius()); surface.spacing is then
-// left out (surface.spacing_ratio sets it), and echoed only with a given radius.
+// surface.sphere_radius: a length, "auto" (auto_sphere_radius()) or "limit"
+// (limit_rung_scene()); surface.spacing is then left out (surface.spacing_ratio sets it), and
+// echoed only with a given radius.
 Conversion radius_or_auto() {
-    return {describe(Dimension::length) + ", or \"auto\"",
+    return {describe(Dimension::length) + ", \"auto\" or \"limit\"",
             [](Scene& s, const toml::node& n, std::string_view key) {
                 s.surface.sphere_radius_auto = is_word(n, "auto");
-                if (!s.surface.sphere_radius_auto)
-                    s.surface.sphere_radius = quantity(n, Dimension::length, key, "auto");
+                s.surface.sphere_radius_limit = is_word(n, "limit");
+                if (!s.surface.sphere_radius_auto && !s.surface.sphere_radius_limit)
+                    s.surface.sphere_radius = quantity(n, Dimension::length, key, "auto", "limit");
             },
             [](const Scene& s, toml::table& t, const std::string& name) {
                 if (s.surface.sphere_radius_auto)
                     put(t, name, std::string_view("auto"));
+                else if (s.surface.sphere_radius_limit)
+                    put(t, name, std::string_view("limit"));
                 else
                     put(t, name, s.surface.sphere_radius);
             }};
@@ -541,7 +545,8 @@ Conversion spacing_of(double SurfaceSpec::*member, bool with_auto) {
                                                     ? Dimension::length : Dimension::dimensionless, key);
             },
             [=](const Scene& s, toml::table& t, const std::string& name) {
-                if (s.surface.sphere_radius_auto == with_auto) put(t, name, s.surface.*member);
+                const bool lattice_rule = s.surface.sphere_radius_auto || s.surface.sphere_radius_limit;
+                if (lattice_rule == with_auto) put(t, name, s.surface.*member);
             }};
 }
 
@@ -977,17 +982,21 @@ Scene to_scene(const toml::table& root) {
     const auto* surface = root.get_as<toml::table>("surface");
     const bool spacing = surface && surface->contains("spacing");
     const bool ratio = surface && surface->contains("spacing_ratio");
-    if (scene.surface.sphere_radius_auto && spacing)
+    const bool rule = scene.surface.sphere_radius_auto || scene.surface.sphere_radius_limit;
+    const char* rule_word = scene.surface.sphere_radius_limit ? "limit" : "auto";
+    if (rule && spacing)
         throw InputError("surface.spacing", render(*surface->get("spacing")),
-                         "no value with surface.sphere_radius = \"auto\" (d is "
-                         "surface.spacing_ratio times the automatic r_s; default 2.4)");
-    if (!scene.surface.sphere_radius_auto && !spacing)
+                         std::string("no value with surface.sphere_radius = \"") + rule_word +
+                             "\" (d is surface.spacing_ratio times the " +
+                             (scene.surface.sphere_radius_limit ? "rungs'" : "automatic") +
+                             " r_s; default 2.4)");
+    if (!rule && !spacing)
         throw InputError("surface.spacing", "",
                          "a value (required key is missing): " + find_field("surface.spacing")->conversion.what);
-    if (!scene.surface.sphere_radius_auto && ratio)
+    if (!rule && ratio)
         throw InputError("surface.spacing_ratio", render(*surface->get("spacing_ratio")),
                          "no value with a given surface.sphere_radius (give surface.spacing, or "
-                         "sphere_radius = \"auto\")");
+                         "sphere_radius = \"auto\" or \"limit\")");
     if (scratch_scene && scene.scratch->loads.empty())
         throw InputError("scratch.loads", "",
                          "a value (required key is missing): " + find_field("scratch.loads")->conversion.what);

@@ -203,7 +203,18 @@ double auto_sphere_radius(const Scene& scene) {
     return lo;
 }
 
+Scene limit_rung_scene(const Scene& scene, int k) {
+    Scene s = scene;
+    s.surface.sphere_radius_limit = false;
+    s.surface.sphere_radius_auto = false;
+    s.surface.sphere_radius =
+        kLimitFinest * auto_sphere_radius(scene) * std::pow(std::sqrt(2.0), kLimitRungs - 1 - k);
+    s.surface.spacing = scene.surface.spacing_ratio * s.surface.sphere_radius;
+    return s;
+}
+
 Scene resolve_lattice(const Scene& scene) {
+    if (scene.surface.sphere_radius_limit) return limit_rung_scene(scene, kLimitRungs - 1);
     if (!scene.surface.sphere_radius_auto) return scene;
     Scene s = scene;
     s.surface.sphere_radius = auto_sphere_radius(scene);

@@ -139,6 +139,11 @@ void validate_stream(const Scene& scene) {
             [] { return "a value >= 0"; });
     non_negative("stream.radius_sd", st.radius_sd, "m");
     at_least<std::int64_t>("stream.seed", st.seed, 0);
+    require(!scene.surface.sphere_radius_limit, "surface.sphere_radius",
+            [] { return std::string("limit"); }, [] {
+                return std::string("a length in a stream scene (its impacts differ; extrapolate "
+                                   "the mean impact with a single-impact scene)");
+            });
     require(!scene.surface.sphere_radius_auto, "surface.sphere_radius",
             [] { return std::string("auto"); }, [] {
                 return std::string("a length in a stream scene (its impacts differ; resolve the "
@@ -307,6 +312,54 @@ void validate_auto_lattice(const Scene& scene) {
                with_unit(r.surface.sphere_radius, "m") + ", about " + detail::format_g(contacts, 2) +
                " contacts per step (more than 2e6); raise run.resolution_tolerance or give "
                "surface.sphere_radius and surface.spacing";
+    });
+}
+
+// surface.sphere_radius = "limit": an impact of a sphere on the unbounded lattice of the paper's
+// local contacts, where the rungs' rule (auto_sphere_radius) and the Richardson calibration
+// hold (docs/accuracy.md, "sphere_radius = limit"), and a finest rung a run can afford.
+void validate_limit_lattice(const Scene& scene) {
+    const SurfaceSpec& s = scene.surface;
+    const auto limit = [] { return std::string("limit"); };
+    require(!s.sphere_radius_auto, "surface.sphere_radius", limit,
+            [] { return std::string("one of \"auto\" and \"limit\""); });
+    finite("surface.spacing_ratio", s.spacing_ratio, "");
+    require(s.spacing_ratio >= 2.0, "surface.spacing_ratio", [&] { return number(s.spacing_ratio); },
+            [] { return "a ratio d / r_s >= 2 (closer spheres would overlap); the paper's is 2.4"; });
+    switch (scene.kind()) {
+    case SceneKind::impact: break;
+    case SceneKind::scratch:
+        throw InputError("surface.sphere_radius", "limit",
+                         "a length in a scratch scene (the extrapolation is calibrated on impacts, "
+                         "and a scratch's WV/x converges at orders from 0.3 to 2.3: "
+                         "docs/accuracy.md, Resolution of a scratch)");
+    case SceneKind::stream: break;  // refused by validate_stream, before this
+    }
+    require(s.unbounded(), s.rows ? "surface.rows" : "surface.columns",
+            [&] { return std::to_string(s.rows.value_or(*s.columns)); }, [] {
+                return std::string("no surface.rows or surface.columns with sphere_radius = "
+                                   "\"limit\" (its rungs are on the unbounded lattice)");
+            });
+    require(scene.model.elasticity == SurfaceElasticity::none, "surface.elasticity",
+            [] { return std::string("\"half_space\""); }, [] {
+                return std::string("\"none\" with surface.sphere_radius = \"limit\" (the rungs "
+                                   "and the order are calibrated on the local contacts)");
+            });
+    require(scene.projectile.shape == "sphere", "projectile.shape",
+            [&] { return detail::quote(scene.projectile.shape); }, [] {
+                return std::string("\"sphere\" with surface.sphere_radius = \"limit\" (the "
+                                   "rungs follow the rule of \"auto\", calibrated on spheres)");
+            });
+    // The finest rung, in contacts per step, as for "auto" (validate_auto_lattice).
+    const Scene r = resolve_lattice(scene);
+    const double contacts = 2.0 * std::numbers::pi * scene.projectile.radius *
+                            plastic_penetration(scene) /
+                            (std::sqrt(3.0) / 2.0 * r.surface.spacing * r.surface.spacing);
+    require(contacts <= 2e6, "surface.sphere_radius", limit, [&] {
+        return "a lattice a run can afford: run.resolution_tolerance = " +
+               number(scene.run.resolution_tolerance) + " puts the finest rung at r_s = " +
+               with_unit(r.surface.sphere_radius, "m") + ", about " + detail::format_g(contacts, 2) +
+               " contacts per step (more than 2e6); raise run.resolution_tolerance";
     });
 }
 
@@ -571,7 +624,8 @@ void validate(const Scene& scene) {
     case SceneKind::scratch: validate_run(scene.run); validate_scratch(scene); break;
     case SceneKind::stream: validate_stream(scene); validate_run(scene.run); break;
     }
-    if (s.sphere_radius_auto) validate_auto_lattice(scene);  // (needs the rest valid)
+    if (s.sphere_radius_limit) validate_limit_lattice(scene);  // (needs the rest valid)
+    else if (s.sphere_radius_auto) validate_auto_lattice(scene);
     if (!scene.run.dt && scene.run.dt_adaptive) validate_adaptive_dt(scene);
     if (scene.model.elasticity == SurfaceElasticity::half_space) {
         const auto name = [] { return std::string("\"half_space\""); };

@@ -3,6 +3,7 @@
 // engine/src/protocols/impact_run.hpp, the step drivers engine/src/step/reference_driver.hpp and step_driver.hpp.
 #include "wearsim/impact.hpp"
 
+#include "protocols/impact_limit.hpp"
 #include "protocols/impact_run.hpp"
 #include "util/text.hpp"
 
@@ -34,6 +35,8 @@ ImpactResult run_impact(const Scene& input, Workspace& workspace, HistoryObserve
                                        "wearsim::run_stream, or impact k alone with "
                                        "run_impact(stream_impact_scene(scene, k))");
     }
+    // surface.sphere_radius = "limit": the rungs, each a run_impact of its own lattice
+    if (input.surface.sphere_radius_limit) return detail::run_impact_limit(input, workspace, history);
     if (!workspace.storage_) workspace.storage_ = std::make_unique<Workspace::Storage>();
     return detail::run_impact_in(input, workspace.storage_->impact, history);
 }
@@ -41,6 +44,11 @@ ImpactResult run_impact(const Scene& input, Workspace& workspace, HistoryObserve
 std::string resolution_warning(const Scene& scene, const ImpactResult& result) {
     const Resolution& r = result.resolution;
     if (!r.under_resolved) return {};
+    if (r.limit)  // surface.sphere_radius = "limit": the extrapolation's own uncertainty
+        return "the resolution limit of the wear volume is uncertain by " +
+               detail::format_g(100 * r.estimated_error, 2) + " %, more than run.resolution_tolerance = " +
+               detail::shortest_number(scene.run.resolution_tolerance) + " (resolution.limit in summary.json); a lower run.resolution_tolerance puts the rungs "
+               "finer (docs/accuracy.md, sphere_radius = limit)";
     if (!std::isfinite(r.estimated_error))  // surface.elasticity = "half_space" (resolution.hpp)
         return "the surface lattice under-resolves this contact: " +
                detail::format_g(r.spheres_across_contact, 2) +

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "model/richardson.hpp"
 #include "util/text.hpp"
 #include "wearsim/error.hpp"
 #include "wearsim/impact.hpp"
@@ -124,9 +125,8 @@ std::vector<ConvergeRung> run_scratch_rung(const Scene& scene, const ConvergeOpt
 }
 
 // The reference of one quantity along a ladder: the observed order and Richardson limit from
-// the three finest rungs, refined by `ratio` each: p = log(|X1 - X2| / |X2 - X3|) / log(ratio),
-// X = X3 + (X3 - X2)/(ratio^p - 1). Kept only for a monotone sequence with 0.3 < p < 4, else the
-// finest rung is the reference. Every rung's error is relative to it.
+// the three finest rungs, refined by `ratio` each (detail::richardson3, model/richardson.hpp:
+// kept only for a monotone sequence with 0.3 < p < 4), else the finest rung is the reference. Every rung's error is relative to it.
 struct Reference {
     double value = 0, order = std::numeric_limits<double>::quiet_NaN();
     bool richardson = false;
@@ -140,16 +140,12 @@ Reference reference_of(ConvergeLadder& l, double ratio, double ConvergeRung::*va
     if (ok.empty()) return ref;
     ref.value = ok.back()->*value;
     if (ok.size() >= 3) {
-        const double x1 = ok[ok.size() - 3]->*value, x2 = ok[ok.size() - 2]->*value,
-                     x3 = ref.value;
-        const double d12 = x1 - x2, d23 = x2 - x3;
-        if (d12 != 0 && d23 != 0 && (d12 > 0) == (d23 > 0)) {
-            const double p = std::log(std::abs(d12 / d23)) / std::log(ratio);
-            if (p > 0.3 && p < 4) {
-                ref.order = p;
-                ref.value = x3 + (x3 - x2) / (std::pow(ratio, p) - 1.0);
-                ref.richardson = true;
-            }
+        const detail::Richardson r = detail::richardson3(
+            ok[ok.size() - 3]->*value, ok[ok.size() - 2]->*value, ref.value, ratio);
+        if (r.ok) {
+            ref.order = r.order;
+            ref.value = r.value;
+            ref.richardson = true;
         }
     }
     for (ConvergeRung& r : l.rungs)
@@ -231,6 +227,10 @@ void check_convergence_options(const Scene& input, const ConvergeOptions& o) {
                                        "of single runs (converge one impact of the stream: its "
                                        "mean impact as an [impact] scene)");
     }
+    if (input.surface.sphere_radius_limit)
+        throw InputError("surface.sphere_radius", "limit",
+                         "a length or \"auto\" for wearsim converge (it runs ladders of its own; "
+                         "\"limit\" is one, of wearsim run)");
     // surface.sphere_radius = "auto": the ladders start from the lattice the rule chose
     const Scene scene = resolve_lattice(input);
     if (o.dt_levels < 0 || o.dt_levels > 12)
