@@ -18,6 +18,7 @@ add_executable(wearsim_tests
   test_new_law.cpp
   test_simd.cpp
   test_resolution.cpp
+  test_resolution_limit.cpp
   test_half_space.cpp
   test_bad_corpus.cpp
   test_stream.cpp
@@ -43,10 +44,10 @@ target_compile_definitions(wearsim_tests PRIVATE
 set(WEARSIM_UNIT_TESTS Kernels Simd Lattice GridVsBruteForce HertzClosedForm text RigidBody
   HalfSpace scene_units scene_file scene_overrides scene_validate scene_echo scene_output
   scene_kind sweep_spec sweep_plan sweep_aims BadCorpus LammpsAnchorData ErosionLaws
-  AdaptiveStepKernel)
+  AdaptiveStepKernel ResolutionLimitRule)
 set(WEARSIM_VALIDATION_TESTS LammpsAnchor LammpsClump ScratchAnchor ScratchLoads Fig4Ratio
   Fig5Oblique sweep_paper_claims StabilityMatrix SampledStabilityMatrix
-  AutoStepOnTheStabilityMatrix ResolutionLadder AutoTimeStep
+  AutoStepOnTheStabilityMatrix ResolutionLadder ResolutionLimitLadder AutoTimeStep
   HalfSpaceImpact.ElasticPlasticImpactAgainstThornton)
 # Of those, run as integration: the one matrix case that stops with the passed-through guard
 # (on the lattice) and the half-space's depth guard, which no other test reaches (milliseconds).

@@ -8,7 +8,14 @@ Richardson limits of docs/resolution_study.md and docs/accuracy.md, "Resolution"
 limit's stated uncertainty.
 
     python3 tools/limit_study.py [--wearsim build/bin/wearsim] [--out out/limit]
-                                 [--tolerance 0.02] [--cpu 1] [--only NAME,...] [--no-auto]
+                                 [--tolerance 0.02] [--cpu 1] [--only K,...] [--no-auto]
+    python3 tools/limit_study.py --reference [--first 11] [--rungs 4] [--cpu 0] [--only K,...]
+
+--reference extends each ladder instead: `wearsim converge` of the scene on the unbounded
+lattice from r_s = 250 um / sqrt(2)^first, --rungs rungs finer by sqrt(2) each, one aim (the
+sphere-centred one: the aim noise is 1e-5 to 1e-4 of WV on these lattices), and prints the
+Richardson limit of its three finest rungs and of the three before (their difference: the
+reference's own uncertainty).
 """
 import argparse
 import json
@@ -60,6 +67,40 @@ def run(wearsim, scene, sets, out, cpu):
         return json.load(f), cpu_s, " ".join(cmd)
 
 
+def reference(a, only):
+    from resolution_study import richardson  # the study's own extrapolation
+    print("| ladder | r_s [um] | WV [mm^3] per rung | limit of the 3 finest (order) | of the 3 before (order) |")
+    print("|---|---|---|---|---|")
+    for k, (name, scene, sets, ref, source) in enumerate(LADDERS):
+        if (only and str(k) not in only) or scene != "paper_fig5_oblique.toml":
+            continue
+        rs = 250e-6 / 2 ** (a.first / 2)
+        path = lattice_scene(a.out, scene, "%.17g" % rs)
+        with open(path) as f:
+            text = f.read().replace('sphere_radius = "%.17g"' % rs,
+                                    "sphere_radius = %.17g\nspacing = %.17g" % (rs, 2.4 * rs))
+        with open(path, "w") as f:
+            f.write(text)
+        out = os.path.join(a.out, "reference_%d" % k)
+        cmd = ["taskset", "-c", str(a.cpu), a.wearsim, "converge", path, "--dt-levels", "0",
+               "--resolution-levels", str(a.rungs), "--aims", "0", "--threads", "1",
+               "--no-plot", "--out", out] + sum((["--set", x] for x in sets + ['run.dt="auto"']), [])
+        subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
+        with open(os.path.join(out, "converge.csv")) as f:
+            import csv
+            rows = [r for r in csv.DictReader(f) if r["ladder"] == "resolution"]
+        wv = [float(r["wear_volume"]) for r in rows]
+        radii = [float(r["sphere_radius"]) for r in rows]
+        fine, o1 = richardson(wv)
+        before, o2 = richardson(wv[:-1]) if len(wv) >= 4 else (float("nan"), float("nan"))
+        print("| %s | %s | %s | %.5g (%.2f) | %.5g (%.2f) |" % (
+            name, ", ".join("%.3g" % (r * 1e6) for r in radii),
+            ", ".join("%.5g" % (w * 1e9) for w in wv), fine * 1e9, o1, before * 1e9, o2),
+            flush=True)
+    print("\n$ " + " ".join(sys.argv))
+    return 0
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--wearsim", default=os.path.join(REPO, "build", "bin", "wearsim"))
@@ -68,9 +109,15 @@ def main():
     ap.add_argument("--cpu", type=int, default=1)
     ap.add_argument("--only", default="")
     ap.add_argument("--no-auto", action="store_true")
+    ap.add_argument("--reference", action="store_true")
+    ap.add_argument("--first", type=int, default=11)
+    ap.add_argument("--rungs", type=int, default=4)
     a = ap.parse_args()
     os.makedirs(a.out, exist_ok=True)
     only = [s.strip() for s in a.only.split(",") if s.strip()]
+    if a.reference:
+        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+        return reference(a, only)
     print("| ladder | ladder limit [mm^3] (rungs) | limit [mm^3] | +- | distance | within +-? | order | rungs r_s [um] | CPU limit [s] | auto r_s [um] | auto WV distance | CPU auto [s] | limit / auto CPU |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")
     rows = []

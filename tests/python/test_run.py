@@ -183,3 +183,33 @@ def test_history_as_a_dataframe_when_pandas_is_installed():
     assert isinstance(r.history, pandas.DataFrame)
     wearsim.table_type = "numpy"
     assert np.array_equal(r.history["time"], wearsim.run(wearsim.load_scene(TINY)).history["time"])
+
+
+def test_limit_radius_runs_like_the_cli(work):
+    """surface.sphere_radius = "limit": the Python run is the CLI's summary.json bit for bit,
+    wear_volume is resolution.limit's, and the rungs are there."""
+    d = {
+        "surface": {"sphere_radius": "limit", "hardness": "6.6 GPa", "youngs_modulus": "200 GPa",
+                    "poisson_ratio": 0.3, "friction": 0.5, "shear_hardness_ratio": 0.25},
+        "projectile": {"radius": "3 mm", "density": "2500 kg/m^3"},
+        "impact.speed": "35 m/s", "impact.angle": "90 deg",
+        "run": {"dt": "auto", "resolution_tolerance": 0.1},
+    }
+    path = os.path.join(work, "limit.toml")
+    with open(path, "w") as f:
+        f.write(wearsim.Scene.from_dict(d).to_toml())
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")  # (the limit's uncertainty is above 10 % here)
+        r = wearsim.run(wearsim.load_scene(path))
+    limit = r.resolution["limit"]
+    assert r.wear_volume == limit["wear_volume"]
+    assert len(limit["rungs"]) == 3 and limit["rungs"][-1]["wear_volume"] < r.wear_volume
+    assert r.resolution["sphere_radius"] == limit["rungs"][-1]["sphere_radius"]
+    out = os.path.join(work, "out")
+    cli("run", path, "--out", out)
+    mine = without_wall_time(r.to_dict())
+    theirs = without_wall_time(read_json(os.path.join(out, "summary.json")))
+    for d_ in (mine, theirs):  # the rungs' wall times differ from run to run
+        for g in d_["resolution"]["limit"]["rungs"]:
+            g.pop("wall_time")
+    same_bits(mine, theirs)

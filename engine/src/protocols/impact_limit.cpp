@@ -20,7 +20,8 @@ constexpr const char* kMeasuredUncertainty =
     "calibration ladders' range; docs/accuracy.md, sphere_radius = limit)";
 constexpr const char* kAssumedUncertainty =
     "the larger of |limit - finest rung| (the whole correction) and the limit's change from "
-    "the finest two rungs at any order in 0.8-1.5 (the calibration ladders' range)";
+    "the finest two rungs at any order in 0.8-1.5 (the calibration ladders' range), or in "
+    "0.3-1.5 where the rungs converge monotonically at an order below 0.3";
 constexpr const char* kFinestRungOutputs =
     "wear_volume is the limit; every other output (wear_volume_normal, wear_volume_scratch, "
     "cor, rebound and deviation angles, depths, contact time, steps, dt, forces, energies, "
@@ -36,15 +37,15 @@ void extrapolate_limit(const double (&x)[3], double ratio, ResolutionLimit& limi
     const Richardson r = richardson3(x[0], x[1], x[2], ratio);
     const double finest = x[2];
     double spread = 0;
-    const auto spread_from = [&](double value) {
-        for (double q : {kLimitOrderLow, kLimitOrderHigh})
+    const auto spread_from = [&](double value, double low) {
+        for (double q : {low, kLimitOrderHigh})
             spread = std::max(spread, std::abs(richardson_at_order(x[1], x[2], ratio, q) - value));
     };
     if (r.ok) {
         limit.order = r.order;
         limit.order_method = kMeasuredOrder;
         limit.wear_volume = r.value;
-        spread_from(r.value);
+        spread_from(r.value, kLimitOrderLow);
         limit.uncertainty =
             std::max((kLimitSafetyFactor - 1.0) * std::abs(r.value - finest), spread);
         limit.uncertainty_method = kMeasuredUncertainty;
@@ -52,7 +53,12 @@ void extrapolate_limit(const double (&x)[3], double ratio, ResolutionLimit& limi
         limit.order = kLimitAssumedOrder;
         limit.order_method = kAssumedOrder;
         limit.wear_volume = richardson_at_order(x[1], x[2], ratio, kLimitAssumedOrder);
-        spread_from(limit.wear_volume);
+        // monotone but slower than order 0.3 (the ladder may not converge at these rungs):
+        // the orders down to 0.3 are in the spread, else those of the calibration ladders
+        const double d12 = x[0] - x[1], d23 = x[1] - x[2];
+        const bool slow = d12 != 0 && d23 != 0 && (d12 > 0) == (d23 > 0) &&
+                          std::abs(d12 / d23) < std::pow(ratio, kLimitOrderSlowest);
+        spread_from(limit.wear_volume, slow ? kLimitOrderSlowest : kLimitOrderLow);
         limit.uncertainty = std::max(std::abs(limit.wear_volume - finest), spread);
         limit.uncertainty_method = kAssumedUncertainty;
     }

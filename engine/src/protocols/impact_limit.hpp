@@ -13,6 +13,8 @@ namespace wearsim::detail {
 // docs/accuracy.md "Resolution": 0.81 to 1.46 on the 9 monotone ladders), and the order
 // assumed when the three rungs give none (not monotone, or an order outside (0.3, 4)).
 inline constexpr double kLimitOrderLow = 0.8, kLimitOrderHigh = 1.5, kLimitAssumedOrder = 1.0;
+// The lowest order a ladder's Richardson limit is kept at (richardson3, as wearsim converge).
+inline constexpr double kLimitOrderSlowest = 0.3;
 // The safety factor of Roache's grid convergence index for an observed order: its band about
 // the finest rung is 1.25 |limit - finest rung|, so 0.25 of the correction about the limit.
 inline constexpr double kLimitSafetyFactor = 1.25;
