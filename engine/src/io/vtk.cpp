@@ -188,8 +188,8 @@ void write_pvd(const fs::path& file, const std::vector<VtkSeriesEntry>& entries)
 
 VtkRecorder::VtkRecorder(fs::path dir, const Scene& scene, HistoryObserver* next)
     : dir_(std::move(dir)), next_(next),
-      sphere_radius_(scene.surface.sphere_radius_auto ? resolve_lattice(scene).surface.sphere_radius
-                                                      : scene.surface.sphere_radius),
+      // (the lattice "auto" chose, or the finest rung of "limit", whose history this records)
+      sphere_radius_(resolve_lattice(scene).surface.sphere_radius),
       projectile_radius_(scene.projectile.radius), every_(scene.run.vtk_every) {
     if (detail::is_clump(scene)) {
         const detail::ClumpBody body = detail::make_clump(scene);

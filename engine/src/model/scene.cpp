@@ -280,12 +280,42 @@ std::vector<std::string> scene_warnings(const Scene& scene) {
     return w;
 }
 
-// surface.sphere_radius = "auto": where the rule applies, and what it asks for.
-void validate_auto_lattice(const Scene& scene) {
-    const SurfaceSpec& s = scene.surface;
+// What the lattice rules ("auto", "limit") share: a spacing ratio d / r_s ...
+static void validate_spacing_ratio(const SurfaceSpec& s) {
     finite("surface.spacing_ratio", s.spacing_ratio, "");
     require(s.spacing_ratio >= 2.0, "surface.spacing_ratio", [&] { return number(s.spacing_ratio); },
             [] { return "a ratio d / r_s >= 2 (closer spheres would overlap); the paper's is 2.4"; });
+}
+
+// ... the unbounded lattice (why: the message's parenthesis), and a finest lattice (the one
+// resolve_lattice gives) that a run can afford, in contacts per step: the plastic contact's
+// area 2 pi R_p h over a_s, refused above 2e6, where an impact would take hours
+// (docs/accuracy.md, "Automatic resolution"). `asks`: how the message names that lattice;
+// `remedy`: what else the user can do.
+static void validate_rule_lattice_size(const Scene& scene, const std::string& word,
+                                       const char* unbounded_why,
+                                       const char* asks, const char* remedy) {
+    const SurfaceSpec& s = scene.surface;
+    require(s.unbounded(), s.rows ? "surface.rows" : "surface.columns",
+            [&] { return std::to_string(s.rows.value_or(*s.columns)); }, [&] {
+                return "no surface.rows or surface.columns with sphere_radius = \"" + word +
+                       "\" (" + unbounded_why + ")";
+            });
+    const Scene r = resolve_lattice(scene);
+    const double contacts = 2.0 * std::numbers::pi * scene.projectile.radius *
+                            plastic_penetration(scene) /
+                            (std::sqrt(3.0) / 2.0 * r.surface.spacing * r.surface.spacing);
+    require(contacts <= 2e6, "surface.sphere_radius", [&] { return word; }, [&] {
+        return "a lattice a run can afford: run.resolution_tolerance = " +
+               number(scene.run.resolution_tolerance) + " " + asks + " r_s = " +
+               with_unit(r.surface.sphere_radius, "m") + ", about " + detail::format_g(contacts, 2) +
+               " contacts per step (more than 2e6); raise run.resolution_tolerance" + remedy;
+    });
+}
+
+// surface.sphere_radius = "auto": where the rule applies, and what it asks for.
+void validate_auto_lattice(const Scene& scene) {
+    validate_spacing_ratio(scene.surface);
     switch (scene.kind()) {
     case SceneKind::impact: break;
     case SceneKind::scratch:
@@ -294,38 +324,18 @@ void validate_auto_lattice(const Scene& scene) {
                          "impacts: docs/accuracy.md, Automatic resolution)");
     case SceneKind::stream: break;  // refused by validate_stream, before this
     }
-    require(s.unbounded(), s.rows ? "surface.rows" : "surface.columns",
-            [&] { return std::to_string(s.rows.value_or(*s.columns)); }, [] {
-                return std::string("no surface.rows or surface.columns with sphere_radius = "
-                                   "\"auto\" (the automatic lattice is the unbounded one)");
-            });
-    // What the rule asks for, in contacts per step: the plastic contact's area 2 pi R_p h over
-    // a_s. Refused above 2e6, where an impact would take hours (docs/accuracy.md, "Automatic
-    // resolution").
-    const Scene r = resolve_lattice(scene);
-    const double contacts = 2.0 * std::numbers::pi * scene.projectile.radius *
-                            plastic_penetration(scene) /
-                            (std::sqrt(3.0) / 2.0 * r.surface.spacing * r.surface.spacing);
-    require(contacts <= 2e6, "surface.sphere_radius", [] { return std::string("auto"); }, [&] {
-        return "a lattice a run can afford: run.resolution_tolerance = " +
-               number(scene.run.resolution_tolerance) + " asks for r_s = " +
-               with_unit(r.surface.sphere_radius, "m") + ", about " + detail::format_g(contacts, 2) +
-               " contacts per step (more than 2e6); raise run.resolution_tolerance or give "
-               "surface.sphere_radius and surface.spacing";
-    });
+    validate_rule_lattice_size(scene, "auto", "the automatic lattice is the unbounded one",
+                               "asks for", " or give surface.sphere_radius and surface.spacing");
 }
 
 // surface.sphere_radius = "limit": an impact of a sphere on the unbounded lattice of the paper's
 // local contacts, where the rungs' rule (auto_sphere_radius) and the Richardson calibration
 // hold (docs/accuracy.md, "sphere_radius = limit"), and a finest rung a run can afford.
-void validate_limit_lattice(const Scene& scene) {
-    const SurfaceSpec& s = scene.surface;
+static void validate_limit_lattice(const Scene& scene) {
     const auto limit = [] { return std::string("limit"); };
-    require(!s.sphere_radius_auto, "surface.sphere_radius", limit,
+    require(!scene.surface.sphere_radius_auto, "surface.sphere_radius", limit,
             [] { return std::string("one of \"auto\" and \"limit\""); });
-    finite("surface.spacing_ratio", s.spacing_ratio, "");
-    require(s.spacing_ratio >= 2.0, "surface.spacing_ratio", [&] { return number(s.spacing_ratio); },
-            [] { return "a ratio d / r_s >= 2 (closer spheres would overlap); the paper's is 2.4"; });
+    validate_spacing_ratio(scene.surface);
     switch (scene.kind()) {
     case SceneKind::impact: break;
     case SceneKind::scratch:
@@ -335,11 +345,6 @@ void validate_limit_lattice(const Scene& scene) {
                          "docs/accuracy.md, Resolution of a scratch)");
     case SceneKind::stream: break;  // refused by validate_stream, before this
     }
-    require(s.unbounded(), s.rows ? "surface.rows" : "surface.columns",
-            [&] { return std::to_string(s.rows.value_or(*s.columns)); }, [] {
-                return std::string("no surface.rows or surface.columns with sphere_radius = "
-                                   "\"limit\" (its rungs are on the unbounded lattice)");
-            });
     require(scene.model.elasticity == SurfaceElasticity::none, "surface.elasticity",
             [] { return std::string("\"half_space\""); }, [] {
                 return std::string("\"none\" with surface.sphere_radius = \"limit\" (the rungs "
@@ -350,17 +355,8 @@ void validate_limit_lattice(const Scene& scene) {
                 return std::string("\"sphere\" with surface.sphere_radius = \"limit\" (the "
                                    "rungs follow the rule of \"auto\", calibrated on spheres)");
             });
-    // The finest rung, in contacts per step, as for "auto" (validate_auto_lattice).
-    const Scene r = resolve_lattice(scene);
-    const double contacts = 2.0 * std::numbers::pi * scene.projectile.radius *
-                            plastic_penetration(scene) /
-                            (std::sqrt(3.0) / 2.0 * r.surface.spacing * r.surface.spacing);
-    require(contacts <= 2e6, "surface.sphere_radius", limit, [&] {
-        return "a lattice a run can afford: run.resolution_tolerance = " +
-               number(scene.run.resolution_tolerance) + " puts the finest rung at r_s = " +
-               with_unit(r.surface.sphere_radius, "m") + ", about " + detail::format_g(contacts, 2) +
-               " contacts per step (more than 2e6); raise run.resolution_tolerance";
-    });
+    validate_rule_lattice_size(scene, "limit", "its rungs are on the unbounded lattice",
+                               "puts the finest rung at", "");
 }
 
 // A clump's explicit mass properties (docs/model.md section 8): mass and principal moments
