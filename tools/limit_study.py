@@ -25,6 +25,7 @@ import subprocess
 import sys
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))  # resolution_study
 
 # name, scene, --set overrides, the ladder's limit [mm^3] and where it comes from
 LADDERS = [
@@ -42,17 +43,9 @@ LADDERS = [
 
 
 def lattice_scene(out, scene, radius):
-    """The scene file with sphere_radius = radius ("limit" or "auto") on the unbounded lattice."""
-    path = os.path.join(out, radius + "_" + scene)
-    with open(os.path.join(REPO, "scenes", scene)) as f, open(path, "w") as g:
-        for line in f:
-            key = line.split("=")[0].strip()
-            if key in ("spacing", "rows", "columns"):
-                continue
-            if key == "sphere_radius":
-                line = 'sphere_radius = "%s"\n' % radius
-            g.write(line)
-    return path
+    """The scene file with sphere_radius = radius on the unbounded lattice."""
+    from resolution_study import auto_scene
+    return auto_scene(out, scene, radius)
 
 
 def run(wearsim, scene, sets, out, cpu):
@@ -116,7 +109,6 @@ def main():
     os.makedirs(a.out, exist_ok=True)
     only = [s.strip() for s in a.only.split(",") if s.strip()]
     if a.reference:
-        sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
         return reference(a, only)
     print("| ladder | ladder limit [mm^3] (rungs) | limit [mm^3] | +- | distance | within +-? | order | rungs r_s [um] | CPU limit [s] | auto r_s [um] | auto WV distance | CPU auto [s] | limit / auto CPU |")
     print("|---|---|---|---|---|---|---|---|---|---|---|---|---|")

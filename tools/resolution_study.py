@@ -62,17 +62,17 @@ def sweep(wearsim, scene, cases, out, vary=None, aims=0, threads=None, extra=(),
     return list(csv.DictReader(rows))
 
 
-def auto_scene(out, scene):
-    """The scene file with sphere_radius = "auto" on the unbounded lattice (its spacing, rows
-    and columns left out), in `out`."""
-    path = os.path.join(out, "auto_" + scene)
+def auto_scene(out, scene, radius="auto"):
+    """The scene file with sphere_radius = radius ("auto", or "limit": tools/limit_study.py)
+    on the unbounded lattice (its spacing, rows and columns left out), in `out`."""
+    path = os.path.join(out, radius + "_" + scene)
     with open(os.path.join(REPO, "scenes", scene)) as f, open(path, "w") as g:
         for line in f:
             key = line.split("=")[0].strip()
             if key in ("spacing", "rows", "columns"):
                 continue
             if key == "sphere_radius":
-                line = 'sphere_radius = "auto"\n'
+                line = 'sphere_radius = "%s"\n' % radius
             g.write(line)
     return path
 
