@@ -6,6 +6,7 @@ import subprocess
 import sys
 import threading
 import time
+import warnings
 
 import numpy as np
 import pytest
@@ -220,3 +221,24 @@ def test_a_sweep_of_clump_orientations_equals_the_command_lines(work):
         rows_without_wall_time(os.path.join(cli_dir, "results.csv"))
     with open(os.path.join(py_dir, "points.csv")) as a, open(os.path.join(cli_dir, "points.csv")) as b:
         assert a.read() == b.read()
+
+
+def test_a_sweep_of_a_limit_scene_has_the_runs_limits(work):
+    """surface.sphere_radius = "limit" in a sweep: wear_volume is each case's limit (as
+    wearsim.run gives it), resolution.sphere_radius the finest rung's."""
+    d = {
+        "surface": {"sphere_radius": "limit", "hardness": "6.6 GPa", "youngs_modulus": "200 GPa",
+                    "poisson_ratio": 0.3, "friction": 0.5, "shear_hardness_ratio": 0.25},
+        "projectile": {"radius": "3 mm", "density": "2500 kg/m^3"},
+        "impact.speed": "35 m/s", "impact.angle": "90 deg",
+        "run": {"dt": "auto", "resolution_tolerance": 0.1},
+    }
+    scene = wearsim.Scene.from_dict(d)
+    table = wearsim.sweep(scene, vary={"impact.angle": "45,90 deg"}, aims=0, threads=1)
+    for k, angle in enumerate(("45 deg", "90 deg")):
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")  # (an uncertainty above 10 %: under-resolved)
+            r = wearsim.run(scene.set({"impact.angle": angle}))
+        assert table["wear_volume"].tolist()[k] == r.resolution["limit"]["wear_volume"]
+        assert table["resolution.sphere_radius"].tolist()[k] == r.resolution["sphere_radius"]
+        assert table["resolution.estimated_error"].tolist()[k] == r.resolution["estimated_error"]
