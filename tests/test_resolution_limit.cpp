@@ -164,10 +164,11 @@ TEST(ResolutionLimit, RefusesWhatItIsNotCalibratedFor) {
     }
 }
 
-// On a cheap scene (Fig. 5 at 90 deg, a tolerance of 10 %: rungs of 41, 29, 20.5 um), the limit
-// agrees with the Richardson limit of a wearsim converge ladder that starts at the same coarsest
-// rung and goes three rungs finer (its limit from 14.5, 10.3, 7.3 um), within the stated
-// uncertainty.
+// On cheap scenes (Fig. 5 at 45 and 90 deg, a tolerance of 10 %: rungs of 29-14.5 and 41-20.5
+// um), the limit agrees with the Richardson limit of a wearsim converge ladder that starts at
+// the same coarsest rung and goes three rungs finer (its limit from its three finest, 10.3-5.1
+// and 14.5-7.3 um), within the stated uncertainty; and the reference step loop gives the same
+// limit.
 TEST(ResolutionLimitLadder, MatchesAFinerConvergeLadderWithinItsUncertainty) {
     for (const double angle : {45.0, 90.0}) {
         const wearsim::Scene s = limit_scene(angle, 0.1);
@@ -193,6 +194,17 @@ TEST(ResolutionLimitLadder, MatchesAFinerConvergeLadderWithinItsUncertainty) {
                     ladder.observed_order, r.wear_volume / ladder.reference - 1);
         EXPECT_LE(std::abs(r.wear_volume - ladder.reference), l.uncertainty) << angle;
     }
+    // the same limit from the reference step loop, to the rounding the loops differ by
+    // (tests/test_step_loops.cpp: 1e-9), and bit for bit on a rerun
+    wearsim::Scene s = limit_scene(90, 0.1);
+    const wearsim::ImpactResult fast = wearsim::run_impact(s);
+    EXPECT_EQ(wearsim::run_impact(s).wear_volume, fast.wear_volume);
+    s.execution.step_loop = wearsim::StepLoop::reference;
+    const wearsim::ImpactResult ref = wearsim::run_impact(s);
+    EXPECT_NEAR(fast.wear_volume, ref.wear_volume, 1e-9 * ref.wear_volume);
+    EXPECT_NEAR(fast.resolution.limit->uncertainty, ref.resolution.limit->uncertainty,
+                1e-9 * ref.wear_volume);
+    EXPECT_NEAR(fast.cor, ref.cor, 1e-9);
 }
 
 }  // namespace
