@@ -35,7 +35,9 @@ ScratchStudy run_scratch_study(const Scene& scene, int threads) {
     return detail::run_scratch_study_in(scene, threads);
 }
 
-std::string scratch_resolution_warning(const Scene& scene, const ScratchResult& result) {
+// (The scene is part of the public signature, as for an impact's warning; a scratch's says what
+// its result's resolution says.)
+std::string scratch_resolution_warning(const Scene& /*scene*/, const ScratchResult& result) {
     const Resolution& r = result.resolution;
     if (!r.under_resolved) return {};
     // N - 1 = 2 rho / d: the spacing that puts 60 spheres across this run's groove (which
