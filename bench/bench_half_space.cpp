@@ -90,12 +90,7 @@ BENCHMARK(BM_half_space_solve)
 // Fig. 5 (R_p = 3 mm, 35 m/s, 45 deg) on the unbounded lattice at r_s = 31.25 um, d = 75 um,
 // dt = "auto": Arg 0 the paper's surface, 1 the half-space.
 void BM_half_space_fig5(benchmark::State& state) {
-    wearsim::Scene s = wearsim::bench::fig5_scene();
-    s.surface.sphere_radius = 31.25e-6;
-    s.surface.spacing = 75e-6;
-    s.surface.rows.reset();
-    s.surface.columns.reset();
-    s.run.dt.reset();
+    wearsim::Scene s = wearsim::bench::on_unbounded_lattice(wearsim::bench::fig5_scene(), 31.25e-6, 75e-6);
     if (state.range(0)) s.model.elasticity = wearsim::SurfaceElasticity::half_space;
     wearsim::Workspace workspace;
     wearsim::ImpactResult r = wearsim::run_impact(s, workspace);

@@ -156,13 +156,9 @@ BENCHMARK(BM_list_skin)->ArgNames({"adaptive", "skin"})->ArgsProduct({{0, 1}, {2
 // (both unbounded, dt = "auto"). The goal: pile_up at most 1.3 times none.
 //   build/bench/wearsim_bench --benchmark_filter=BM_build_up --benchmark_repetitions=5
 void BM_build_up(benchmark::State& state) {
-    wearsim::Scene s = state.range(0) == 0 ? fig5_scene() : fig4_scene();
     const double rs = state.range(0) == 0 ? 25e-6 : 50e-6;
-    s.surface.sphere_radius = rs;
-    s.surface.spacing = 2.4 * rs;
-    s.surface.rows.reset();
-    s.surface.columns.reset();
-    s.run.dt.reset();
+    wearsim::Scene s = wearsim::bench::on_unbounded_lattice(
+        state.range(0) == 0 ? fig5_scene() : fig4_scene(), rs, 2.4 * rs);
     s.model.build_up = state.range(1) == 0 ? wearsim::BuildUp::none : wearsim::BuildUp::pile_up;
     if (state.range(1) == 2) {
         s.model.removal = wearsim::Removal::critical_strain;

@@ -1,5 +1,5 @@
 // The paper's scenes as the benchmarks build them (in code, without a scene file): shared by
-// bench_impact.cpp and bench_half_space.cpp.
+// bench_impact.cpp, bench_half_space.cpp and bench_stream.cpp.
 #pragma once
 
 #include <numbers>
@@ -37,6 +37,17 @@ inline wearsim::Scene fig4_scene() {
     s.projectile.density = 8000.0;
     s.impact.speed = 45.0;
     s.impact.angle = std::numbers::pi / 2;
+    return s;
+}
+
+// A scene on the unbounded lattice of sphere radius r_s and spacing d, at dt = "auto" (its
+// step follows the lattice).
+inline wearsim::Scene on_unbounded_lattice(wearsim::Scene s, double sphere_radius, double spacing) {
+    s.surface.sphere_radius = sphere_radius;
+    s.surface.spacing = spacing;
+    s.surface.rows.reset();
+    s.surface.columns.reset();
+    s.run.dt.reset();
     return s;
 }
 

@@ -18,12 +18,7 @@
 namespace {
 
 wearsim::Scene fine_stream(bool adaptive) {
-    wearsim::Scene s = wearsim::bench::fig5_scene();
-    s.surface.sphere_radius = 12.5e-6;
-    s.surface.spacing = 30e-6;
-    s.surface.rows.reset();
-    s.surface.columns.reset();
-    s.run.dt.reset();
+    wearsim::Scene s = wearsim::bench::on_unbounded_lattice(wearsim::bench::fig5_scene(), 12.5e-6, 30e-6);
     s.run.dt_adaptive = adaptive;
     s.impact = {};
     wearsim::StreamSpec st;

@@ -65,18 +65,23 @@ void expect_same_surface(const wearsim::SurfaceSnapshot& a, const wearsim::Surfa
     EXPECT_EQ(a.z0, b.z0);
 }
 
+// The stream's first impact is the single impact of its scene bit for bit, in both step loops,
+// with dt = "auto" and with "adaptive" (each impact steps by its own draws).
 TEST(Stream, FirstImpactIsTheSingleImpactBitForBit) {
-    for (const auto loop : {wearsim::StepLoop::neighbour_list, wearsim::StepLoop::reference}) {
-        Scene s = tiny_stream(1, 4e-3);
-        s.execution.step_loop = loop;
-        const wearsim::StreamResult stream = wearsim::run_stream(s);
-        const wearsim::ImpactResult single = wearsim::run_impact(wearsim::stream_impact_scene(s, 1));
-        ASSERT_EQ(stream.impacts.size(), 1u);
-        ASSERT_GT(single.wear_volume, 0.0);
-        expect_same_impact(stream.impacts[0], single);
-        expect_same_surface(stream.surface, single.surface);
-        EXPECT_EQ(stream.summary.wear_volume, single.wear_volume);
-    }
+    for (const bool adaptive_dt : {false, true})
+        for (const auto loop : {wearsim::StepLoop::neighbour_list, wearsim::StepLoop::reference}) {
+            SCOPED_TRACE(std::string(adaptive_dt ? "adaptive" : "auto") + " dt");
+            Scene s = tiny_stream(1, 4e-3);
+            s.run.dt_adaptive = adaptive_dt;
+            s.execution.step_loop = loop;
+            const wearsim::StreamResult stream = wearsim::run_stream(s);
+            const wearsim::ImpactResult single = wearsim::run_impact(wearsim::stream_impact_scene(s, 1));
+            ASSERT_EQ(stream.impacts.size(), 1u);
+            ASSERT_GT(single.wear_volume, 0.0);
+            expect_same_impact(stream.impacts[0], single);
+            expect_same_surface(stream.surface, single.surface);
+            EXPECT_EQ(stream.summary.wear_volume, single.wear_volume);
+        }
 }
 
 TEST(Stream, OneImpactWithoutSpreadIsTheImpactScene) {
@@ -303,22 +308,8 @@ Scene adaptive(Scene s) {
     return s;
 }
 
-// Each impact of an adaptive stream takes the adaptive step from its own draws: the first is the
-// single adaptive impact bit for bit, in both step loops; the stream takes fewer steps than the
-// "auto" one and its wear agrees with it to the tolerance's order.
-TEST(Stream, AdaptiveDtFirstImpactIsTheSingleImpactBitForBit) {
-    for (const auto loop : {wearsim::StepLoop::neighbour_list, wearsim::StepLoop::reference}) {
-        Scene s = adaptive(tiny_stream(1, 4e-3));
-        s.execution.step_loop = loop;
-        const wearsim::StreamResult stream = wearsim::run_stream(s);
-        const wearsim::ImpactResult single = wearsim::run_impact(wearsim::stream_impact_scene(s, 1));
-        ASSERT_EQ(stream.impacts.size(), 1u);
-        ASSERT_GT(single.wear_volume, 0.0);
-        expect_same_impact(stream.impacts[0], single);
-        expect_same_surface(stream.surface, single.surface);
-    }
-}
-
+// An adaptive stream takes fewer steps than the "auto" one and its wear agrees with it to the
+// tolerance's order (its first impact: FirstImpactIsTheSingleImpactBitForBit).
 TEST(Stream, AdaptiveDtTakesFewerStepsThanAuto) {
     const Scene s = tiny_stream(20, 1e-3);  // the craters overlap
     const wearsim::StreamResult a = wearsim::run_stream(s), b = wearsim::run_stream(adaptive(s));

@@ -401,8 +401,9 @@ TEST(sweep_run, BuildUpColumnsAreTheCasesVolumes) {
     // varied: the cases without build-up have NaN in its columns
     const SweepPlan varied(kFig5, {}, axes({"wear.build_up=none,pile_up"}), 1);
     ASSERT_TRUE(varied.build_up_columns());
-    ASSERT_TRUE(sweep(varied, dir / "varied", 1).complete);
-    ASSERT_EQ(sweep(varied, dir / "varied", 1).progress.failed, 0u);
+    const auto varied_run = sweep(varied, dir / "varied", 1);
+    ASSERT_TRUE(varied_run.complete);
+    ASSERT_EQ(varied_run.progress.failed, 0u);
     const SweepTable v = wearsim::read_sweep_table(dir / "varied" / "results.csv");
     ASSERT_EQ(v.rows.size(), 2u);
     EXPECT_TRUE(std::isnan(std::strtod(v.rows[0][v.column("build_up.displaced_volume")].c_str(), nullptr)));

@@ -31,6 +31,11 @@ struct SiteFrame {
     double area = 0;         // [m^2]
 };
 
+// Index k (any integer) wrapped into the n indices [lo, lo + n) of a closed ring of rows or sites.
+inline std::int64_t wrap_index(std::int64_t k, std::int64_t lo, std::int64_t n) {
+    return ((k - lo) % n + n) % n + lo;
+}
+
 // The row pitch of the flat lattice of spacing d, d sqrt(3)/2.
 inline double flat_row_pitch(double spacing) { return spacing * std::sqrt(3.0) / 2.0; }
 
@@ -73,11 +78,6 @@ public:
     SiteFrame site(std::int64_t I, std::int64_t J) const {
         const double t = theta(I), s = std::sin(t), c = std::cos(t);
         return {{radius_ * s, y(I, J), radius_ * c - radius_}, {s, 0.0, c}, area_};
-    }
-    // The row of angle t (any real), wrapped into [row_lo, row_hi].
-    std::int64_t wrap(std::int64_t I) const {
-        const std::int64_t k = ((I - row_lo()) % rows_ + rows_) % rows_;
-        return k + row_lo();
     }
 
     // f(I, J, site) for every site whose centre is closer than `distance` to q, in site order
@@ -125,7 +125,7 @@ public:
             return;
         }
         // wrapped indices of first..last, in increasing wrapped order
-        const std::int64_t a = wrap(first), b = wrap(last);
+        const std::int64_t a = wrap_index(first, row_lo(), rows_), b = wrap_index(last, row_lo(), rows_);
         if (a <= b) {
             for (std::int64_t I = a; I <= b; ++I) visit_row(I);
         } else {  // the range crosses the back of the tube: [row_lo, b] then [a, row_hi]
@@ -212,12 +212,12 @@ public:
         const auto i0 = std::max(ring_lo(), static_cast<std::int64_t>(std::floor((pq - gmax) / step_)) - 1);
         const auto i1 = std::min(ring_hi(), static_cast<std::int64_t>(std::ceil((pq + gmax) / step_)) + 1);
         const double aq = std::atan2(c.y(), c.z());  // q's angle about the x axis
+        const double rho = std::hypot(c.y(), c.z());  // q's distance from the x axis
         for (std::int64_t I = i0; I <= i1; ++I) {
             const std::int64_t n = sites_in_ring(I), lo = site_lo(I), hi = site_hi(I);
             // the ring's sites within reach lie within an angle `half` of aq about the axis,
             // where the ring (radius R cos psi, at x = R sin psi) comes within `distance` of q
             const double ring_r = radius_ * std::cos(latitude(I)), ring_x = radius_ * std::sin(latitude(I));
-            const double rho = std::hypot(c.y(), c.z());  // q's distance from the x axis
             const double dx2 = (c.x() - ring_x) * (c.x() - ring_x);
             const double near2 = dx2 + (rho - ring_r) * (rho - ring_r);
             if (!(near2 < r2)) continue;
@@ -228,8 +228,8 @@ public:
             }
             const double per = 2.0 * std::numbers::pi / static_cast<double>(n);
             const double shift = I % 2 != 0 ? 0.5 : 0.0;
-            auto j0 = static_cast<std::int64_t>(std::floor((aq - half) / per - shift)) - 1;
-            auto j1 = static_cast<std::int64_t>(std::ceil((aq + half) / per - shift)) + 1;
+            const auto j0 = static_cast<std::int64_t>(std::floor((aq - half) / per - shift)) - 1;
+            const auto j1 = static_cast<std::int64_t>(std::ceil((aq + half) / per - shift)) + 1;
             const auto visit = [&](std::int64_t J) {
                 const SiteFrame x = site(I, J);
                 if ((q - x.centre).squaredNorm() < r2) f(I, J, x);
@@ -238,8 +238,7 @@ public:
                 for (std::int64_t J = lo; J <= hi; ++J) visit(J);
                 continue;
             }
-            const auto wrap = [&](std::int64_t J) { return ((J - lo) % n + n) % n + lo; };
-            const std::int64_t a = wrap(j0), b = wrap(j1);
+            const std::int64_t a = wrap_index(j0, lo, n), b = wrap_index(j1, lo, n);
             if (a <= b) {
                 for (std::int64_t J = a; J <= b; ++J) visit(J);
             } else {  // across the ring's back, alpha = +-pi

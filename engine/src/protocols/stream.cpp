@@ -431,13 +431,14 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
             const double cot = detail::is_normal_impact(w.scene.impact) ? 0.0 : std::cos(th) / std::sin(th);
             // (start_gap above the highest sphere: surface.top, 0 but with build-up, whose impacts
             // run one at a time, so it is the top this impact meets)
-            w.travel = (w.scene.run.start_gap + surface.top) * cot + along;
-            w.footprint = w.travel + reach + rs * (1.0 + skin_per_rs + 0.2);
+            const double approach = (w.scene.run.start_gap + surface.top) * cot;
+            const double halo = reach + rs * (1.0 + skin_per_rs + 0.2);  // the list's, and a step
+            w.travel = approach + along;
+            w.footprint = w.travel + halo;
             if (clump) {
                 // (the tight bounds below are a sphere's: a clump's footprint is its bound)
-                w.soft_travel = (w.scene.run.start_gap + surface.top) * cot +
-                                along * options.tight_footprint_scale;
-                w.tight = std::min(w.footprint, w.soft_travel + reach + rs * (1.0 + skin_per_rs + 0.2));
+                w.soft_travel = approach + along * options.tight_footprint_scale;
+                w.tight = w.soft_travel + halo;
                 w.soft_floor = -std::numeric_limits<double>::infinity();
                 w.travel = std::numeric_limits<double>::infinity();  // (no stop rule)
             } else if (threads > 1) {
@@ -454,8 +455,7 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
                 const double hp = plastic_penetration(w.scene);
                 const double list = rp + rs * (1.0 + skin_per_rs), step = 0.2 * rs;
                 const double margin = 2.0 * (surface.lattice.row_pitch + surface.lattice.spacing);
-                w.soft_travel = std::min(w.travel, (w.scene.run.start_gap + surface.top) * cot +
-                                                       0.15 * rp * options.tight_footprint_scale);
+                w.soft_travel = std::min(w.travel, approach + 0.15 * rp * options.tight_footprint_scale);
                 w.soft_floor = rp + rs + lowest - (3.0 * hp + 4.0 * rs) * options.tight_footprint_scale;
                 const double above = std::max(w.soft_floor - step - surface.top, 0.0);
                 const double list_reach = above < list ? std::sqrt(list * list - above * above) : 0.0;
