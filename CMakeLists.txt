@@ -105,6 +105,7 @@ add_library(wearsim STATIC
   engine/src/protocols/stream_state.cpp
   engine/src/lattice/half_space.cpp
   engine/src/lattice/mesh_sites.cpp
+  engine/src/lattice/mesh_target.cpp
   engine/src/io/stl.cpp)
 add_library(wearsim::wearsim ALIAS wearsim)
 target_include_directories(wearsim PUBLIC

@@ -30,7 +30,8 @@ add_executable(wearsim_tests
   test_build_up.cpp
   test_erosion_laws.cpp
   test_adaptive_dt.cpp
-  test_stl.cpp)
+  test_stl.cpp
+  test_mesh_impact.cpp)
 target_link_libraries(wearsim_tests PRIVATE wearsim::wearsim wearsim_internal GTest::gtest_main)
 target_compile_options(wearsim_tests PRIVATE ${WEARSIM_CODEGEN_FLAGS})  # the library's (WEARSIM_ARCH)
 target_compile_definitions(wearsim_tests PRIVATE

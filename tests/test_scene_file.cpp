@@ -861,7 +861,10 @@ TEST(scene_echo, EveryKeyIsEchoedAndLoadsBackToTheSameScene) {
                            key == "wear.critical_strain" ||
                            key == "surface.density" ||  // only with stream.erosion_laws
                            // the flat (default) is not echoed, and has no radius
-                           key == "surface.shape" || key == "surface.radius";
+                           key == "surface.shape" || key == "surface.radius" ||
+                           // a mesh target's keys, echoed only on a mesh
+                           key == "surface.mesh" || key == "surface.mesh_scale" ||
+                           key == "surface.mesh_sites";
         EXPECT_EQ(std::find(echoed.begin(), echoed.end(), key) != echoed.end(),
                   !scratch_key && !unset)
             << key;
@@ -891,6 +894,26 @@ TEST(scene_echo, EveryKeyIsEchoedAndLoadsBackToTheSameScene) {
         const std::vector<std::string> keys = keys_of(wearsim::scene_to_toml(c));
         for (const char* key : {"surface.shape", "surface.radius"})
             EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key;
+    }
+    // a mesh target, echoed with its file (absolute), unit and sites
+    {
+        const std::filesystem::path stl = wearsim_test::temp_path("echo.stl");
+        std::ofstream(stl) << "solid t\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 0\n"
+                              "vertex 0 1 0\nendloop\nendfacet\nendsolid t\n";
+        const Scene m = wearsim::parse_scene(kBase, {{"surface.rows", ""},
+                                                     {"surface.columns", ""},
+                                                     {"surface.shape", "\"mesh\""},
+                                                     {"surface.mesh", "\"" + stl.string() + "\""},
+                                                     {"surface.mesh_scale", "\"1 mm\""},
+                                                     {"surface.mesh_sites", "\"vertices\""}});
+        EXPECT_EQ(m.surface.shape, wearsim::SurfaceShape::mesh);
+        EXPECT_EQ(m.surface.mesh, stl.string());
+        EXPECT_EQ(m.surface.mesh_scale, 1e-3);
+        expect_round_trip(m);
+        const std::vector<std::string> keys = keys_of(wearsim::scene_to_toml(m));
+        for (const char* key : {"surface.shape", "surface.mesh", "surface.mesh_scale", "surface.mesh_sites"})
+            EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key;
+        std::filesystem::remove(stl);
     }
     // an explicit particle material, an explicit dt
     expect_round_trip(wearsim::parse_scene(kBase, {{"projectile.youngs_modulus", "\"70 GPa\""},
@@ -938,6 +961,8 @@ record_every = 20
                               key != "wear.critical_strain" &&
                               key != "surface.density" &&  // (only with stream.erosion_laws)
                               key != "surface.shape" && key != "surface.radius" &&  // (the flat)
+                              key != "surface.mesh" && key != "surface.mesh_scale" &&
+                              key != "surface.mesh_sites" &&
                               // a sphere's clump keys keep their defaults, which are not echoed
                               key != "projectile.shape" && key != "projectile.orientation" &&
                               key != "projectile.spin" && key != "projectile.mass" &&

@@ -61,6 +61,13 @@ enum class SurfaceShape {
     flat,      // the plane z = 0 (the paper's)
     cylinder,  // axis along y at depth R: its crest is the flat's line x = 0, z = 0
     sphere,    // centre (0, 0, -R): its crest is the origin
+    mesh,      // a triangle mesh read from an STL file (surface.mesh), its sites stored up front
+};
+
+// The sites of a mesh target (surface.mesh_sites; docs/shapes.md, "Impacts on a mesh").
+enum class MeshSiteRule {
+    vertices,  // the mesh's vertices (area-weighted normals, barycentric areas)
+    lattice,   // a triangular lattice of spacing d laid over the facets (not built yet: refused)
 };
 
 // The physics of a scene's contacts (scene keys contact.normal, contact.tangential,
@@ -162,7 +169,7 @@ inline constexpr std::array<RegisteredModel<SurfaceElasticity>, 2> kElasticities
      "loop, run.step_loop does not apply; docs/model.md, Elastic surface)"},
 }};
 
-inline constexpr std::array<RegisteredModel<SurfaceShape>, 3> kSurfaceShapes{{
+inline constexpr std::array<RegisteredModel<SurfaceShape>, 4> kSurfaceShapes{{
     {SurfaceShape::flat, "flat", "the plane z = 0 (paper)"},
     {SurfaceShape::cylinder, "cylinder",
      "a tube of radius surface.radius, axis along y at depth R (its crest the flat's line x = 0); "
@@ -170,6 +177,17 @@ inline constexpr std::array<RegisteredModel<SurfaceShape>, 3> kSurfaceShapes{{
     {SurfaceShape::sphere, "sphere",
      "a ball of radius surface.radius centred at (0, 0, -R) (its crest the origin); impacts of a "
      "sphere (docs/shapes.md)"},
+    {SurfaceShape::mesh, "mesh",
+     "a triangle mesh of an STL file (surface.mesh), in the scene's frame; impacts of a sphere "
+     "(docs/shapes.md)"},
+}};
+
+inline constexpr std::array<RegisteredModel<MeshSiteRule>, 2> kMeshSiteRules{{
+    {MeshSiteRule::vertices, "vertices",
+     "the mesh's vertices, each with its area-weighted normal and a third of its facets' areas "
+     "(LAMMPS fix rigid/abrade's rule)"},
+    {MeshSiteRule::lattice, "lattice",
+     "a triangular lattice of spacing surface.spacing laid over the facets (not built yet)"},
 }};
 
 inline constexpr std::array<RegisteredModel<StepLoop>, 2> kStepLoops{{

@@ -50,6 +50,11 @@ struct SurfaceSpec {
     // radius `radius` [m] (required for those, refused for the flat), worn along its normals.
     SurfaceShape shape = SurfaceShape::flat;
     std::optional<double> radius;
+    // surface.shape = "mesh": the STL file (its absolute path; surface.mesh is relative to the
+    // scene file), its unit (metres per file unit, surface.mesh_scale) and where the sites are.
+    std::optional<std::string> mesh;
+    double mesh_scale = 1.0;
+    MeshSiteRule mesh_sites = MeshSiteRule::vertices;
     bool curved() const { return shape != SurfaceShape::flat; }
     bool operator==(const SurfaceSpec&) const = default;
 };

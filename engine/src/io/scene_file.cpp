@@ -408,6 +408,32 @@ Conversion projectile_shape() {
             }};
 }
 
+// surface.mesh: the STL file of a mesh target (docs/shapes.md, "Impacts on a mesh"), relative to
+// the scene file's directory (as a CSV projectile.shape). The scene keeps its absolute path, so
+// that the echo reads the same file anywhere; the file is read and checked when the run makes
+// its surface (io/stl.hpp read_stl: every malformed case an InputError naming surface.mesh).
+Conversion mesh_file() {
+    static const std::string what = "the name of a readable STL file (ASCII or binary)";
+    return {what,
+            [](Scene& s, const toml::node& n, std::string_view key) {
+                const auto* str = n.as_string();
+                if (!str || trim(str->get()).empty()) throw InputError(std::string(key), render(n), what);
+                const std::string name(trim(str->get()));
+                std::error_code ec;
+                std::filesystem::path file(name);
+                if (file.is_relative() && !scene_directory.empty()) file = scene_directory / file;
+                std::ifstream in(file, std::ios::binary);
+                if (std::filesystem::is_directory(file, ec) || !in)
+                    throw InputError(std::string(key), quote(name),
+                                     what + " (no such file: " + file.string() + ")");
+                const std::filesystem::path absolute = std::filesystem::absolute(file, ec);
+                s.surface.mesh = (ec ? file : absolute).lexically_normal().string();
+            },
+            [](const Scene& s, toml::table& t, const std::string& name) {
+                if (s.surface.mesh) put(t, name, std::string_view(*s.surface.mesh));
+            }};
+}
+
 // projectile.orientation: {axis = [x, y, z], angle = an angle}, the rotation body -> lab, or
 // "random" (uniform on SO(3), seeded).
 Conversion projectile_orientation() {
@@ -745,6 +771,14 @@ const std::vector<Field>& fields() {
          echoed_unless_default(model_of(&S::surface, &SurfaceSpec::shape, kSurfaceShapes),
                                [](const Scene& s) { return s.surface.shape == SurfaceShape::flat; })},
         {"surface.radius", optional, quantity_of(&S::surface, &SurfaceSpec::radius, D::length)},
+        // a mesh target's file, unit and sites (docs/shapes.md): echoed only on a mesh
+        {"surface.mesh", optional, mesh_file()},
+        {"surface.mesh_scale", optional,
+         echoed_unless_default(quantity_of(&S::surface, &SurfaceSpec::mesh_scale, D::length),
+                               [](const Scene& s) { return s.surface.shape != SurfaceShape::mesh; })},
+        {"surface.mesh_sites", optional,
+         echoed_unless_default(model_of(&S::surface, &SurfaceSpec::mesh_sites, kMeshSiteRules),
+                               [](const Scene& s) { return s.surface.shape != SurfaceShape::mesh; })},
         {"projectile.radius", required, quantity_of(&S::projectile, &ProjectileSpec::radius, D::length)},
         {"projectile.density", required, quantity_of(&S::projectile, &ProjectileSpec::density, D::density)},
         {"projectile.youngs_modulus", optional, modulus_or_rigid()},

@@ -27,6 +27,7 @@ std::int32_t Surface::max_within(double radius) const {
         rows = std::min(rows, g.row_hi - g.row_lo + 1);
         per_row = std::min(per_row, g.columns());
     }
+    if (curved.mesh) return curved.mesh->max_within(radius + curved.sink);  // (its grid's bound)
     if (curved.curved()) {
         // A curved lattice (shape_lattice.hpp) in a ball of radius r: an arc is at most pi/2
         // times its chord, so at most pi r / pitch rows (its pitch within a few % of the
@@ -76,6 +77,62 @@ std::int32_t Surface::add_curved_site(std::int64_t I, std::int64_t J,
 }
 
 namespace {
+// A mesh's sites back where they started (all stored: slot i is site i).
+void restore_mesh_sites(Surface& s) {
+    const detail::MeshTarget& t = *s.curved.mesh;
+    SurfaceArrays& a = s.spheres;
+    for (std::int32_t i = 0; i < t.size(); ++i) {
+        const Eigen::Vector3d& x = t.sites.position[static_cast<std::size_t>(i)];
+        a.x[i] = x.x();
+        a.y[i] = x.y();
+        a.z[i] = a.z0[i] = x.z();
+    }
+    a.for_each_dynamic_array([](auto& v) { std::fill(v.begin(), v.end(), 0); });
+    a.z = a.z0;
+    s.top = 0;
+    s.curved.sink = s.curved.applied_volume = 0;
+}
+}  // namespace
+
+void attach_mesh_target(Surface& s, std::shared_ptr<const detail::MeshTarget> target) {
+    SurfaceArrays& a = s.spheres;
+    a.for_each_array([](auto& v) { v.clear(); });
+    CurvedSites& c = s.curved;
+    for (auto* v : {&c.nx, &c.ny, &c.nz, &c.area}) v->clear();
+    const std::size_t n = target->sites.position.size();
+    a.for_each_array([&](auto& v) { v.assign(n, 0); });
+    for (std::size_t i = 0; i < n; ++i) {
+        a.site[i] = site_key(0, static_cast<std::int64_t>(i));
+        c.nx.push_back(target->sites.normal[i].x());
+        c.ny.push_back(target->sites.normal[i].y());
+        c.nz.push_back(target->sites.normal[i].z());
+        c.area.push_back(target->sites.area[i]);
+    }
+    c.mesh = std::move(target);
+    restore_mesh_sites(s);
+}
+
+void mesh_sites_ahead(const Surface& surface, const Eigen::Vector3d& p, const Eigen::Vector3d& v,
+                      double reach, const std::vector<std::int32_t>* among,
+                      std::vector<std::int32_t>& out) {
+    out.clear();
+    const SurfaceArrays& a = surface.spheres;
+    const double A = v.dot(v), r2 = reach * reach;
+    if (!(A > 0.0)) return;
+    const auto test = [&](std::int32_t i) {
+        const Eigen::Vector3d d(p.x() - a.x[i], p.y() - a.y[i], p.z() - a.z[i]);
+        const double B = d.dot(v), C = d.dot(d) - r2;
+        // within reach now, or moving toward it on a line that enters its ball
+        if (C < 0.0 || (B < 0.0 && B * B - A * C > 0.0)) out.push_back(i);
+    };
+    if (among) {
+        for (const std::int32_t i : *among) test(i);
+    } else {
+        for (std::int32_t i = 0; i < static_cast<std::int32_t>(a.size()); ++i) test(i);
+    }
+}
+
+namespace {
 // A patch is allocated whole, up front: one that cannot fit is refused before it is, rather than
 // have the kernel kill the process halfway (Linux overcommits: no bad_alloc is thrown). About
 // 135 bytes per sphere, measured: 537 MB of peak memory for a run on a 2000 x 2000 patch. Half
@@ -116,6 +173,7 @@ Surface make_lattice_surface(const SurfaceSpec& spec) {
     g = lattice_geometry(spec);
     if (spec.curved()) {  // (validate: unbounded, with a radius) nothing stored yet
         s.curved.shape = spec.shape;
+        if (spec.shape == SurfaceShape::mesh) return s;  // (its sites: attach_mesh_target)
         if (spec.shape == SurfaceShape::cylinder)
             s.curved.cylinder.emplace(*spec.radius, spec.spacing);
         else
@@ -195,6 +253,7 @@ double crater_depth(const Surface& surface) {
 
 void reset(Surface& surface) {
     SurfaceArrays& a = surface.spheres;
+    if (surface.curved.mesh) return restore_mesh_sites(surface);  // (all stored, always)
     if (surface.unbounded()) {  // back to no sphere stored (the arrays keep their capacity)
         a.for_each_array([](auto& v) { v.clear(); });
         surface.slot_of_site.clear();

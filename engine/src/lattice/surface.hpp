@@ -11,12 +11,15 @@
 #pragma once
 
 #include <cmath>
+#include <algorithm>
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <span>
 #include <unordered_map>
 #include <vector>
 
+#include "lattice/mesh_target.hpp"
 #include "lattice/shape_lattice.hpp"
 #include "wearsim/kernels/contact.hpp"
 #include "wearsim/kernels/curved_site.hpp"
@@ -159,6 +162,10 @@ struct CurvedSites {
     SurfaceShape shape = SurfaceShape::flat;
     std::optional<detail::CylinderLattice> cylinder;
     std::optional<detail::SphereLattice> sphere;
+    // a mesh's sites and grid (surface.shape = "mesh"): every site stored up front, slot i its
+    // site i (site_key(0, i)); shared by the storages of one mesh, never changed
+    std::shared_ptr<const detail::MeshTarget> mesh;
+    std::vector<std::int32_t> near;  // a mesh search's sites, sorted into site order
     std::vector<double> nx, ny, nz, area;
     // The deepest s_i so far [m]: a site within a distance of a point is within that distance
     // plus `sink` of the point at its undisturbed centre (the searches' bound).
@@ -167,6 +174,7 @@ struct CurvedSites {
     // volume: the sites' areas differ; the flat's is a_s times RunState::applied_sum).
     double applied_volume = 0;
     bool curved() const { return shape != SurfaceShape::flat; }
+    // (an analytic shape's: a cylinder's or a sphere's, not a mesh's)
     double radius() const { return cylinder ? cylinder->radius() : sphere->radius(); }
     kernels::CurvedShape kind() const {
         return cylinder ? kernels::CurvedShape::cylinder : kernels::CurvedShape::sphere;
@@ -197,6 +205,19 @@ struct Surface {
     // yet), with its normal and area, and returns its slot.
     std::int32_t add_curved_site(std::int64_t I, std::int64_t J, const detail::SiteFrame& site);
 };
+
+// A mesh target (surface.shape = "mesh"): the surface of make_lattice_surface(spec) with the
+// mesh's sites, all stored now, undisturbed, in site order (slot i is site i).
+void attach_mesh_target(Surface& surface, std::shared_ptr<const detail::MeshTarget> target);
+
+// A mesh target's sites whose centre, where the surface arrays have it now, the ray p + t v,
+// t > 0, comes within `reach` of (a particle in free flight that may touch again: the impact's
+// end on a mesh, impact_run.hpp), in site order: of all the sites, or (`among`) of those listed.
+// Sites move only in contact, so a later point of the same free flight sees a subset of them:
+// a free flight tests all the sites once and then only those still ahead.
+void mesh_sites_ahead(const Surface& surface, const Eigen::Vector3d& p, const Eigen::Vector3d& v,
+                      double reach, const std::vector<std::int32_t>* among,
+                      std::vector<std::int32_t>& out);
 
 // The sites of the lattice of `spec` (a finite patch, or unbounded), without its spheres.
 LatticeGeometry lattice_geometry(const SurfaceSpec& spec);
@@ -287,6 +308,17 @@ void for_each_curved_sphere_within(Surface& surface, double px, double py, doubl
         if (dx * dx + dy * dy + dz * dz < r2) f(i);
     };
     const Eigen::Vector3d q(px, py, pz);
+    if (c.mesh) {  // the grid's cells about p, its sites tested where they are, in site order
+        std::vector<std::int32_t>& near = surface.curved.near;
+        near.clear();
+        c.mesh->for_each_candidate(q, radius + c.sink, [&](std::int32_t i) {
+            const double dx = px - a.x[i], dy = py - a.y[i], dz = pz - a.z[i];
+            if (dx * dx + dy * dy + dz * dz < r2) near.push_back(i);
+        });
+        std::sort(near.begin(), near.end());
+        for (const std::int32_t i : near) f(i);
+        return;
+    }
     if (c.cylinder)
         c.cylinder->for_each_site_within(q, radius + c.sink, visit);
     else

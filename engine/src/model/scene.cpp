@@ -264,6 +264,12 @@ static void validate_build_up(const Scene& scene) {
 static void validate_shape(const Scene& scene) {
     const SurfaceSpec& s = scene.surface;
     const std::string shape = detail::quote(model_name(kSurfaceShapes, s.shape));
+    const bool mesh = s.shape == SurfaceShape::mesh;
+    if (!mesh)
+        require(!s.mesh, "surface.mesh", [&] { return detail::quote(*s.mesh); }, [&] {
+            return "no value with surface.shape = " + shape +
+                   " (the file is a mesh target's: surface.shape = \"mesh\")";
+        });
     if (!s.curved()) {
         require(!s.radius, "surface.radius", [&] { return with_unit(*s.radius, "m"); }, [] {
             return std::string("no value with surface.shape = \"flat\" (the default): the radius "
@@ -271,9 +277,30 @@ static void validate_shape(const Scene& scene) {
         });
         return;
     }
-    require(s.radius.has_value(), "surface.radius", [] { return std::string(); }, [&] {
-        return "a length with surface.shape = " + shape + " (required key is missing)";
-    });
+    if (mesh) {
+        require(s.mesh.has_value(), "surface.mesh", [] { return std::string(); }, [] {
+            return std::string("the name of an STL file with surface.shape = \"mesh\" (required "
+                               "key is missing)");
+        });
+        require(!s.radius, "surface.radius", [&] { return with_unit(*s.radius, "m"); }, [] {
+            return std::string("no value with surface.shape = \"mesh\" (the radius is a "
+                               "cylinder's or a sphere's; a mesh's geometry is its file's)");
+        });
+        require(s.mesh_sites == MeshSiteRule::vertices, "surface.mesh_sites",
+                [&] { return detail::quote(model_name(kMeshSiteRules, s.mesh_sites)); }, [] {
+                    return std::string("\"vertices\" (a lattice laid over the facets is not built "
+                                       "yet: docs/shapes.md, Status)");
+                });
+        require(std::isfinite(s.mesh_scale) && s.mesh_scale >= 1e-50 && s.mesh_scale <= 1e50,
+                "surface.mesh_scale", [&] { return with_unit(s.mesh_scale, "m"); }, [] {
+                    return std::string("a length > 0, the file's unit (\"1 mm\" for a part drawn "
+                                       "in millimetres; 1e-50 to 1e50 m)");
+                });
+    } else {
+        require(s.radius.has_value(), "surface.radius", [] { return std::string(); }, [&] {
+            return "a length with surface.shape = " + shape + " (required key is missing)";
+        });
+    }
     const auto unsupported = [&](const std::string& what) {
         throw InputError("surface.shape", shape,
                          "\"flat\" " + what + " (curved targets run single impacts of a sphere "
@@ -302,6 +329,9 @@ static void validate_shape(const Scene& scene) {
     if (scene.model.build_up != BuildUp::none) unsupported("with wear.build_up");
     if (!scene.run.dt && scene.run.dt_adaptive) unsupported("with run.dt = \"adaptive\"");
     if (scene.run.vtk || scene.run.vtk_every != 0) unsupported("with output.vtk or run.vtk_every");
+    // A mesh's geometry is its file's: the aim is checked when the run has read it
+    // (impact_run.hpp: an aim whose line misses every site is refused naming impact.aim).
+    if (mesh) return;
     // The wear law takes the surface under a contact as each site's tangent plane; a contact
     // reaches sites up to r = R_p + r_s from the particle's centre, whose normals differ by
     // about r / R, so below R = r one contact would span normals a radian apart, where that law

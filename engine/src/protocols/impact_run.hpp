@@ -26,6 +26,9 @@
 #include "wearsim/error.hpp"
 #include "wearsim/impact.hpp"
 #include "io/snapshot.hpp"
+#include "io/stl.hpp"
+#include "lattice/mesh_sites.hpp"
+#include "lattice/mesh_target.hpp"
 #include "lattice/surface.hpp"
 
 namespace wearsim::detail {
@@ -122,6 +125,30 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         const double u[3] = {normal_impact ? 0.0 : std::cos(th), 0.0, -std::sin(th)};
         const double a[3] = {scene.impact.aim[0], scene.impact.aim[1], reach};
         const CurvedSites& cs = surface.curved;
+        ShapeImpact si;
+        if (cs.mesh) {
+            // A mesh (docs/shapes.md, "Impacts on a mesh"): the first t at which the line comes
+            // within r of the mesh (its facets swept by a ball of radius r, as the analytic shapes'
+            // surface of radius R + r); the start is the flat's, moved by t along the line, so
+            // that on a plate at z = 0 (t = 0 exactly) it starts where the flat's does, bit for
+            // bit. The nominal normal is the touched facet's (or edge's, vertex's) there.
+            const Vec3 av(a[0], a[1], a[2]), uv(u[0], u[1], u[2]);
+            const MeshTouch m = mesh_first_touch(*cs.mesh, av, uv, reach);
+            if (!m.found())
+                throw InputError("impact.aim",
+                                 "[" + shortest_number(a[0]) + " m, " + shortest_number(a[1]) + " m]",
+                                 "an aim whose line of flight reaches the mesh's sites (surface.mesh)");
+            const double cot = normal_impact ? 0.0 : std::cos(th) / std::sin(th);
+            const double gap = scene.run.start_gap;
+            p.x = Vec3(scene.impact.aim[0] - gap * cot, scene.impact.aim[1], reach + gap) + m.t * uv;
+            p.v = Vec3(normal_impact ? 0.0 : speed * std::cos(th), 0.0, -speed * std::sin(th));
+            const Vec3 x = av + m.t * uv;
+            const Vec3& n = m.normal;
+            for (int k = 0; k < 3; ++k) {
+                si.normal[k] = n[k];
+                si.contact_point[k] = x[k] - reach * n[k];
+            }
+        } else {
         const double R = cs.radius();
         const double t = kernels::first_touch(cs.kind(), R, R + reach, a, u);
         if (!std::isfinite(t))  // (validate() refuses it first)
@@ -133,10 +160,10 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         double q[3];
         kernels::radial(cs.kind(), R, x, q);
         const double l = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
-        ShapeImpact si;
         for (int k = 0; k < 3; ++k) {
             si.normal[k] = q[k] / l;
             si.contact_point[k] = x[k] - reach * si.normal[k];
+        }
         }
         const double un = u[0] * si.normal[0] + u[1] * si.normal[1] + u[2] * si.normal[2];
         si.local_angle_deg = std::asin(std::clamp(-un, -1.0, 1.0)) * 180.0 / std::numbers::pi;
@@ -199,6 +226,12 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
     constexpr bool kCurved = on_curved_sites<decltype(stepper)>();
     const auto curved_height = [&](Vec3& radial_unit) {
         const CurvedSites& cs = surface.curved;
+        if (cs.mesh) {  // a mesh: along the nominal normal, above the nominal contact point
+            const ShapeImpact& si = *shape_impact;
+            radial_unit = Vec3(si.normal[0], si.normal[1], si.normal[2]);
+            return (p.x - Vec3(si.contact_point[0], si.contact_point[1], si.contact_point[2]))
+                .dot(radial_unit);
+        }
         double q[3];
         const double x[3] = {p.x.x(), p.x.y(), p.x.z()};
         kernels::radial(cs.kind(), cs.radius(), x, q);
@@ -222,6 +255,10 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         surface, scene.impact.aim[0], scene.impact.aim[1],
         std::sqrt(2.0 * scene.projectile.radius * plastic_penetration(scene)));
     const double z_floor = -2.0 * rs - 2.0 * p.radius;  // centre below this: passed through
+    // a mesh's free flight: the sites its line still comes within reach of (see `done`)
+    [[maybe_unused]] std::conditional_t<kCurved, std::vector<std::int32_t>, NoMembers> mesh_ahead,
+        mesh_still_ahead;
+    [[maybe_unused]] bool mesh_ahead_valid = false;
     const double max_travel2 = max_travel * max_travel;  // (infinite: no limit)
     // (one test each for the hard and the soft bounds: the soft ones are inside the hard ones)
     const double travel_test2 = std::min(max_travel2, soft_travel * soft_travel);
@@ -331,9 +368,20 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         // (a curved target: moving away from its centre, which in free flight goes on: the
         // distance's second derivative 2 |v|^2 is positive; the shape is convex)
         bool done;
-        if constexpr (kCurved)
+        if constexpr (kCurved) {
             done = sums.contacts == 0 && p.v.dot(radial_unit) > 0.0;
-        else
+            // a mesh need not be convex: done when the free flight's line meets no site's
+            // undisturbed centre within r (the same test in both loops)
+            if (sums.contacts > 0) mesh_ahead_valid = false;
+            if (done && surface.curved.mesh) {
+                stepper.finish();  // (the surface arrays complete: the sites where they are)
+                mesh_sites_ahead(surface, p.x, p.v, reach,
+                                 mesh_ahead_valid ? &mesh_ahead : nullptr, mesh_still_ahead);
+                std::swap(mesh_ahead, mesh_still_ahead);
+                mesh_ahead_valid = true;
+                done = mesh_ahead.empty();
+            }
+        } else
             done = sums.contacts == 0 && p.v.z() > 0.0;
         if constexpr (requires { stepper.clear_of_surface(); })  // no later contact possible
             done = done && stepper.clear_of_surface();
@@ -489,7 +537,29 @@ struct ImpactStorage {
 
 inline bool same_lattice(const SurfaceSpec& a, const SurfaceSpec& b) {
     return a.rows == b.rows && a.columns == b.columns && a.spacing == b.spacing &&
-           a.sphere_radius == b.sphere_radius && a.shape == b.shape && a.radius == b.radius;
+           a.sphere_radius == b.sphere_radius && a.shape == b.shape && a.radius == b.radius &&
+           a.mesh == b.mesh && a.mesh_scale == b.mesh_scale && a.mesh_sites == b.mesh_sites;
+}
+
+// A mesh target's surface (surface.shape = "mesh"; docs/shapes.md, "Impacts on a mesh"): the STL
+// file read and checked (io/stl.hpp: InputError naming surface.mesh and the line or facet), its
+// vertices the sites (mesh_sites.hpp vertex_sites), stored up front with their cell grid, whose
+// cells are half the contact distance (a choice of speed only: the searches' results and order
+// do not depend on it).
+inline Surface make_mesh_surface(const Scene& scene) {
+    const SurfaceSpec& spec = scene.surface;
+    const StlFile stl = read_stl(*spec.mesh, spec.mesh_scale);
+    auto target = std::make_shared<MeshTarget>(make_mesh_target(
+        vertex_sites(stl.mesh), 0.5 * (scene.projectile.radius + spec.sphere_radius)));
+    target->mesh = stl.mesh;
+    target->file = *spec.mesh;
+    target->facets = stl.mesh.facets.size();
+    target->boundary_edges = stl.mesh.boundary_edges;
+    target->closed = stl.mesh.closed;
+    target->area = mesh_area(stl.mesh);
+    Surface s = make_lattice_surface(spec);
+    attach_mesh_target(s, std::move(target));
+    return s;
 }
 
 // The two halves of a protocol's use of a thread's storage: reset_surface() makes it hold the
@@ -502,7 +572,8 @@ inline void reset_surface(const Scene& scene, std::unique_ptr<ImpactStorage>& st
         storage = std::make_unique<ImpactStorage>();
         storage->skin_per_sphere_radius = skin;  // a new lattice keeps the chosen skin
         storage->lattice = scene.surface;
-        storage->surface = make_lattice_surface(scene.surface);
+        storage->surface = scene.surface.shape == SurfaceShape::mesh ? make_mesh_surface(scene)
+                                                                     : make_lattice_surface(scene.surface);
         storage->surface_made = true;
     } else if (storage->loops.all_touched || !storage->loops.list || storage->impacts_since_reset > 1) {
         reset(storage->surface);

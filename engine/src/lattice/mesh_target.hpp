@@ -1,0 +1,93 @@
+// A mesh target's sites (surface.shape = "mesh"; docs/shapes.md, "Impacts on a mesh"): the sites
+// of surface.mesh_sites (the mesh's vertices: mesh_sites.hpp vertex_sites), stored up front since
+// a mesh is not implicit, and a uniform cell grid over their undisturbed centres for the contact
+// searches. Internal; a Surface's CurvedSites holds one (surface.hpp).
+//
+// Site order is the sites' index order: the vertices in the order the STL reader numbered them
+// (first appearance in the file). Every search returns its sites in that order, whatever the
+// grid's cells, so the results do not depend on the cell size; the reference loop (a search per
+// step) and the fast loop (a search per list build, its slots sorted by site) add the same terms
+// in the same order.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "lattice/mesh_sites.hpp"
+
+namespace wearsim::detail {
+
+struct MeshTarget {
+    TriangleMesh mesh;  // the file's, checked (io/stl.hpp): its facets for the first touch
+    MeshSites sites;    // in site order: the undisturbed centres (on the mesh), normals, areas
+    std::string file;
+    std::size_t facets = 0, boundary_edges = 0;
+    bool closed = false;
+    double area = 0;  // the mesh's [m^2] (the sites' areas sum to it)
+
+    // The grid: cubes of side `cell` from `origin`, dims[0] x dims[1] x dims[2] of them, cell
+    // (i, j, k) at index (i dims[1] + j) dims[2] + k; its sites are cell_sites[cell_start[c] ..
+    // cell_start[c + 1]), in site order.
+    double cell = 0;
+    Eigen::Vector3d origin = Eigen::Vector3d::Zero();
+    std::int64_t dims[3] = {1, 1, 1};
+    std::vector<std::int32_t> cell_start, cell_sites;
+    std::int32_t max_per_cell = 0;
+
+    std::int32_t size() const { return static_cast<std::int32_t>(sites.position.size()); }
+
+    // g(site) for every site in a cell that meets the cube of half side `distance` about q: a
+    // superset of the sites whose undisturbed centre is within `distance` of q, cell by cell
+    // (not in site order: the caller tests and sorts).
+    template <class G>
+    void for_each_candidate(const Eigen::Vector3d& q, double distance, G&& g) const {
+        if (!(q.allFinite() && std::isfinite(distance) && distance > 0.0)) return;
+        std::int64_t lo[3], hi[3];
+        for (int a = 0; a < 3; ++a) {
+            const double l = std::floor((q[a] - distance - origin[a]) / cell);
+            const double h = std::floor((q[a] + distance - origin[a]) / cell);
+            if (h < 0.0 || l > static_cast<double>(dims[a] - 1)) return;
+            lo[a] = l < 0.0 ? 0 : static_cast<std::int64_t>(l);
+            hi[a] = std::min(static_cast<std::int64_t>(h), dims[a] - 1);
+        }
+        for (std::int64_t i = lo[0]; i <= hi[0]; ++i)
+            for (std::int64_t j = lo[1]; j <= hi[1]; ++j) {
+                const std::int64_t row = (i * dims[1] + j) * dims[2];
+                for (std::int64_t k = lo[2]; k <= hi[2]; ++k) {
+                    const auto c = static_cast<std::size_t>(row + k);
+                    for (std::int32_t s = cell_start[c]; s < cell_start[c + 1]; ++s) g(cell_sites[s]);
+                }
+            }
+    }
+
+    // At most this many sites have an undisturbed centre within `distance` of any point: the
+    // fullest cell's count times the cells a ball of that radius can meet (and at most all).
+    std::int32_t max_within(double distance) const;
+};
+
+// The target of the sites `sites` (taken over) of a mesh, its grid's cells of side about
+// `cell_hint` (the contact searches' radius is a good one; larger where the grid would hold more
+// than 8 cells per site). Results do not depend on the cells.
+MeshTarget make_mesh_target(MeshSites sites, double cell_hint);
+
+// The first touch of the particle's line a + t u (u unit) on the sites' surface offset by
+// `reach` (R_p + r_s): the smallest t at which a point of the line is `reach` from the mesh (its
+// facets, edges or vertices: the line against the mesh swept by a ball of radius reach), as the
+// analytic shapes' first touch is on their surface of radius R + reach and the flat's on the plane
+// z = reach; and the outward normal there (a facet's own normal, or the direction from the
+// nearest point of an edge or vertex). t NaN when the line misses the mesh.
+struct MeshTouch {
+    double t = std::numeric_limits<double>::quiet_NaN();
+    Eigen::Vector3d normal = Eigen::Vector3d::Zero();
+    bool found() const { return std::isfinite(t); }
+};
+MeshTouch mesh_first_touch(const MeshTarget& target, const Eigen::Vector3d& a,
+                           const Eigen::Vector3d& u, double reach);
+
+}  // namespace wearsim::detail
