@@ -380,7 +380,7 @@ TEST(scene_file, UnknownKeyListsTheKnownOnes) {
     EXPECT_EQ(what(e),
               "surface.colour: expected a known scene key (keys of [surface]: sphere_radius, "
               "spacing, spacing_ratio, rows, columns, hardness, youngs_modulus, poisson_ratio, friction, "
-              "shear_hardness_ratio, elasticity, shape, radius, density)");
+              "shear_hardness_ratio, elasticity, shape, radius, mesh, mesh_scale, mesh_sites, density)");
 }
 
 // A quoted key with a dot is one name, not a key of a table: "did you mean" the same text would
@@ -573,7 +573,8 @@ TEST(scene_overrides, ErrorsNameTheKey) {
     e = parse_error(kBase, {{"surface", "3"}});
     EXPECT_EQ(what(e), "surface: expected a scene key, not a table: surface.NAME (keys of [surface]: "
                        "sphere_radius, spacing, spacing_ratio, rows, columns, hardness, youngs_modulus, "
-                       "poisson_ratio, friction, shear_hardness_ratio, elasticity, shape, radius, density)");
+                       "poisson_ratio, friction, shear_hardness_ratio, elasticity, shape, radius, mesh, "
+                       "mesh_scale, mesh_sites, density)");
     // Text that is TOML of more than one value stays text: no way to inject other keys.
     e = parse_error(kBase, {{"surface.friction", "0.4\nhardness = 1"}});
     EXPECT_EQ(e.key(), "surface.friction");

@@ -26,6 +26,9 @@
 #include "model/clump_file.hpp"
 #include "model/normal_laws.hpp"
 #include "io/scene_echo.hpp"
+#include "io/stl.hpp"
+#include "lattice/mesh_sites.hpp"
+#include "lattice/mesh_target.hpp"
 #include "util/text.hpp"
 
 namespace wearsim {
@@ -1147,12 +1150,38 @@ SceneTemplate::~SceneTemplate() = default;
 SceneTemplate::SceneTemplate(SceneTemplate&&) noexcept = default;
 SceneTemplate& SceneTemplate::operator=(SceneTemplate&&) noexcept = default;
 
+namespace {
+// A mesh target's file and aim, checked when the scene is read, before any output is written
+// (the run reads the file again when it makes its surface, impact_run.hpp make_mesh_surface):
+// the STL as read_stl checks it (InputError naming surface.mesh and the line or facet), its
+// vertex normals (surface.mesh_sites: a vertex whose facets cancel), and an aim whose line of
+// flight reaches the mesh offset by R_p + r_s (impact.aim; the same test and message as the
+// run's start).
+void check_mesh_target(const Scene& scene) {
+    const SurfaceSpec& spec = scene.surface;
+    if (spec.shape != SurfaceShape::mesh || !spec.mesh) return;
+    detail::MeshTarget target;
+    target.mesh = read_stl(*spec.mesh, spec.mesh_scale).mesh;
+    (void)vertex_normals_area_weighted(target.mesh);
+    if (scene.kind() != SceneKind::impact) return;
+    const double th = scene.impact.angle, reach = scene.projectile.radius + spec.sphere_radius;
+    const bool normal_impact = std::abs(th - std::numbers::pi / 2) < 1e-12;
+    const Eigen::Vector3d a(scene.impact.aim[0], scene.impact.aim[1], reach);
+    const Eigen::Vector3d u(normal_impact ? 0.0 : std::cos(th), 0.0, -std::sin(th));
+    if (!detail::mesh_first_touch(target, a, u, reach).found())
+        throw InputError("impact.aim",
+                         "[" + number(a[0]) + " m, " + number(a[1]) + " m]",
+                         "an aim whose line of flight reaches the mesh's sites (surface.mesh)");
+}
+}  // namespace
+
 Scene SceneTemplate::instantiate(const std::vector<Override>& overrides) const {
     toml::table root = parsed_->root;  // a copy: the overrides change it
     for (const Override& o : overrides) apply_override(root, o);
     const SceneDirectory in_directory(parsed_->directory);  // relative CSV shapes
     Scene scene = to_scene(root);
     validate(scene);
+    check_mesh_target(scene);
     return scene;
 }
 
