@@ -1,6 +1,6 @@
 // STL meshes (issue 27, step 1; docs/shapes.md, "Meshes (STL)"): ASCII and binary STL files
-// read into a TriangleMesh, checked to be an oriented triangulated surface. Internal; not yet
-// used by scenes or runs (there is no surface.shape key yet).
+// read into a TriangleMesh, checked to be an oriented triangulated surface. Internal; the file
+// of a mesh target (surface.mesh, surface.shape = "mesh": docs/shapes.md, Impacts on a mesh).
 //
 // Format. Binary when the file's size is 84 + 50 n bytes with n the facet count at bytes 80..83
 // (little-endian), whatever its first bytes say: exporters write "solid ..." into binary

@@ -1,6 +1,6 @@
 // Surface sites on a triangle mesh (issue 27, step 1; docs/shapes.md, "Meshes (STL)"): the
 // sites of surface.mesh_sites = "vertices", one per vertex with a normal and an area, and the
-// mesh's area and enclosed volume. Pure geometry (no I/O); not yet used by runs.
+// mesh's area and enclosed volume. Pure geometry (no I/O); a mesh target's sites (surface.shape = "mesh", mesh_target.hpp).
 //
 // The default rule is LAMMPS's fix rigid/abrade's (the paper's model on triangulated bodies):
 // a vertex's normal is the normalised sum of its facets' unnormalised normals
