@@ -198,6 +198,13 @@ add_test(NAME cli.stream_resume_sigterm_two_threads
     ${WORK}/stream_resume_term --threads 2 --signal TERM)
 set_tests_properties(cli.stream_resume_sigint cli.stream_resume_sigterm_two_threads PROPERTIES
   LABELS cli TIMEOUT 300)
+# An impact on a mesh target (docs/shapes.md, "Impacts on a mesh"): the file relative to the
+# scene, echoed absolute; its files and the shape block.
+add_test(NAME cli.run_mesh
+  COMMAND ${CHECK} --status 0 --out ${WORK}/out_mesh --files summary.json,history.csv,surface.csv
+    --json-keys shape.local_angle_deg,shape.normal,shape.contact_point,scene.surface.mesh,scene.surface.mesh_sites
+    -- $<TARGET_FILE:wearsim_cli> run ${DIR}/tiny_mesh.toml --out ${WORK}/out_mesh)
+set_tests_properties(cli.run_mesh PROPERTIES LABELS cli TIMEOUT 60)
 # A stream onto a tube (docs/shapes.md, "Streams onto a tube"): its files, the local angle and
 # phi columns, the tube block; stopped by a signal and resumed, the same bytes, tube_wear.csv too.
 set(TUBE_STREAM ${DIR}/tiny_tube_stream.toml)
