@@ -370,8 +370,9 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         bool done;
         if constexpr (kCurved) {
             done = sums.contacts == 0 && p.v.dot(radial_unit) > 0.0;
-            // a mesh need not be convex: done when the free flight's line meets no site's
-            // undisturbed centre within r (the same test in both loops)
+            // a mesh need not be convex: done when the free flight's line comes within r of no
+            // site where it is now (sites move only in contact: no later contact is possible);
+            // all sites once per free flight, then those still ahead; the same in both loops
             if (sums.contacts > 0) mesh_ahead_valid = false;
             if (done && surface.curved.mesh) {
                 stepper.finish();  // (the surface arrays complete: the sites where they are)
