@@ -26,6 +26,9 @@
 #include "model/clump_file.hpp"
 #include "model/normal_laws.hpp"
 #include "io/scene_echo.hpp"
+#include "io/stl.hpp"
+#include "lattice/mesh_sites.hpp"
+#include "lattice/mesh_target.hpp"
 #include "util/text.hpp"
 
 namespace wearsim {
@@ -408,6 +411,32 @@ Conversion projectile_shape() {
             }};
 }
 
+// surface.mesh: the STL file of a mesh target (docs/shapes.md, "Impacts on a mesh"), relative to
+// the scene file's directory (as a CSV projectile.shape). The scene keeps its absolute path, so
+// that the echo reads the same file anywhere; the file is read and checked when the run makes
+// its surface (io/stl.hpp read_stl: every malformed case an InputError naming surface.mesh).
+Conversion mesh_file() {
+    static const std::string what = "the name of a readable STL file (ASCII or binary)";
+    return {what,
+            [](Scene& s, const toml::node& n, std::string_view key) {
+                const auto* str = n.as_string();
+                if (!str || trim(str->get()).empty()) throw InputError(std::string(key), render(n), what);
+                const std::string name(trim(str->get()));
+                std::error_code ec;
+                std::filesystem::path file(name);
+                if (file.is_relative() && !scene_directory.empty()) file = scene_directory / file;
+                std::ifstream in(file, std::ios::binary);
+                if (std::filesystem::is_directory(file, ec) || !in)
+                    throw InputError(std::string(key), quote(name),
+                                     what + " (no such file: " + file.string() + ")");
+                const std::filesystem::path absolute = std::filesystem::absolute(file, ec);
+                s.surface.mesh = (ec ? file : absolute).lexically_normal().string();
+            },
+            [](const Scene& s, toml::table& t, const std::string& name) {
+                if (s.surface.mesh) put(t, name, std::string_view(*s.surface.mesh));
+            }};
+}
+
 // projectile.orientation: {axis = [x, y, z], angle = an angle}, the rotation body -> lab, or
 // "random" (uniform on SO(3), seeded).
 Conversion projectile_orientation() {
@@ -745,6 +774,14 @@ const std::vector<Field>& fields() {
          echoed_unless_default(model_of(&S::surface, &SurfaceSpec::shape, kSurfaceShapes),
                                [](const Scene& s) { return s.surface.shape == SurfaceShape::flat; })},
         {"surface.radius", optional, quantity_of(&S::surface, &SurfaceSpec::radius, D::length)},
+        // a mesh target's file, unit and sites (docs/shapes.md): echoed only on a mesh
+        {"surface.mesh", optional, mesh_file()},
+        {"surface.mesh_scale", optional,
+         echoed_unless_default(quantity_of(&S::surface, &SurfaceSpec::mesh_scale, D::length),
+                               [](const Scene& s) { return s.surface.shape != SurfaceShape::mesh; })},
+        {"surface.mesh_sites", optional,
+         echoed_unless_default(model_of(&S::surface, &SurfaceSpec::mesh_sites, kMeshSiteRules),
+                               [](const Scene& s) { return s.surface.shape != SurfaceShape::mesh; })},
         {"projectile.radius", required, quantity_of(&S::projectile, &ProjectileSpec::radius, D::length)},
         {"projectile.density", required, quantity_of(&S::projectile, &ProjectileSpec::density, D::density)},
         {"projectile.youngs_modulus", optional, modulus_or_rigid()},
@@ -1113,12 +1150,38 @@ SceneTemplate::~SceneTemplate() = default;
 SceneTemplate::SceneTemplate(SceneTemplate&&) noexcept = default;
 SceneTemplate& SceneTemplate::operator=(SceneTemplate&&) noexcept = default;
 
+namespace {
+// A mesh target's file and aim, checked when the scene is read, before any output is written
+// (the run reads the file again when it makes its surface, impact_run.hpp make_mesh_surface):
+// the STL as read_stl checks it (InputError naming surface.mesh and the line or facet), its
+// vertex normals (surface.mesh_sites: a vertex whose facets cancel), and an aim whose line of
+// flight reaches the mesh offset by R_p + r_s (impact.aim; the same test and message as the
+// run's start).
+void check_mesh_target(const Scene& scene) {
+    const SurfaceSpec& spec = scene.surface;
+    if (spec.shape != SurfaceShape::mesh || !spec.mesh) return;
+    detail::MeshTarget target;
+    target.mesh = read_stl(*spec.mesh, spec.mesh_scale).mesh;
+    (void)vertex_normals_area_weighted(target.mesh);
+    if (scene.kind() != SceneKind::impact) return;
+    const double th = scene.impact.angle, reach = scene.projectile.radius + spec.sphere_radius;
+    const bool normal_impact = std::abs(th - std::numbers::pi / 2) < 1e-12;
+    const Eigen::Vector3d a(scene.impact.aim[0], scene.impact.aim[1], reach);
+    const Eigen::Vector3d u(normal_impact ? 0.0 : std::cos(th), 0.0, -std::sin(th));
+    if (!detail::mesh_first_touch(target, a, u, reach).found())
+        throw InputError("impact.aim",
+                         "[" + number(a[0]) + " m, " + number(a[1]) + " m]",
+                         "an aim whose line of flight reaches the mesh's sites (surface.mesh)");
+}
+}  // namespace
+
 Scene SceneTemplate::instantiate(const std::vector<Override>& overrides) const {
     toml::table root = parsed_->root;  // a copy: the overrides change it
     for (const Override& o : overrides) apply_override(root, o);
     const SceneDirectory in_directory(parsed_->directory);  // relative CSV shapes
     Scene scene = to_scene(root);
     validate(scene);
+    check_mesh_target(scene);
     return scene;
 }
 
