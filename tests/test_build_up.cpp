@@ -4,7 +4,6 @@
 // reach, removal's bookkeeping, saved states, and the default left as it was.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -13,6 +12,7 @@
 #include "wearsim/impact.hpp"
 #include "wearsim/scratch.hpp"
 #include "wearsim/stream.hpp"
+#include "stream_resume.hpp"
 
 namespace {
 
@@ -325,22 +325,11 @@ TEST(BuildUp, DefaultIsThePaperModel) {
 // pile, the strains, the removed volume and the surface's top are in the saved image).
 void expect_build_up_stream_resumes(const Scene& s, const std::string& tag) {
     const wearsim::StreamResult whole = wearsim::run_stream(s);
-    const std::filesystem::path file =
-        std::filesystem::temp_directory_path() / ("wearsim_test_build_up_stream" + tag + ".state");
-    std::filesystem::remove(file);
-    std::atomic<bool> stop{false};
-    wearsim::StreamOptions o;
-    o.threads = 1;
-    o.checkpoint = file;
-    o.stop = &stop;
-    o.on_impact = [&](const wearsim::StreamImpact& r) { if (r.impact == 5) stop = true; };
-    const wearsim::StreamResult first = wearsim::run_stream(s, o);
-    ASSERT_FALSE(first.complete);
-    stop = false;
-    o.on_impact = nullptr;
-    const wearsim::StreamResult resumed = wearsim::run_stream(s, o);
+    const wearsim_test::StoppedStream stopped = wearsim_test::stop_and_resume(s, 1, 5, "build_up" + tag);
+    ASSERT_FALSE(stopped.first.complete);
+    const wearsim::StreamResult& resumed = stopped.rest;
     ASSERT_TRUE(resumed.complete);
-    EXPECT_EQ(resumed.resumed, static_cast<std::int64_t>(first.impacts.size()));
+    EXPECT_EQ(resumed.resumed, static_cast<std::int64_t>(stopped.first.impacts.size()));
     ASSERT_EQ(resumed.impacts.size(), whole.impacts.size());
     for (std::size_t k = 0; k < whole.impacts.size(); ++k) {
         EXPECT_EQ(resumed.impacts[k].wear_volume, whole.impacts[k].wear_volume) << k;
@@ -366,7 +355,6 @@ void expect_build_up_stream_resumes(const Scene& s, const std::string& tag) {
     EXPECT_GT(whole.summary.wear_volume, 0.0);  // removal took something
     EXPECT_EQ(resumed.summary.wear_volume, whole.summary.wear_volume);
     EXPECT_EQ(resumed.summary.steps, whole.summary.steps);
-    std::filesystem::remove(file);
 }
 
 Scene build_up_stream() {

@@ -3,7 +3,6 @@
 // steady-state rule, the roughness and the scene keys.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -19,6 +18,7 @@
 #include "wearsim/sweep.hpp"
 #include "studies/sweep_table.hpp"
 #include "model/clump.hpp"
+#include "stream_resume.hpp"
 
 namespace {
 
@@ -264,35 +264,21 @@ void expect_resumes_as_uninterrupted(const Scene& s, const std::string& tag) {
     const wearsim::StreamResult whole = wearsim::run_stream(s);
     for (const int threads : {1, 2}) {
         SCOPED_TRACE(std::to_string(threads) + " threads");
-        const std::filesystem::path file = std::filesystem::temp_directory_path() /
-            ("wearsim_test_stream_" + tag + std::to_string(threads) + ".state");
-        std::filesystem::remove(file);
-        std::atomic<bool> stop{false};
-        wearsim::StreamOptions o;
-        o.threads = threads;
-        o.checkpoint = file;
-        o.stop = &stop;
-        o.on_impact = [&](const StreamImpact& r) { if (r.impact == 7) stop = true; };
-        const wearsim::StreamResult first = wearsim::run_stream(s, o);
-        ASSERT_FALSE(first.complete);
-        ASSERT_TRUE(std::filesystem::exists(file));
-        EXPECT_LT(first.impacts.size(), impacts);
-        EXPECT_GE(first.impacts.size(), 7u);
-        stop = false;
-        std::vector<StreamImpact> seen;  // the restored rows come first
-        o.on_impact = [&](const StreamImpact& r) { seen.push_back(r); };
-        const wearsim::StreamResult rest = wearsim::run_stream(s, o);
-        ASSERT_TRUE(rest.complete);
-        EXPECT_EQ(rest.resumed, static_cast<std::int64_t>(first.impacts.size()));
-        ASSERT_EQ(seen.size(), impacts);
-        expect_same_rows(whole, rest);
-        EXPECT_EQ(whole.summary.steady_erosion_value, rest.summary.steady_erosion_value);
-        EXPECT_EQ(whole.summary.steps, rest.summary.steps);
+        const wearsim_test::StoppedStream r = wearsim_test::stop_and_resume(s, threads, 7, tag + "stream");
+        ASSERT_FALSE(r.first.complete);
+        ASSERT_TRUE(r.checkpoint_after_stop);
+        EXPECT_LT(r.first.impacts.size(), impacts);
+        EXPECT_GE(r.first.impacts.size(), 7u);
+        ASSERT_TRUE(r.rest.complete);
+        EXPECT_EQ(r.rest.resumed, static_cast<std::int64_t>(r.first.impacts.size()));
+        ASSERT_EQ(r.seen.size(), impacts);
+        expect_same_rows(whole, r.rest);
+        EXPECT_EQ(whole.summary.steady_erosion_value, r.rest.summary.steady_erosion_value);
+        EXPECT_EQ(whole.summary.steps, r.rest.summary.steps);
         // another scene's checkpoint is refused
         Scene other = s;
         other.stream->seed = 99;
-        EXPECT_THROW(wearsim::run_stream(other, o), wearsim::InputError);
-        std::filesystem::remove(file);
+        EXPECT_THROW(wearsim::run_stream(other, r.options), wearsim::InputError);
     }
 }
 
@@ -392,19 +378,11 @@ TEST(Stream, StreamsOfClumps) {
     expect_same_rows(whole, c);
     EXPECT_GT(c.windows_rerun, 0);
 
-    const std::filesystem::path file = std::filesystem::temp_directory_path() / "wearsim_test_stream_clumps.state";
-    std::filesystem::remove(file);
-    std::atomic<bool> stop{false};
-    wearsim::StreamOptions o;
-    o.threads = 1;  // (stops after an impact; two threads stop after a window of 128)
-    o.checkpoint = file;
-    o.stop = &stop;
-    o.on_impact = [&](const StreamImpact& r) { if (r.impact == 7) stop = true; };
-    ASSERT_FALSE(wearsim::run_stream(s, o).complete);
-    stop = false;
-    o.on_impact = nullptr;
-    expect_same_rows(whole, wearsim::run_stream(s, o));
-    std::filesystem::remove(file);
+    {  // (one thread stops after an impact; two threads stop after a window of 128)
+        const wearsim_test::StoppedStream r = wearsim_test::stop_and_resume(s, 1, 7);
+        ASSERT_FALSE(r.first.complete);
+        expect_same_rows(whole, r.rest);
+    }
 
     // with build-up (its impacts one at a time): the pile conserves the displaced volume
     Scene piled = s;
@@ -542,22 +520,10 @@ TEST(Stream, AdaptiveDtStreamsOfClumps) {
     EXPECT_GT(whole.summary.build_up->piled_volume, 0.0);
     EXPECT_NEAR(whole.summary.build_up->displaced_volume - whole.summary.build_up->piled_volume,
                 whole.summary.build_up->removed_volume, 1e-12 * whole.summary.build_up->displaced_volume);
-    const std::filesystem::path file =
-        std::filesystem::temp_directory_path() / "wearsim_test_stream_adaptive_piled_clumps.state";
-    std::filesystem::remove(file);
-    std::atomic<bool> stop{false};
-    wearsim::StreamOptions o;
-    o.threads = 1;
-    o.checkpoint = file;
-    o.stop = &stop;
-    o.on_impact = [&](const StreamImpact& r) { if (r.impact == 3) stop = true; };
-    const wearsim::StreamResult first = wearsim::run_stream(piled, o);
-    ASSERT_FALSE(first.complete);
-    EXPECT_EQ(first.impacts.size(), 3u);
-    stop = false;
-    o.on_impact = nullptr;
-    expect_same_rows(whole, wearsim::run_stream(piled, o));
-    std::filesystem::remove(file);
+    const wearsim_test::StoppedStream r = wearsim_test::stop_and_resume(piled, 1, 3);
+    ASSERT_FALSE(r.first.complete);
+    EXPECT_EQ(r.first.impacts.size(), 3u);
+    expect_same_rows(whole, r.rest);
 }
 
 // A sweep of a stream scene: one row per case, its results the stream's own summary.
@@ -833,20 +799,10 @@ TEST(Stream, StopAndResumeWithErosionLawsIsTheUninterruptedStream) {
     const wearsim::StreamResult whole = wearsim::run_stream(s);
     for (const int threads : {1, 2}) {
         SCOPED_TRACE(std::to_string(threads) + " threads");
-        const std::filesystem::path file = std::filesystem::temp_directory_path() /
-            ("wearsim_test_stream_laws_" + std::to_string(threads) + ".state");
-        std::filesystem::remove(file);
-        std::atomic<bool> stop{false};
-        wearsim::StreamOptions o;
-        o.threads = threads;
-        o.checkpoint = file;
-        o.stop = &stop;
-        o.on_impact = [&](const StreamImpact& r) { if (r.impact == 7) stop = true; };
-        ASSERT_FALSE(wearsim::run_stream(s, o).complete);
-        stop = false;
-        std::vector<StreamImpact> seen;  // the restored rows come first, with their laws' volumes
-        o.on_impact = [&](const StreamImpact& r) { seen.push_back(r); };
-        const wearsim::StreamResult rest = wearsim::run_stream(s, o);
+        const wearsim_test::StoppedStream r = wearsim_test::stop_and_resume(s, threads, 7);
+        ASSERT_FALSE(r.first.complete);
+        const wearsim::StreamResult& rest = r.rest;
+        const std::vector<StreamImpact>& seen = r.seen;  // the restored rows come first, with their laws' volumes
         ASSERT_TRUE(rest.complete);
         EXPECT_GT(rest.resumed, 0);
         expect_same_rows(whole, rest);
@@ -866,7 +822,6 @@ TEST(Stream, StopAndResumeWithErosionLawsIsTheUninterruptedStream) {
         for (std::size_t i = 0; i < x.size() && i < y.size(); ++i)
             EXPECT_TRUE(x[i] == y[i] || (std::isnan(x[i]) && std::isnan(y[i]))) << i;
         EXPECT_GT(rest.summary.oka_volume, 0.0);
-        std::filesystem::remove(file);
     }
 }
 

@@ -7,7 +7,6 @@
 
 #include <algorithm>
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <numbers>
@@ -18,6 +17,7 @@
 #include "wearsim/impact.hpp"
 #include "wearsim/kernels/erosion_laws.hpp"
 #include "wearsim/stream.hpp"
+#include "stream_resume.hpp"
 
 namespace {
 
@@ -173,27 +173,15 @@ TEST(TubeStream, StopAndResumeIsTheUninterruptedStream) {
     const StreamResult whole = run(s);
     for (const int threads : {1, 2}) {
         SCOPED_TRACE(std::to_string(threads) + " threads");
-        const std::filesystem::path file = std::filesystem::temp_directory_path() /
-            ("wearsim_test_tube_stream_" + std::to_string(threads) + ".state");
-        std::filesystem::remove(file);
-        std::atomic<bool> stop{false};
-        wearsim::StreamOptions o;
-        o.threads = threads;
-        o.checkpoint = file;
-        o.stop = &stop;
-        o.on_impact = [&](const StreamImpact& r) { if (r.impact == 11) stop = true; };
-        const StreamResult first = wearsim::run_stream(s, o);
-        ASSERT_FALSE(first.complete);
-        ASSERT_EQ(first.impacts.size(), 11u);
-        stop = false;
-        o.on_impact = nullptr;
-        const StreamResult rest = wearsim::run_stream(s, o);
+        const wearsim_test::StoppedStream r = wearsim_test::stop_and_resume(s, threads, 11);
+        ASSERT_FALSE(r.first.complete);
+        ASSERT_EQ(r.first.impacts.size(), 11u);
+        const StreamResult& rest = r.rest;
         ASSERT_TRUE(rest.complete);
         EXPECT_EQ(rest.resumed, 11);
         expect_same_stream(whole, rest);
         EXPECT_EQ(whole.summary.tube->wear_volume, rest.summary.tube->wear_volume);
         EXPECT_EQ(whole.summary.oka_volume, rest.summary.oka_volume);
-        std::filesystem::remove(file);
     }
 }
 
