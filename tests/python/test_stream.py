@@ -5,7 +5,7 @@ import os
 import numpy as np
 
 import wearsim
-from conftest import SCENES, cli, read_csv, read_json
+from conftest import SCENES, TINY, cli, read_csv, read_json
 from test_run import same_bits, without_wall_time
 
 STREAM = os.path.join(SCENES, "stream_fig5.toml")
@@ -76,3 +76,25 @@ def test_stream_erosion_laws_equal_the_command_lines(work):
     assert list(t) == columns
     for k, name in enumerate(columns):
         assert np.array_equal(t[name], np.array([float(row[k]) for row in rows])), name
+
+
+def test_tube_stream_wear_around_the_tube_equals_the_command_line(work):
+    # a stream onto a tube (docs/shapes.md, "Streams onto a tube"): .tube_wear is tube_wear.csv,
+    # column by column and number by number, with the laws' columns; a flat stream has none
+    scene_file = os.path.join(os.path.dirname(TINY), "tiny_tube_stream.toml")
+    cli("run", scene_file, "--out", work)
+    r = wearsim.run(wearsim.load_scene(scene_file))
+    columns, rows = read_csv(os.path.join(work, "tube_wear.csv"))
+    assert columns[-3:] == ["finnie_volume", "oka_volume", "dnv_volume"] and len(rows) == 72
+    with_numpy = wearsim.table_type
+    wearsim.table_type = "numpy"
+    try:
+        t = r.tube_wear
+    finally:
+        wearsim.table_type = with_numpy
+    assert list(t) == columns
+    assert t["impacts"].dtype == np.int64 and t["impacts"].sum() == 30
+    for k, name in enumerate(columns):
+        assert np.array_equal(t[name], np.array([float(row[k]) for row in rows])), name
+    assert t["displaced_volume"].sum() > 0
+    assert wearsim.run(wearsim.load_scene(STREAM, set=SETS)).tube_wear is None

@@ -232,23 +232,30 @@ struct StreamRun {
     bool tube = false;          // a stream onto a tube: the local angle and phi columns
 };
 
-// stream.csv's columns of the rows, from its own header and row text (stream_csv_header,
-// stream_csv_row: the file's numbers, which read back to the same doubles); impact, steps and
-// under_resolved as integers.
-std::vector<Column> stream_columns(const std::vector<StreamImpact>& rows, bool erosion_laws,
-                                   bool build_up, bool tube) {
+// The columns of a CSV text that wearsim writes (a header, then rows of numbers, which read back
+// to the same doubles), those named in `integers` as integers.
+std::vector<Column> csv_columns(const std::string& text, const std::set<std::string>& integers) {
     std::vector<Column> columns;
-    const std::vector<std::string> names = *detail::split_csv_line(stream_csv_header(erosion_laws, build_up, tube));
+    std::size_t at = 0;
+    const auto next_line = [&](std::string& line) {
+        if (at >= text.size()) return false;
+        const std::size_t end = text.find('\n', at);
+        line = text.substr(at, end == std::string::npos ? std::string::npos : end - at);
+        at = end == std::string::npos ? text.size() : end + 1;
+        return true;
+    };
+    std::string line;
+    if (!next_line(line)) return columns;
+    // (held: a range-for over the returned optional's value would outlive the optional)
+    const std::vector<std::string> names = *detail::split_csv_line(line);
     for (const std::string& name : names) {
         Column c;
         c.name = name;
-        if (name == "impact" || name == "steps" || name == "under_resolved") c.kind = Column::integer;
+        if (integers.count(name)) c.kind = Column::integer;
         columns.push_back(std::move(c));
     }
-    for (const StreamImpact& row : rows) {
-        std::string text = stream_csv_row(row, erosion_laws, build_up, tube);
-        text.pop_back();  // the newline
-        const std::vector<std::string> fields = *detail::split_csv_line(text);
+    while (next_line(line)) {
+        const std::vector<std::string> fields = *detail::split_csv_line(line);
         for (std::size_t k = 0; k < columns.size(); ++k) {
             if (columns[k].kind == Column::integer)
                 columns[k].integers.push_back(std::stoll(fields[k]));
@@ -257,6 +264,15 @@ std::vector<Column> stream_columns(const std::vector<StreamImpact>& rows, bool e
         }
     }
     return columns;
+}
+
+// stream.csv's columns of the rows, from its own header and row text (stream_csv_header,
+// stream_csv_row); impact, steps and under_resolved as integers.
+std::vector<Column> stream_columns(const std::vector<StreamImpact>& rows, bool erosion_laws,
+                                   bool build_up, bool tube) {
+    std::string text = stream_csv_header(erosion_laws, build_up, tube) + '\n';
+    for (const StreamImpact& row : rows) text += stream_csv_row(row, erosion_laws, build_up, tube);
+    return csv_columns(text, {"impact", "steps", "under_resolved"});
 }
 
 // ---- sweeps --------------------------------------------------------------------------------------
@@ -377,6 +393,10 @@ PYBIND11_MODULE(_wearsim, m) {
     py::class_<StreamRun>(m, "_StreamRun")
         .def("summary_json", [](const StreamRun& r, const Scene& s) { return stream_summary_json(s, r.result.summary); })
         .def("impacts", [](const StreamRun& r) { return columns_to_python(stream_columns(r.result.impacts, r.erosion_laws, r.build_up, r.tube)); })
+        .def("tube_wear", [](const StreamRun& r) {  // (a stream onto a tube; else no columns)
+            if (!r.tube) return py::list();
+            return columns_to_python(csv_columns(tube_wear_csv(r.result.tube_wear, r.erosion_laws), {"impacts"}));
+        })
         .def_property_readonly("largest_wave", [](const StreamRun& r) { return r.result.largest_wave; })
         .def("surface", [](py::object self) {
             return surface_arrays(self.cast<const StreamRun&>().result.surface, self);

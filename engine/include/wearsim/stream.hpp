@@ -260,7 +260,9 @@ std::string stream_csv_row(const StreamImpact& row, bool erosion_laws = false, b
                            bool tube = false);
 
 // tube_wear.csv of a stream onto a tube: phi_lo, phi_hi [deg], displaced_volume [m^3], impacts,
-// impact_wear_volume [m^3], and with erosion_laws finnie_volume, oka_volume, dnv_volume [m^3].
+// impact_wear_volume [m^3], and with erosion_laws finnie_volume, oka_volume, dnv_volume [m^3];
+// the file's text, and the file.
+std::string tube_wear_csv(const std::vector<TubeWearBin>& bins, bool erosion_laws);
 void write_tube_wear_csv(const std::filesystem::path& file, const std::vector<TubeWearBin>& bins,
                          bool erosion_laws);
 

@@ -66,8 +66,7 @@ void StreamCsvWriter::finish() {
     if (!out_) throw IoError("writing " + file_.string() + " failed: " + detail::system_reason());
 }
 
-void write_tube_wear_csv(const std::filesystem::path& file, const std::vector<TubeWearBin>& bins,
-                         bool erosion_laws) {
+std::string tube_wear_csv(const std::vector<TubeWearBin>& bins, bool erosion_laws) {
     using detail::append_csv;
     std::string text = "phi_lo,phi_hi,displaced_volume,impacts,impact_wear_volume";
     if (erosion_laws) text += ",finnie_volume,oka_volume,dnv_volume";
@@ -84,7 +83,12 @@ void write_tube_wear_csv(const std::filesystem::path& file, const std::vector<Tu
             for (const double v : {b.finnie_volume, b.oka_volume, b.dnv_volume}) append_csv(line, v);
         text += line + '\n';
     }
-    detail::write_text_file(file, text);
+    return text;
+}
+
+void write_tube_wear_csv(const std::filesystem::path& file, const std::vector<TubeWearBin>& bins,
+                         bool erosion_laws) {
+    detail::write_text_file(file, tube_wear_csv(bins, erosion_laws));
 }
 
 std::string stream_summary_json(const Scene& scene, const StreamSummary& s) {

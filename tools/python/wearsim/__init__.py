@@ -392,13 +392,14 @@ class StreamResult(_Summary):
     """A stream of impacts on one surface (docs/streams.md): summary.json's "stream" fields as
     attributes (wear_volume, erosion_value, steady_erosion_value, incubation_impacts, ra, rq,
     ...; the count of impacts as impact_count), to_dict() (the whole summary.json: "stream" and
-    "scene"), .impacts (stream.csv's columns: one row per impact) and .surface (the final
-    surface, as surface.csv). run(scene, threads=N) runs it on N threads (default all cores;
-    the same numbers for any N)."""
+    "scene"), .impacts (stream.csv's columns: one row per impact), .tube_wear (a tube stream's
+    tube_wear.csv, else None) and .surface (the final surface, as surface.csv).
+    run(scene, threads=N) runs it on N threads (default all cores; the same numbers for any
+    N)."""
 
     def __init__(self, scene, native):
         super().__init__(scene, native)
-        self._surface = self._impacts = None
+        self._surface = self._impacts = self._tube_wear = None
 
     def _get(self):
         if self._summary is None:
@@ -421,6 +422,18 @@ class StreamResult(_Summary):
         if self._impacts is None:
             self._impacts = _columns_table(self._native.impacts())
         return self._impacts
+
+    @property
+    def tube_wear(self):
+        """tube_wear.csv as columns (a stream onto a tube: the wear around the circumference,
+        docs/shapes.md "Streams onto a tube"): a dict of numpy arrays, or a DataFrame; None for a
+        stream onto the flat."""
+        if self._tube_wear is None:
+            pairs = self._native.tube_wear()
+            if not pairs:
+                return None
+            self._tube_wear = _columns_table(pairs)
+        return self._tube_wear
 
     @property
     def surface(self):
