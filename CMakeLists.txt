@@ -106,7 +106,9 @@ add_library(wearsim STATIC
   engine/src/lattice/half_space.cpp
   engine/src/lattice/mesh_sites.cpp
   engine/src/lattice/mesh_target.cpp
-  engine/src/io/stl.cpp)
+  engine/src/lattice/height_map.cpp
+  engine/src/io/stl.cpp
+  engine/src/io/height_map.cpp)
 add_library(wearsim::wearsim ALIAS wearsim)
 target_include_directories(wearsim PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/engine/include>

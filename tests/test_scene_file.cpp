@@ -380,7 +380,7 @@ TEST(scene_file, UnknownKeyListsTheKnownOnes) {
     EXPECT_EQ(what(e),
               "surface.colour: expected a known scene key (keys of [surface]: sphere_radius, "
               "spacing, spacing_ratio, rows, columns, hardness, youngs_modulus, poisson_ratio, friction, "
-              "shear_hardness_ratio, elasticity, shape, radius, mesh, mesh_scale, mesh_sites, density)");
+              "shear_hardness_ratio, elasticity, shape, radius, mesh, mesh_scale, mesh_sites, height_map, height_map_scale, density)");
 }
 
 // A quoted key with a dot is one name, not a key of a table: "did you mean" the same text would
@@ -574,7 +574,7 @@ TEST(scene_overrides, ErrorsNameTheKey) {
     EXPECT_EQ(what(e), "surface: expected a scene key, not a table: surface.NAME (keys of [surface]: "
                        "sphere_radius, spacing, spacing_ratio, rows, columns, hardness, youngs_modulus, "
                        "poisson_ratio, friction, shear_hardness_ratio, elasticity, shape, radius, mesh, "
-                       "mesh_scale, mesh_sites, density)");
+                       "mesh_scale, mesh_sites, height_map, height_map_scale, density)");
     // Text that is TOML of more than one value stays text: no way to inject other keys.
     e = parse_error(kBase, {{"surface.friction", "0.4\nhardness = 1"}});
     EXPECT_EQ(e.key(), "surface.friction");
@@ -865,7 +865,9 @@ TEST(scene_echo, EveryKeyIsEchoedAndLoadsBackToTheSameScene) {
                            key == "surface.shape" || key == "surface.radius" ||
                            // a mesh target's keys, echoed only on a mesh
                            key == "surface.mesh" || key == "surface.mesh_scale" ||
-                           key == "surface.mesh_sites";
+                           key == "surface.mesh_sites" ||
+                           // a height map's keys, echoed only on a height map
+                           key == "surface.height_map" || key == "surface.height_map_scale";
         EXPECT_EQ(std::find(echoed.begin(), echoed.end(), key) != echoed.end(),
                   !scratch_key && !unset)
             << key;
@@ -916,6 +918,24 @@ TEST(scene_echo, EveryKeyIsEchoedAndLoadsBackToTheSameScene) {
             EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key;
         std::filesystem::remove(stl);
     }
+    // a height map, echoed with its file (absolute) and unit
+    {
+        const std::filesystem::path csv = wearsim_test::temp_path("echo_map.csv");
+        std::ofstream(csv) << "x,y,z\n-20,-20,0\n20,-20,0\n-20,20,0\n20,20,0\n";
+        const Scene h = wearsim::parse_scene(kBase, {{"surface.rows", ""},
+                                                     {"surface.columns", ""},
+                                                     {"surface.shape", "\"height_map\""},
+                                                     {"surface.height_map", "\"" + csv.string() + "\""},
+                                                     {"surface.height_map_scale", "\"1 mm\""}});
+        EXPECT_EQ(h.surface.shape, wearsim::SurfaceShape::height_map);
+        EXPECT_EQ(h.surface.height_map, csv.string());
+        EXPECT_EQ(h.surface.height_map_scale, 1e-3);
+        expect_round_trip(h);
+        const std::vector<std::string> keys = keys_of(wearsim::scene_to_toml(h));
+        for (const char* key : {"surface.shape", "surface.height_map", "surface.height_map_scale"})
+            EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key;
+        std::filesystem::remove(csv);
+    }
     // an explicit particle material, an explicit dt
     expect_round_trip(wearsim::parse_scene(kBase, {{"projectile.youngs_modulus", "\"70 GPa\""},
                                                    {"projectile.poisson_ratio", "0.22"}}));
@@ -963,7 +983,8 @@ record_every = 20
                               key != "surface.density" &&  // (only with stream.erosion_laws)
                               key != "surface.shape" && key != "surface.radius" &&  // (the flat)
                               key != "surface.mesh" && key != "surface.mesh_scale" &&
-                              key != "surface.mesh_sites" &&
+                              key != "surface.mesh_sites" && key != "surface.height_map" &&
+                              key != "surface.height_map_scale" &&
                               // a sphere's clump keys keep their defaults, which are not echoed
                               key != "projectile.shape" && key != "projectile.orientation" &&
                               key != "projectile.spin" && key != "projectile.mass" &&

@@ -205,6 +205,13 @@ add_test(NAME cli.run_mesh
     --json-keys shape.local_angle_deg,shape.normal,shape.contact_point,scene.surface.mesh,scene.surface.mesh_sites
     -- $<TARGET_FILE:wearsim_cli> run ${DIR}/tiny_mesh.toml --out ${WORK}/out_mesh)
 set_tests_properties(cli.run_mesh PROPERTIES LABELS cli TIMEOUT 60)
+# An impact on a height map (docs/shapes.md, "Impacts on a height map"): the CSV relative to the
+# scene, echoed absolute with its unit; its files and the shape block.
+add_test(NAME cli.run_height_map
+  COMMAND ${CHECK} --status 0 --out ${WORK}/out_height_map --files summary.json,history.csv,surface.csv
+    --json-keys shape.local_angle_deg,shape.normal,shape.contact_point,scene.surface.shape,scene.surface.height_map,scene.surface.height_map_scale
+    -- $<TARGET_FILE:wearsim_cli> run ${DIR}/tiny_height_map.toml --out ${WORK}/out_height_map)
+set_tests_properties(cli.run_height_map PROPERTIES LABELS cli TIMEOUT 60)
 # A stream onto a tube (docs/shapes.md, "Streams onto a tube"): its files, the local angle and
 # phi columns, the tube block; stopped by a signal and resumed, the same bytes, tube_wear.csv too.
 set(TUBE_STREAM ${DIR}/tiny_tube_stream.toml)

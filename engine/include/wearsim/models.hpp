@@ -62,6 +62,8 @@ enum class SurfaceShape {
     cylinder,  // axis along y at depth R: its crest is the flat's line x = 0, z = 0
     sphere,    // centre (0, 0, -R): its crest is the origin
     mesh,      // a triangle mesh read from an STL file (surface.mesh), its sites stored up front
+    height_map,  // a grid of heights z(x, y) read from a CSV file (surface.height_map), triangulated,
+                 // the flat's lattice laid over it (its sites stored up front, as a mesh's)
 };
 
 // The sites of a mesh target (surface.mesh_sites; docs/shapes.md, "Impacts on a mesh").
@@ -169,7 +171,7 @@ inline constexpr std::array<RegisteredModel<SurfaceElasticity>, 2> kElasticities
      "loop, run.step_loop does not apply; docs/model.md, Elastic surface)"},
 }};
 
-inline constexpr std::array<RegisteredModel<SurfaceShape>, 4> kSurfaceShapes{{
+inline constexpr std::array<RegisteredModel<SurfaceShape>, 5> kSurfaceShapes{{
     {SurfaceShape::flat, "flat", "the plane z = 0 (paper)"},
     {SurfaceShape::cylinder, "cylinder",
      "a tube of radius surface.radius, axis along y at depth R (its crest the flat's line x = 0); "
@@ -180,6 +182,9 @@ inline constexpr std::array<RegisteredModel<SurfaceShape>, 4> kSurfaceShapes{{
     {SurfaceShape::mesh, "mesh",
      "a triangle mesh of an STL file (surface.mesh), in the scene's frame; impacts of a sphere "
      "(docs/shapes.md)"},
+    {SurfaceShape::height_map, "height_map",
+     "a measured height map z(x, y), a CSV grid (surface.height_map), triangulated, with the "
+     "flat's lattice laid over it; impacts of a sphere (docs/shapes.md)"},
 }};
 
 inline constexpr std::array<RegisteredModel<MeshSiteRule>, 2> kMeshSiteRules{{

@@ -55,6 +55,10 @@ struct SurfaceSpec {
     std::optional<std::string> mesh;
     double mesh_scale = 1.0;
     MeshSiteRule mesh_sites = MeshSiteRule::vertices;
+    // surface.shape = "height_map": the CSV grid of heights (its absolute path; surface.height_map
+    // is relative to the scene file) and its unit (metres per file unit, surface.height_map_scale).
+    std::optional<std::string> height_map;
+    double height_map_scale = 1.0;
     bool curved() const { return shape != SurfaceShape::flat; }
     bool operator==(const SurfaceSpec&) const = default;
 };

@@ -27,8 +27,11 @@
 #include "model/normal_laws.hpp"
 #include "io/scene_echo.hpp"
 #include "io/stl.hpp"
+#include "io/height_map.hpp"
+#include "lattice/height_map.hpp"
 #include "lattice/mesh_sites.hpp"
 #include "lattice/mesh_target.hpp"
+#include "lattice/surface.hpp"
 #include "util/text.hpp"
 
 namespace wearsim {
@@ -411,14 +414,15 @@ Conversion projectile_shape() {
             }};
 }
 
-// surface.mesh: the STL file of a mesh target (docs/shapes.md, "Impacts on a mesh"), relative to
-// the scene file's directory (as a CSV projectile.shape). The scene keeps its absolute path, so
-// that the echo reads the same file anywhere; the file is read and checked when the run makes
-// its surface (io/stl.hpp read_stl: every malformed case an InputError naming surface.mesh).
-Conversion mesh_file() {
-    static const std::string what = "the name of a readable STL file (ASCII or binary)";
+// surface.mesh and surface.height_map: the STL file of a mesh target and the CSV grid of a height
+// map (docs/shapes.md, "Impacts on a mesh", "Impacts on a height map"), relative to the scene
+// file's directory (as a CSV projectile.shape). The scene keeps its absolute path, so that the
+// echo reads the same file anywhere; the file is read and checked when the scene is read and
+// again when the run makes its surface (io/stl.hpp read_stl, io/height_map.hpp read_height_map:
+// every malformed case an InputError naming the key).
+Conversion target_file(std::optional<std::string> SurfaceSpec::*field, const std::string& what) {
     return {what,
-            [](Scene& s, const toml::node& n, std::string_view key) {
+            [field, what](Scene& s, const toml::node& n, std::string_view key) {
                 const auto* str = n.as_string();
                 if (!str || trim(str->get()).empty()) throw InputError(std::string(key), render(n), what);
                 const std::string name(trim(str->get()));
@@ -430,10 +434,10 @@ Conversion mesh_file() {
                     throw InputError(std::string(key), quote(name),
                                      what + " (no such file: " + file.string() + ")");
                 const std::filesystem::path absolute = std::filesystem::absolute(file, ec);
-                s.surface.mesh = (ec ? file : absolute).lexically_normal().string();
+                s.surface.*field = (ec ? file : absolute).lexically_normal().string();
             },
-            [](const Scene& s, toml::table& t, const std::string& name) {
-                if (s.surface.mesh) put(t, name, std::string_view(*s.surface.mesh));
+            [field](const Scene& s, toml::table& t, const std::string& name) {
+                if (s.surface.*field) put(t, name, std::string_view(*(s.surface.*field)));
             }};
 }
 
@@ -775,13 +779,21 @@ const std::vector<Field>& fields() {
                                [](const Scene& s) { return s.surface.shape == SurfaceShape::flat; })},
         {"surface.radius", optional, quantity_of(&S::surface, &SurfaceSpec::radius, D::length)},
         // a mesh target's file, unit and sites (docs/shapes.md): echoed only on a mesh
-        {"surface.mesh", optional, mesh_file()},
+        {"surface.mesh", optional,
+         target_file(&SurfaceSpec::mesh, "the name of a readable STL file (ASCII or binary)")},
         {"surface.mesh_scale", optional,
          echoed_unless_default(quantity_of(&S::surface, &SurfaceSpec::mesh_scale, D::length),
                                [](const Scene& s) { return s.surface.shape != SurfaceShape::mesh; })},
         {"surface.mesh_sites", optional,
          echoed_unless_default(model_of(&S::surface, &SurfaceSpec::mesh_sites, kMeshSiteRules),
                                [](const Scene& s) { return s.surface.shape != SurfaceShape::mesh; })},
+        // a height map's file and unit (docs/shapes.md): echoed only on a height map
+        {"surface.height_map", optional,
+         target_file(&SurfaceSpec::height_map,
+                     "the name of a readable CSV height map (a header x,y,z, one line per node)")},
+        {"surface.height_map_scale", optional,
+         echoed_unless_default(quantity_of(&S::surface, &SurfaceSpec::height_map_scale, D::length),
+                               [](const Scene& s) { return s.surface.shape != SurfaceShape::height_map; })},
         {"projectile.radius", required, quantity_of(&S::projectile, &ProjectileSpec::radius, D::length)},
         {"projectile.density", required, quantity_of(&S::projectile, &ProjectileSpec::density, D::density)},
         {"projectile.youngs_modulus", optional, modulus_or_rigid()},
@@ -1151,27 +1163,33 @@ SceneTemplate::SceneTemplate(SceneTemplate&&) noexcept = default;
 SceneTemplate& SceneTemplate::operator=(SceneTemplate&&) noexcept = default;
 
 namespace {
-// A mesh target's file and aim, checked when the scene is read, before any output is written
-// (the run reads the file again when it makes its surface, impact_run.hpp make_mesh_surface):
-// the STL as read_stl checks it (InputError naming surface.mesh and the line or facet), its
-// vertex normals (surface.mesh_sites: a vertex whose facets cancel), and an aim whose line of
-// flight reaches the mesh offset by R_p + r_s (impact.aim; the same test and message as the
-// run's start).
+// A mesh target's or a height map's file and aim, checked when the scene is read, before any
+// output is written (the run reads the file again when it makes its surface, impact_run.hpp
+// make_mesh_surface): the STL as read_stl checks it (InputError naming surface.mesh and the line
+// or facet) and its vertex normals (surface.mesh_sites: a vertex whose facets cancel), or the
+// height map as read_height_map checks it (surface.height_map and the line) and its sites (at
+// least one, not too many); and the aim (mesh_target.hpp aimed_first_touch, the run's own test:
+// impact.aim when it is off a height map's rectangle or its line of flight misses the sites).
 void check_mesh_target(const Scene& scene) {
     const SurfaceSpec& spec = scene.surface;
-    if (spec.shape != SurfaceShape::mesh || !spec.mesh) return;
+    const double reach = scene.projectile.radius + spec.sphere_radius;
     detail::MeshTarget target;
-    target.mesh = read_stl(*spec.mesh, spec.mesh_scale).mesh;
-    (void)vertex_normals_area_weighted(target.mesh);
+    if (spec.shape == SurfaceShape::mesh && spec.mesh) {
+        target.mesh = read_stl(*spec.mesh, spec.mesh_scale).mesh;
+        (void)vertex_normals_area_weighted(target.mesh);
+    } else if (spec.shape == SurfaceShape::height_map && spec.height_map) {
+        target = make_height_map_target(read_height_map(*spec.height_map, spec.height_map_scale),
+                                        LatticeGeometry::of_spacing(spec.spacing),
+                                        *spec.height_map, 0.5 * reach);
+    } else {
+        return;
+    }
     if (scene.kind() != SceneKind::impact) return;
-    const double th = scene.impact.angle, reach = scene.projectile.radius + spec.sphere_radius;
+    const double th = scene.impact.angle;
     const bool normal_impact = std::abs(th - std::numbers::pi / 2) < 1e-12;
     const Eigen::Vector3d a(scene.impact.aim[0], scene.impact.aim[1], reach);
     const Eigen::Vector3d u(normal_impact ? 0.0 : std::cos(th), 0.0, -std::sin(th));
-    if (!detail::mesh_first_touch(target, a, u, reach).found())
-        throw InputError("impact.aim",
-                         "[" + number(a[0]) + " m, " + number(a[1]) + " m]",
-                         "an aim whose line of flight reaches the mesh's sites (surface.mesh)");
+    (void)detail::aimed_first_touch(target, a, u, reach);
 }
 }  // namespace
 

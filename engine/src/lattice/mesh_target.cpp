@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include "util/text.hpp"
 #include "wearsim/error.hpp"
 
 namespace wearsim::detail {
@@ -65,6 +66,19 @@ MeshTarget make_mesh_target(MeshSites sites, double cell_hint) {
     return t;
 }
 
+MeshTarget make_mesh_target(TriangleMesh mesh, MeshSites sites, std::string file, std::string key,
+                            double cell_hint) {
+    MeshTarget t = make_mesh_target(std::move(sites), cell_hint);
+    t.facets = mesh.facets.size();
+    t.boundary_edges = mesh.boundary_edges;
+    t.closed = mesh.closed;
+    t.area = mesh_area(mesh);
+    t.mesh = std::move(mesh);
+    t.file = std::move(file);
+    t.key = std::move(key);
+    return t;
+}
+
 MeshTouch mesh_first_touch(const MeshTarget& target, const Eigen::Vector3d& a,
                            const Eigen::Vector3d& u, double reach) {
     MeshTouch m;
@@ -116,6 +130,27 @@ MeshTouch mesh_first_touch(const MeshTarget& target, const Eigen::Vector3d& a,
         take(t, (d + t * u).normalized());
     }
     return m;
+}
+
+MeshTouch aimed_first_touch(const MeshTarget& target, const Eigen::Vector3d& a,
+                            const Eigen::Vector3d& u, double reach) {
+    // (appended, not "[" + ...: GCC 12 warns (-Wrestrict) falsely on that, as io/stl.cpp notes)
+    const auto m = [](double v) { return shortest_number(v) += " m"; };
+    std::string aim = "[";
+    ((aim += m(a.x())) += ", ") += m(a.y()) += "]";
+    if (target.rectangle) {
+        const auto& r = *target.rectangle;
+        if (!(a.x() >= r[0] && a.x() <= r[1] && a.y() >= r[2] && a.y() <= r[3])) {
+            std::string on = "an aim on the height map (";
+            ((((on += target.key) += "), x in [") += m(r[0])) += ", ") += m(r[1]);
+            ((((on += "], y in [") += m(r[2])) += ", ") += m(r[3])) += "]";
+            throw InputError("impact.aim", aim, on);
+        }
+    }
+    const MeshTouch touch = mesh_first_touch(target, a, u, reach);
+    if (!touch.found())
+        throw InputError("impact.aim", aim, "an aim whose line of flight reaches the mesh's sites (" + target.key + ")");
+    return touch;
 }
 
 }  // namespace wearsim::detail

@@ -11,9 +11,11 @@
 #pragma once
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,6 +29,10 @@ struct MeshTarget {
     TriangleMesh mesh;  // the file's, checked (io/stl.hpp): its facets for the first touch
     MeshSites sites;    // in site order: the undisturbed centres (on the mesh), normals, areas
     std::string file;
+    std::string key = "surface.mesh";  // the scene key that names the file (surface.height_map)
+    // a height map's rectangle x0, x1, y0, y1 [m] (surface.shape = "height_map"): an aim must be
+    // on it (aimed_first_touch)
+    std::optional<std::array<double, 4>> rectangle;
     std::size_t facets = 0, boundary_edges = 0;
     bool closed = false;
     double area = 0;  // the mesh's [m^2] (the sites' areas sum to it)
@@ -76,6 +82,12 @@ struct MeshTarget {
 // than 8 cells per site). Results do not depend on the cells.
 MeshTarget make_mesh_target(MeshSites sites, double cell_hint);
 
+// The same with the facets the sites lie on (taken over: the first touch's), the file they came
+// from and the scene key that names it, the facet and boundary counts and the area the mesh's:
+// what a mesh target (make_mesh_surface) and a height map (make_height_map_target) both make.
+MeshTarget make_mesh_target(TriangleMesh mesh, MeshSites sites, std::string file, std::string key,
+                            double cell_hint);
+
 // The first touch of the particle's line a + t u (u unit) on the sites' surface offset by
 // `reach` (R_p + r_s): the smallest t at which a point of the line is `reach` from the mesh (its
 // facets, edges or vertices: the line against the mesh swept by a ball of radius reach), as the
@@ -89,5 +101,12 @@ struct MeshTouch {
 };
 MeshTouch mesh_first_touch(const MeshTarget& target, const Eigen::Vector3d& a,
                            const Eigen::Vector3d& u, double reach);
+
+// An impact's first touch, its line through a = (aim_x, aim_y, reach) along u: the aim checked
+// (an InputError naming impact.aim when a height map's rectangle does not hold (aim_x, aim_y),
+// or when the line misses the target, naming the target's file key), then mesh_first_touch.
+// The run's start and the scene's check when it is read (io/scene_file.cpp) both call it.
+MeshTouch aimed_first_touch(const MeshTarget& target, const Eigen::Vector3d& a,
+                            const Eigen::Vector3d& u, double reach);
 
 }  // namespace wearsim::detail

@@ -173,7 +173,8 @@ Surface make_lattice_surface(const SurfaceSpec& spec) {
     g = lattice_geometry(spec);
     if (spec.curved()) {  // (validate: unbounded, with a radius) nothing stored yet
         s.curved.shape = spec.shape;
-        if (spec.shape == SurfaceShape::mesh) return s;  // (its sites: attach_mesh_target)
+        if (spec.shape == SurfaceShape::mesh || spec.shape == SurfaceShape::height_map)
+            return s;  // (its sites: attach_mesh_target)
         if (spec.shape == SurfaceShape::cylinder)
             s.curved.cylinder.emplace(*spec.radius, spec.spacing);
         else

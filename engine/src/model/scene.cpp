@@ -266,6 +266,12 @@ static void validate_shape(const Scene& scene) {
             return "no value with surface.shape = " + shape +
                    " (the file is a mesh target's: surface.shape = \"mesh\")";
         });
+    const bool height_map = s.shape == SurfaceShape::height_map;
+    if (!height_map)
+        require(!s.height_map, "surface.height_map", [&] { return detail::quote(*s.height_map); }, [&] {
+            return "no value with surface.shape = " + shape +
+                   " (the file is a height map target's: surface.shape = \"height_map\")";
+        });
     if (!s.curved()) {
         require(!s.radius, "surface.radius", [&] { return with_unit(*s.radius, "m"); }, [] {
             return std::string("no value with surface.shape = \"flat\" (the default): the radius "
@@ -291,6 +297,21 @@ static void validate_shape(const Scene& scene) {
                 "surface.mesh_scale", [&] { return with_unit(s.mesh_scale, "m"); }, [] {
                     return std::string("a length > 0, the file's unit (\"1 mm\" for a part drawn "
                                        "in millimetres; 1e-50 to 1e50 m)");
+                });
+    } else if (height_map) {
+        require(s.height_map.has_value(), "surface.height_map", [] { return std::string(); }, [] {
+            return std::string("the name of a CSV height map (x,y,z) with surface.shape = "
+                               "\"height_map\" (required key is missing)");
+        });
+        require(!s.radius, "surface.radius", [&] { return with_unit(*s.radius, "m"); }, [] {
+            return std::string("no value with surface.shape = \"height_map\" (the radius is a "
+                               "cylinder's or a sphere's; a height map's geometry is its file's)");
+        });
+        require(std::isfinite(s.height_map_scale) && s.height_map_scale >= 1e-50 &&
+                    s.height_map_scale <= 1e50,
+                "surface.height_map_scale", [&] { return with_unit(s.height_map_scale, "m"); }, [] {
+                    return std::string("a length > 0, the file's unit (\"1 um\" for a map measured "
+                                       "in micrometres; 1e-50 to 1e50 m)");
                 });
     } else {
         require(s.radius.has_value(), "surface.radius", [] { return std::string(); }, [&] {
@@ -325,9 +346,10 @@ static void validate_shape(const Scene& scene) {
     if (scene.model.build_up != BuildUp::none) unsupported("with wear.build_up");
     if (!scene.run.dt && scene.run.dt_adaptive) unsupported("with run.dt = \"adaptive\"");
     if (scene.run.vtk || scene.run.vtk_every != 0) unsupported("with output.vtk or run.vtk_every");
-    // A mesh's geometry is its file's: the aim is checked when the run has read it
-    // (impact_run.hpp: an aim whose line misses every site is refused naming impact.aim).
-    if (mesh) return;
+    // A mesh's or height map's geometry is its file's: the aim is checked when the scene is read
+    // and when the run has read the file (mesh_target.hpp aimed_first_touch: an aim off a height
+    // map, or whose line misses every site, is refused naming impact.aim).
+    if (mesh || height_map) return;
     // The wear law takes the surface under a contact as each site's tangent plane; a contact
     // reaches sites up to r = R_p + r_s from the particle's centre, whose normals differ by
     // about r / R, so below R = r one contact would span normals a radian apart, where that law

@@ -27,6 +27,8 @@
 #include "wearsim/impact.hpp"
 #include "io/snapshot.hpp"
 #include "io/stl.hpp"
+#include "io/height_map.hpp"
+#include "lattice/height_map.hpp"
 #include "lattice/mesh_sites.hpp"
 #include "lattice/mesh_target.hpp"
 #include "lattice/surface.hpp"
@@ -133,11 +135,7 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
             // that on a plate at z = 0 (t = 0 exactly) it starts where the flat's does, bit for
             // bit. The nominal normal is the touched facet's (or edge's, vertex's) there.
             const Vec3 av(a[0], a[1], a[2]), uv(u[0], u[1], u[2]);
-            const MeshTouch m = mesh_first_touch(*cs.mesh, av, uv, reach);
-            if (!m.found())
-                throw InputError("impact.aim",
-                                 "[" + shortest_number(a[0]) + " m, " + shortest_number(a[1]) + " m]",
-                                 "an aim whose line of flight reaches the mesh's sites (surface.mesh)");
+            const MeshTouch m = aimed_first_touch(*cs.mesh, av, uv, reach);
             const double cot = normal_impact ? 0.0 : std::cos(th) / std::sin(th);
             const double gap = scene.run.start_gap;
             p.x = Vec3(scene.impact.aim[0] - gap * cot, scene.impact.aim[1], reach + gap) + m.t * uv;
@@ -539,25 +537,31 @@ struct ImpactStorage {
 inline bool same_lattice(const SurfaceSpec& a, const SurfaceSpec& b) {
     return a.rows == b.rows && a.columns == b.columns && a.spacing == b.spacing &&
            a.sphere_radius == b.sphere_radius && a.shape == b.shape && a.radius == b.radius &&
-           a.mesh == b.mesh && a.mesh_scale == b.mesh_scale && a.mesh_sites == b.mesh_sites;
+           a.mesh == b.mesh && a.mesh_scale == b.mesh_scale && a.mesh_sites == b.mesh_sites &&
+           a.height_map == b.height_map && a.height_map_scale == b.height_map_scale;
 }
 
-// A mesh target's surface (surface.shape = "mesh"; docs/shapes.md, "Impacts on a mesh"): the STL
-// file read and checked (io/stl.hpp: InputError naming surface.mesh and the line or facet), its
-// vertices the sites (mesh_sites.hpp vertex_sites), stored up front with their cell grid, whose
-// cells are half the contact distance (a choice of speed only: the searches' results and order
-// do not depend on it).
+// A mesh target's or a height map's surface (surface.shape = "mesh", "height_map";
+// docs/shapes.md, "Impacts on a mesh", "Impacts on a height map"): the file read and checked
+// (io/stl.hpp, io/height_map.hpp: InputError naming surface.mesh or surface.height_map and the
+// line or facet), its sites (mesh_sites.hpp vertex_sites; height_map.hpp height_map_sites: the
+// flat's lattice laid over the grid's facets), stored up front with their cell grid, whose cells
+// are half the contact distance (a choice of speed only: the searches' results and order do not
+// depend on it), attached to the scene's lattice surface.
 inline Surface make_mesh_surface(const Scene& scene) {
     const SurfaceSpec& spec = scene.surface;
-    const StlFile stl = read_stl(*spec.mesh, spec.mesh_scale);
-    auto target = std::make_shared<MeshTarget>(make_mesh_target(
-        vertex_sites(stl.mesh), 0.5 * (scene.projectile.radius + spec.sphere_radius)));
-    target->mesh = stl.mesh;
-    target->file = *spec.mesh;
-    target->facets = stl.mesh.facets.size();
-    target->boundary_edges = stl.mesh.boundary_edges;
-    target->closed = stl.mesh.closed;
-    target->area = mesh_area(stl.mesh);
+    const double cell_hint = 0.5 * (scene.projectile.radius + spec.sphere_radius);
+    std::shared_ptr<MeshTarget> target;
+    if (spec.shape == SurfaceShape::height_map) {
+        target = std::make_shared<MeshTarget>(make_height_map_target(
+            read_height_map(*spec.height_map, spec.height_map_scale),
+            LatticeGeometry::of_spacing(spec.spacing), *spec.height_map, cell_hint));
+    } else {
+        StlFile stl = read_stl(*spec.mesh, spec.mesh_scale);
+        MeshSites sites = vertex_sites(stl.mesh);
+        target = std::make_shared<MeshTarget>(make_mesh_target(
+            std::move(stl.mesh), std::move(sites), *spec.mesh, "surface.mesh", cell_hint));
+    }
     Surface s = make_lattice_surface(spec);
     attach_mesh_target(s, std::move(target));
     return s;
@@ -573,8 +577,9 @@ inline void reset_surface(const Scene& scene, std::unique_ptr<ImpactStorage>& st
         storage = std::make_unique<ImpactStorage>();
         storage->skin_per_sphere_radius = skin;  // a new lattice keeps the chosen skin
         storage->lattice = scene.surface;
-        storage->surface = scene.surface.shape == SurfaceShape::mesh ? make_mesh_surface(scene)
-                                                                     : make_lattice_surface(scene.surface);
+        const bool stored = scene.surface.shape == SurfaceShape::mesh ||
+                            scene.surface.shape == SurfaceShape::height_map;
+        storage->surface = stored ? make_mesh_surface(scene) : make_lattice_surface(scene.surface);
         storage->surface_made = true;
     } else if (storage->loops.all_touched || !storage->loops.list || storage->impacts_since_reset > 1) {
         reset(storage->surface);
