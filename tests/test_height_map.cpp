@@ -7,7 +7,6 @@
 
 #include <array>
 #include <bit>
-#include <cstdio>
 #include <charconv>
 #include <cmath>
 #include <cstdint>
@@ -123,6 +122,21 @@ TEST(HeightMap, SitesAreTheFlatLatticeLiftedOntoTheFacets) {
     EXPECT_EQ(m.boundary_edges, 2u * 3u + 2u * 2u);
     EXPECT_NEAR(wearsim::mesh_area(m) / (7e-3 * 4.5e-3 * std::sqrt(1.13)), 1.0, 1e-14);
     for (const Eigen::Vector3d& v : wearsim::facet_area_vectors(m)) EXPECT_NEAR((v.normalized() - n).norm(), 0.0, 1e-15);
+    // a curved map (slopes up to 0.25): the sites' areas a_s / n_z sum to the map's area as the
+    // flat's a_s sum to the rectangle's, to the lattice's discretisation (each facet's sites
+    // stand for its projection's lattice cells)
+    wearsim::HeightGrid b;
+    b.x = uniform(-15e-3, 15e-3, 61);
+    b.y = uniform(-12e-3, 12e-3, 49);
+    for (const double x : b.x)
+        for (const double y : b.y) b.z.push_back(1e-3 * std::sin(x / 4e-3) * std::cos(y / 5e-3));
+    const wearsim::MeshSites bs = wearsim::height_map_sites(b, L, "bumps");
+    double sum = 0;
+    for (const double a : bs.area) sum += a;
+    const double counted = static_cast<double>(bs.area.size()) * flat.area[0] / (30e-3 * 24e-3);
+    const double ratio = sum / wearsim::mesh_area(wearsim::height_map_mesh(b));
+    EXPECT_NEAR(ratio / counted, 1.0, 5e-4);  // (measured 2.2e-4: 0.999609 against 0.999826)
+    EXPECT_GT(wearsim::mesh_area(wearsim::height_map_mesh(b)), 1.01 * 30e-3 * 24e-3);  // (curved)
 }
 
 // ---- the flat limit ------------------------------------------------------------------------------

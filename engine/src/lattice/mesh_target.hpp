@@ -35,7 +35,8 @@ struct MeshTarget {
     std::optional<std::array<double, 4>> rectangle;
     std::size_t facets = 0, boundary_edges = 0;
     bool closed = false;
-    double area = 0;  // the mesh's [m^2] (the sites' areas sum to it)
+    double area = 0;  // the mesh's [m^2] (a mesh's vertex areas sum to it; a height map's lattice
+                      // sites' to the lattice's discretisation)
 
     // The grid: cubes of side `cell` from `origin`, dims[0] x dims[1] x dims[2] of them, cell
     // (i, j, k) at index (i dims[1] + j) dims[2] + k; its sites are cell_sites[cell_start[c] ..

@@ -129,7 +129,8 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         const CurvedSites& cs = surface.curved;
         ShapeImpact si;
         if (cs.mesh) {
-            // A mesh (docs/shapes.md, "Impacts on a mesh"): the first t at which the line comes
+            // A mesh or a height map (docs/shapes.md, "Impacts on a mesh"; the aim on the map,
+            // aimed_first_touch): the first t at which the line comes
             // within r of the mesh (its facets swept by a ball of radius r, as the analytic shapes'
             // surface of radius R + r); the start is the flat's, moved by t along the line, so
             // that on a plate at z = 0 (t = 0 exactly) it starts where the flat's does, bit for
