@@ -318,6 +318,7 @@ TEST(BuildUp, DefaultIsThePaperModel) {
     const Scene s = wearsim::test::fig5_oblique();
     EXPECT_EQ(s.model.build_up, BuildUp::none);
     EXPECT_EQ(s.model.removal, Removal::none);
+    EXPECT_EQ(s.model.removal_reference, wearsim::RemovalReference::start_plane);
     EXPECT_FALSE(wearsim::run_impact(s).build_up);
 }
 
@@ -381,6 +382,69 @@ Scene build_up_stream() {
 }
 
 TEST(BuildUp, StreamResumesBitForBit) { expect_build_up_stream_resumes(build_up_stream(), ""); }
+
+// wear.removal_reference = "mean_surface": the reference is made from the surface before each
+// impact (no state of its own), and each row's removed_in_area is in the checkpoint.
+TEST(BuildUp, MeanSurfaceStreamResumesBitForBit) {
+    Scene s = build_up_stream();
+    s.model.removal_reference = wearsim::RemovalReference::mean_surface;
+    expect_build_up_stream_resumes(s, "_mean_surface");
+}
+
+// On a fresh flat the mean surface is the start plane, every reference 0 = z0: a single impact
+// is the same bit for bit with either reference.
+TEST(BuildUp, MeanSurfaceIsTheStartPlaneOnAFreshFlat) {
+    Scene s = fine_fig5(BuildUp::pile_up, StepLoop::neighbour_list);
+    s.model.removal = Removal::critical_strain;
+    s.model.critical_strain = 0.01;
+    const ImpactResult plane = wearsim::run_impact(s);
+    s.model.removal_reference = wearsim::RemovalReference::mean_surface;
+    const ImpactResult mean = wearsim::run_impact(s);
+    ASSERT_TRUE(plane.build_up && mean.build_up);
+    EXPECT_GT(plane.build_up->removed, 0.0);
+    EXPECT_EQ(mean.build_up->removed, plane.build_up->removed);
+    EXPECT_EQ(mean.wear_volume_normal, plane.wear_volume_normal);
+    EXPECT_EQ(mean.steps, plane.steps);
+}
+
+// The point of the option (docs/build_up_study.md section 7, "A reference that recedes"): a
+// stream's aimed square sinks below z0, so with the start plane no site inside it stands above
+// its reference and all late removal is on the rim outside; with the mean surface the lips
+// standing above the receding floor leave inside it. Normal impacts at 35 m/s on r_s = 50 um
+// over 1 mm x 1 mm, eps_c 0.2: over impacts 21-40 start_plane removes nothing inside the
+// square (measured: 0), mean_surface removes there (measured: ...).
+TEST(BuildUp, MeanSurfaceRemovesInsideTheSunkenSquare) {
+    Scene s = wearsim::test::fig5_oblique();
+    s.surface.sphere_radius = 50e-6;
+    s.surface.spacing = 120e-6;
+    s.surface.rows.reset();
+    s.surface.columns.reset();
+    s.run.dt.reset();
+    s.run.start_gap = 80e-6;
+    s.model.build_up = BuildUp::pile_up;
+    s.model.removal = Removal::critical_strain;
+    s.stream = stream_of(40, 1e-3, 90.0, 1);
+    s.impact = {};
+    const auto late_in_area = [](const wearsim::StreamResult& r, double& all) {
+        double in = 0;
+        all = 0;
+        for (const wearsim::StreamImpact& row : r.impacts)
+            if (row.impact > 20) in += row.removed_in_area, all += row.removed_volume;
+        return in;
+    };
+    double plane_all = 0, mean_all = 0;
+    const double plane = late_in_area(wearsim::run_stream(s), plane_all);
+    s.model.removal_reference = wearsim::RemovalReference::mean_surface;
+    const wearsim::StreamResult m = wearsim::run_stream(s);
+    const double mean = late_in_area(m, mean_all);
+    EXPECT_GT(plane_all, 0.0);  // the start plane removes, on the rim
+    EXPECT_EQ(plane, 0.0);      // and nothing inside the square
+    EXPECT_GT(mean, 0.1 * mean_all);
+    for (const wearsim::StreamImpact& row : m.impacts) {
+        EXPECT_LE(row.removed_in_area, row.removed_volume) << row.impact;
+        EXPECT_GE(row.removed_in_area, 0.0) << row.impact;
+    }
+}
 
 // The same with run.dt = "adaptive": each impact's steps follow it, the free flight's from the
 // gap to the surface's top, which the piles raise and the checkpoint keeps.

@@ -859,7 +859,7 @@ TEST(scene_echo, EveryKeyIsEchoedAndLoadsBackToTheSameScene) {
                            key == "surface.spacing_ratio" ||  // only with sphere_radius = "auto"
                            // echoed only when not the default (the paper's model: no build-up)
                            key == "wear.build_up" || key == "wear.removal" ||
-                           key == "wear.critical_strain" ||
+                           key == "wear.critical_strain" || key == "wear.removal_reference" ||
                            key == "surface.density" ||  // only with stream.erosion_laws
                            // the flat (default) is not echoed, and has no radius
                            key == "surface.shape" || key == "surface.radius" ||
@@ -877,10 +877,13 @@ TEST(scene_echo, EveryKeyIsEchoedAndLoadsBackToTheSameScene) {
     {
         const Scene b = wearsim::parse_scene(kBase, {{"wear.build_up", "\"pile_up\""},
                                                      {"wear.removal", "\"critical_strain\""},
-                                                     {"wear.critical_strain", "0.35"}});
+                                                     {"wear.critical_strain", "0.35"},
+                                                     {"wear.removal_reference", "\"mean_surface\""}});
+        EXPECT_EQ(b.model.removal_reference, wearsim::RemovalReference::mean_surface);
         expect_round_trip(b);
         const std::vector<std::string> keys = keys_of(wearsim::scene_to_toml(b));
-        for (const char* key : {"wear.build_up", "wear.removal", "wear.critical_strain"})
+        for (const char* key : {"wear.build_up", "wear.removal", "wear.critical_strain",
+                                "wear.removal_reference"})
             EXPECT_NE(std::find(keys.begin(), keys.end(), key), keys.end()) << key;
     }
     // a curved target, echoed with its radius
@@ -960,6 +963,7 @@ record_every = 20
                               key != "surface.spacing_ratio" &&
                               key != "wear.build_up" && key != "wear.removal" &&
                               key != "wear.critical_strain" &&
+                              key != "wear.removal_reference" &&
                               key != "surface.density" &&  // (only with stream.erosion_laws)
                               key != "surface.shape" && key != "surface.radius" &&  // (the flat)
                               key != "surface.mesh" && key != "surface.mesh_scale" &&

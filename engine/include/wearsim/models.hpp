@@ -47,6 +47,14 @@ enum class Removal {
     cutting_and_critical_strain,  // both: cutting and deformation wear (Bitter 1963)
 };
 
+// The height above which a site's material leaves once its strain reaches wear.critical_strain
+// (wear.removal_reference; docs/model.md section 3, "Build-up and removal").
+enum class RemovalReference {
+    start_plane,   // the site's start height z0 (today's rule)
+    mean_surface,  // the mean height of the surface about the site before the impact (a mean
+                   // line over a disc of 2 rigid-plastic contact radii, as a profilometer's)
+};
+
 // The surface's elastic response beyond each sphere's own contact (docs/model.md, "Elastic
 // surface"; engine/src/step/half_space_response.hpp).
 enum class SurfaceElasticity {
@@ -81,6 +89,7 @@ struct ModelSpec {
     Removal removal = Removal::none;
     // eps_c of Removal::critical_strain (docs/model.md section 3: its meaning and source).
     double critical_strain = 0.2;
+    RemovalReference removal_reference = RemovalReference::start_plane;
     bool operator==(const ModelSpec&) const = default;
 };
 
@@ -159,6 +168,15 @@ inline constexpr std::array<RegisteredModel<Removal>, 4> kRemovals{{
     {Removal::cutting_and_critical_strain, "cutting+critical_strain",
      "both: the lateral flow's chip leaves, and piled sites leave at wear.critical_strain "
      "(cutting and deformation wear, Bitter 1963)"},
+}};
+
+inline constexpr std::array<RegisteredModel<RemovalReference>, 2> kRemovalReferences{{
+    {RemovalReference::start_plane, "start_plane",
+     "a site whose strain reaches wear.critical_strain loses what stands above its start height"},
+    {RemovalReference::mean_surface, "mean_surface",
+     "it loses what stands above the mean height of the surface within two rigid-plastic contact "
+     "radii of it, as it was before the impact (a profilometer's mean line: the receding floor "
+     "of an eroded area, not the start plane; a stream's impacts)"},
 }};
 
 inline constexpr std::array<RegisteredModel<SurfaceElasticity>, 2> kElasticities{{

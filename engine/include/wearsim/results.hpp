@@ -136,6 +136,9 @@ struct BuildUpVolumes {
     double piled = 0;      // a_s sum_i max(z_i - z0, 0): above them [m^3]
     double removed = 0;    // what wear.removal took off, summed as it was taken [m^3]
     double max_pile_height = 0;  // max_i (z_i - z0) [m]
+    // of `removed`, what left sites inside a stream's aimed area (stream.area about the origin;
+    // 0 outside a stream or with Gaussian aims) [m^3]
+    double removed_in_area = 0;
 };
 
 // On a curved target (surface.shape = "cylinder" or "sphere"; docs/shapes.md): where the

@@ -45,6 +45,9 @@ struct StreamImpact {
     // this impact's change of the volume below and above the start heights, and what it removed
     // (displaced - piled = removed to rounding; wear_volume, the net loss, is the removed volume)
     double displaced_volume = 0, piled_volume = 0, removed_volume = 0;  // [m^3]
+    // of removed_volume, what left sites inside stream.area (about the origin); stream.csv's
+    // removed_in_area with wear.removal_reference = "mean_surface" only [m^3]
+    double removed_in_area = 0;
     // With stream.erosion_laws (else 0): the volume the closed-form laws of the CFD/DEM codes
     // give for this impact's speed, angle, mass and diameter 2 R_p (kernels/erosion_laws.hpp,
     // docs/streams.md): Finnie (1960), Oka et al. (2005), DNVGL-RP-O501 (2015) [m^3]. Derived
@@ -238,8 +241,9 @@ class StreamCsvWriter {
 public:
     // erosion_laws: the closed-form laws' columns; build_up: displaced, piled and removed volumes
     // tube: a stream onto a cylinder, the local angle and phi columns
+    // in_area: removed_in_area after removed_volume (wear.removal_reference = "mean_surface")
     explicit StreamCsvWriter(const std::filesystem::path& file, bool erosion_laws = false,
-                             bool build_up = false, bool tube = false);
+                             bool build_up = false, bool tube = false, bool in_area = false);
     void on_impact(const StreamImpact& row);
     void finish();
 
@@ -249,15 +253,18 @@ private:
     bool erosion_laws_ = false;
     bool build_up_ = false;
     bool tube_ = false;
+    bool in_area_ = false;
 };
 
 // The header line of stream.csv (without its newline) and one row as text (with it); with
 // tube (a stream onto a cylinder) local_angle_deg and phi_deg after under_resolved, with
 // erosion_laws the closed-form laws' three columns, with build_up (wear.build_up) then
 // displaced_volume, piled_volume, removed_volume, at the end.
-std::string stream_csv_header(bool erosion_laws = false, bool build_up = false, bool tube = false);
+// (in_area, with build_up: removed_in_area after them)
+std::string stream_csv_header(bool erosion_laws = false, bool build_up = false, bool tube = false,
+                              bool in_area = false);
 std::string stream_csv_row(const StreamImpact& row, bool erosion_laws = false, bool build_up = false,
-                           bool tube = false);
+                           bool tube = false, bool in_area = false);
 
 // tube_wear.csv of a stream onto a tube: phi_lo, phi_hi [deg], displaced_volume [m^3], impacts,
 // impact_wear_volume [m^3], and with erosion_laws finnie_volume, oka_volume, dnv_volume [m^3].

@@ -842,6 +842,10 @@ const std::vector<Field>& fields() {
                                    return s.model.removal != Removal::critical_strain &&
                                           s.model.removal != Removal::cutting_and_critical_strain;
                                })},
+        {"wear.removal_reference", optional,
+         echoed_unless_default(
+             model_of(&S::model, &ModelSpec::removal_reference, kRemovalReferences),
+             [](const Scene& s) { return s.model.removal_reference == RemovalReference::start_plane; })},
         {"run.step_loop", optional, model_of(&S::execution, &ExecutionSpec::step_loop, kStepLoops)},
         {"run.rotation", optional, model_of(&S::execution, &ExecutionSpec::rotation, kRotations)},
         {"run.energy_balance", optional, boolean_of(&S::execution, &ExecutionSpec::energy_balance)},

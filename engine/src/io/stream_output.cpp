@@ -15,17 +15,19 @@
 
 namespace wearsim {
 
-std::string stream_csv_header(bool erosion_laws, bool build_up, bool tube) {
+std::string stream_csv_header(bool erosion_laws, bool build_up, bool tube, bool in_area) {
     std::string h = "impact,aim_x,aim_y,speed,angle_deg,radius,mass,wear_volume,wear_volume_normal,"
                     "wear_volume_scratch,cumulative_wear_volume,cumulative_mass,erosion_value,cor,"
                     "rebound_angle_deg,max_depth,ra,rq,steps,under_resolved";
     if (tube) h += ",local_angle_deg,phi_deg";
     if (erosion_laws) h += ",finnie_volume,oka_volume,dnv_volume";
     if (build_up) h += ",displaced_volume,piled_volume,removed_volume";
+    if (build_up && in_area) h += ",removed_in_area";
     return h;
 }
 
-std::string stream_csv_row(const StreamImpact& r, bool erosion_laws, bool build_up, bool tube) {
+std::string stream_csv_row(const StreamImpact& r, bool erosion_laws, bool build_up, bool tube,
+                           bool in_area) {
     using detail::append_csv;
     std::string line = std::to_string(r.impact);
     for (const double v : {r.aim_x, r.aim_y, r.speed, r.angle * 180.0 / std::numbers::pi,
@@ -43,20 +45,21 @@ std::string stream_csv_row(const StreamImpact& r, bool erosion_laws, bool build_
     if (build_up)
         for (const double v : {r.displaced_volume, r.piled_volume, r.removed_volume})
             append_csv(line, v);
+    if (build_up && in_area) append_csv(line, r.removed_in_area);
     return line + '\n';
 }
 
 StreamCsvWriter::StreamCsvWriter(const std::filesystem::path& file, bool erosion_laws,
-                                 bool build_up, bool tube)
-    : file_(file), erosion_laws_(erosion_laws), build_up_(build_up), tube_(tube) {
+                                 bool build_up, bool tube, bool in_area)
+    : file_(file), erosion_laws_(erosion_laws), build_up_(build_up), tube_(tube), in_area_(in_area) {
     errno = 0;
     out_.open(file, std::ios::binary | std::ios::trunc);
     if (!out_) throw IoError("cannot write " + file.string() + ": " + detail::system_reason());
-    out_ << stream_csv_header(erosion_laws_, build_up_, tube_) << '\n';
+    out_ << stream_csv_header(erosion_laws_, build_up_, tube_, in_area_) << '\n';
 }
 
 void StreamCsvWriter::on_impact(const StreamImpact& row) {
-    out_ << stream_csv_row(row, erosion_laws_, build_up_, tube_);
+    out_ << stream_csv_row(row, erosion_laws_, build_up_, tube_, in_area_);
     if (!out_) throw IoError("writing " + file_.string() + " failed: " + detail::system_reason());
 }
 

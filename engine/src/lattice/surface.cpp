@@ -243,6 +243,68 @@ double mean_surface_height(const Surface& surface, double x, double y, double ra
     return n > 0 ? sum / static_cast<double>(n) : 0.0;
 }
 
+void make_removal_reference(Surface& surface, double x, double y, double region, double window) {
+    const LatticeGeometry& g = surface.lattice;
+    RemovalReferenceField& f = surface.removal_reference;
+    // the region's rows and sites (a rectangle that holds the disc), and the window's reach
+    const auto lo = [](double v) { return static_cast<std::int64_t>(std::floor(v)) - 1; };
+    const auto hi = [](double v) { return static_cast<std::int64_t>(std::ceil(v)) + 1; };
+    const std::int64_t r0 = lo((x - region) / g.row_pitch), r1 = hi((x + region) / g.row_pitch);
+    const std::int64_t c0 = lo((y - region) / g.spacing), c1 = hi((y + region) / g.spacing);
+    const std::int64_t wr = hi(window / g.row_pitch), wc = hi(window / g.spacing);
+    // the heights of the rectangle widened by the window, as prefix sums along each row
+    const std::int64_t b0 = r0 - wr, bc0 = c0 - wc;
+    const std::int64_t brows = (r1 + wr) - b0 + 1, bcols = (c1 + wc) - bc0 + 1;
+    std::vector<double> sum(static_cast<std::size_t>(brows * (bcols + 1)), 0.0);
+    std::vector<std::int32_t> count(sum.size(), 0);
+    for (std::int64_t i = 0; i < brows; ++i) {
+        const std::int64_t I = b0 + i;
+        const std::size_t row = static_cast<std::size_t>(i * (bcols + 1));
+        for (std::int64_t j = 0; j < bcols; ++j) {
+            const std::int64_t J = bc0 + j;
+            double z = 0.0;
+            int n = 1;
+            if (g.bounded) {
+                if (I < g.row_lo || I > g.row_hi || J < g.column_lo || J > g.column_hi)
+                    n = 0;
+                else
+                    z = surface.spheres.z[static_cast<std::size_t>(g.patch_slot(I, J))];
+            } else if (const auto it = surface.slot_of_site.find(site_key(I, J));
+                       it != surface.slot_of_site.end()) {
+                z = surface.spheres.z[static_cast<std::size_t>(it->second)];
+            }  // (else the flat: 0)
+            sum[row + j + 1] = sum[row + j] + z;
+            count[row + j + 1] = count[row + j] + n;
+        }
+    }
+    f.on = true;
+    f.row0 = r0, f.column0 = c0, f.rows = r1 - r0 + 1, f.columns = c1 - c0 + 1;
+    f.height.assign(static_cast<std::size_t>(f.rows * f.columns), 0.0);
+    const double w2 = window * window;
+    for (std::int64_t I = r0; I <= r1; ++I)
+        for (std::int64_t J = c0; J <= c1; ++J) {
+            const double xs = g.x(I), ys = g.y(I, J);
+            double s = 0.0;
+            std::int64_t n = 0;
+            for (std::int64_t K = I - wr; K <= I + wr; ++K) {
+                const double dx = xs - g.x(K), rest = w2 - dx * dx;
+                if (!(rest > 0.0)) continue;
+                const double h = std::sqrt(rest), c = ys - g.shift(K);
+                // the sites L of row K with |L d + shift - ys| < h
+                const std::int64_t l0 = std::max<std::int64_t>(
+                    static_cast<std::int64_t>(std::floor((c - h) / g.spacing)) + 1, bc0);
+                const std::int64_t l1 = std::min<std::int64_t>(
+                    static_cast<std::int64_t>(std::ceil((c + h) / g.spacing)) - 1, bc0 + bcols - 1);
+                if (l1 < l0) continue;
+                const std::size_t row = static_cast<std::size_t>((K - b0) * (bcols + 1));
+                s += sum[row + (l1 - bc0) + 1] - sum[row + (l0 - bc0)];
+                n += count[row + (l1 - bc0) + 1] - count[row + (l0 - bc0)];
+            }
+            f.height[static_cast<std::size_t>((I - r0) * f.columns + (J - c0))] =
+                n > 0 ? s / static_cast<double>(n) : 0.0;
+        }
+}
+
 double crater_depth(const Surface& surface) {
     if (surface.curved.curved()) return crater_depth(surface, site_order(surface));
     const auto& a = surface.spheres;
@@ -253,6 +315,7 @@ double crater_depth(const Surface& surface) {
 
 void reset(Surface& surface) {
     SurfaceArrays& a = surface.spheres;
+    surface.removal_reference.on = false;  // (made again by the impact that wants it)
     if (surface.curved.mesh) return restore_mesh_sites(surface);  // (all stored, always)
     if (surface.unbounded()) {  // back to no sphere stored (the arrays keep their capacity)
         a.for_each_array([](auto& v) { v.clear(); });
@@ -313,6 +376,7 @@ double crater_depth(const Surface& surface, std::span<const std::int32_t> change
 
 void reset(Surface& surface, std::span<const std::int32_t> changed) {
     if (surface.unbounded()) return reset(surface);
+    surface.removal_reference.on = false;
     SurfaceArrays& a = surface.spheres;
     for (const std::int32_t i : changed) {
         a.for_each_dynamic_array([&](auto& v) { v[i] = 0; });

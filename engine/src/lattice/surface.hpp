@@ -181,6 +181,22 @@ struct CurvedSites {
     }
 };
 
+// wear.removal_reference = "mean_surface" (docs/model.md section 3, "Build-up and removal"): the
+// removal reference of each site of a rectangle of sites about an impact's aim, made before the
+// impact from the surface as it then was (make_removal_reference); a site outside it, or with
+// the field off (every other run), takes its start height z0.
+struct RemovalReferenceField {
+    bool on = false;
+    std::int64_t row0 = 0, column0 = 0, rows = 0, columns = 0;
+    std::vector<double> height;  // by (I - row0) * columns + (J - column0) [m]
+    double at(std::int64_t I, std::int64_t J, double z0) const {
+        if (!on) return z0;
+        const std::int64_t i = I - row0, j = J - column0;
+        if (i < 0 || i >= rows || j < 0 || j >= columns) return z0;
+        return height[static_cast<std::size_t>(i * columns + j)];
+    }
+};
+
 struct Surface {
     SurfaceArrays spheres;
     LatticeGeometry lattice;
@@ -194,6 +210,11 @@ struct Surface {
     double top = 0;
     // a curved target's sites (empty on the flat; last, so the flat's members keep their places)
     CurvedSites curved;
+    // removal's reference for the impact under way (wear.removal_reference; off: z0)
+    RemovalReferenceField removal_reference;
+    // a stream's aimed area about the origin (stream.area), half sides [m]; 0 otherwise: the
+    // removal inside it is counted apart (StreamImpact::removed_in_area)
+    double aimed_half[2]{};
 
     bool unbounded() const { return !lattice.bounded; }
     // Upper bound of the number of spheres any search of radius `radius` can return.
@@ -364,6 +385,15 @@ void for_each_site_within(const LatticeGeometry& g, double x, double y, double r
 // spacing in radius, which always holds a site. Reads only; 0 exactly on a fresh flat. (The
 // surface an impact meets, where earlier impacts may have worn it: engine/src/protocols/impact_run.hpp.)
 double mean_surface_height(const Surface& surface, double x, double y, double radius);
+
+// wear.removal_reference = "mean_surface": sets surface.removal_reference, for every site within
+// `region` of (x, y) (as a rectangle of rows and sites that holds that disc), to the mean
+// height z of the sites within `window` of it horizontally, as stored now (a site of the
+// unbounded lattice not stored yet at the flat, 0; on a finite patch its own sites only). Exact
+// on a plane or a uniform slope; a lip narrower than the window stands above it. The sums are
+// per row, in site order, so the field depends on the surface only (a run resumed from a
+// checkpoint makes the same).
+void make_removal_reference(Surface& surface, double x, double y, double region, double window);
 
 // Wear volume a_s sum_i (z0 - z_i) (Eq. 6), summed in site order (so the same on a patch and
 // on the unbounded lattice, where the spheres not stored add exact zeros).

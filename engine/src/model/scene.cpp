@@ -252,6 +252,20 @@ static void validate_build_up(const Scene& scene) {
     require(std::isfinite(m.critical_strain) && m.critical_strain > 0.0, "wear.critical_strain",
             [&] { return number(m.critical_strain); },
             [] { return std::string("a finite plastic strain > 0 (dimensionless)"); });
+    if (m.removal_reference != RemovalReference::start_plane) {
+        const auto ref = quoted(kRemovalReferences, m.removal_reference);
+        require(m.removal == Removal::critical_strain ||
+                    m.removal == Removal::cutting_and_critical_strain,
+                "wear.removal_reference", ref, [] {
+                    return std::string("\"start_plane\" unless wear.removal = \"critical_strain\" "
+                                       "or \"cutting+critical_strain\" (it is the strain "
+                                       "removal's reference)");
+                });
+        require(scene.surface.shape == SurfaceShape::flat, "wear.removal_reference", ref, [] {
+            return std::string("\"start_plane\" on a curved or mesh target (the mean surface is "
+                               "the flat lattice's)");
+        });
+    }
 }
 
 // surface.shape and surface.radius (docs/shapes.md): a radius for a curved target only, large

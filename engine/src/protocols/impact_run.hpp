@@ -468,7 +468,8 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         const std::vector<std::int32_t> all = touched ? std::vector<std::int32_t>{} : site_order(surface);
         const std::span<const std::int32_t> sites = touched ? std::span<const std::int32_t>(*touched) : all;
         const DisplacedVolumes v = displaced_volumes(surface, sites);
-        res.build_up = BuildUpVolumes{v.displaced, v.piled, st.removed_volume, v.highest};
+        res.build_up = BuildUpVolumes{v.displaced, v.piled, st.removed_volume, v.highest,
+                                      st.removed_in_area};
     }
     // The resolution estimate takes the penetration below the surface this impact met, not
     // below the original flat: on a worn surface (a stream's later impacts) max_depth includes
@@ -618,6 +619,27 @@ template <class Laws>
     return run(kernels::DropEnergy{});
 }
 
+// wear.removal_reference (docs/model.md section 3, "Build-up and removal"): "mean_surface" makes
+// the field of the impact's removal references from the surface as the impact finds it (a
+// stream's earlier impacts' craters and piles; on a fresh flat every reference is 0 = z0), over
+// every site a ring can reach: those within the approach, the travel the impact may have (R_p)
+// and three rigid-plastic contact radii a_p = sqrt(2 R_p h_p) (a ring reaches 2 a from its
+// contact of radius a) of the aim; the window is 2 a_p (at least 2 d). Otherwise off (z0).
+inline void set_removal_reference(const Scene& scene, Surface& surface) {
+    if (scene.model.removal_reference != RemovalReference::mean_surface) {
+        surface.removal_reference.on = false;
+        return;
+    }
+    const double rp = scene.projectile.radius, d = surface.lattice.spacing;
+    const double ap = std::min(std::sqrt(2.0 * rp * plastic_penetration(scene)), rp);
+    const double cot = is_normal_impact(scene.impact)
+                           ? 0.0
+                           : std::cos(scene.impact.angle) / std::sin(scene.impact.angle);
+    const double approach = (scene.run.start_gap + surface.top) * std::abs(cot);
+    make_removal_reference(surface, scene.impact.aim[0], scene.impact.aim[1],
+                           approach + rp + 3.0 * ap + 2.0 * d, std::max(2.0 * ap, 2.0 * d));
+}
+
 // One impact of a validated scene with the given laws on `surface` as it is (made for the
 // scene's lattice), with a thread's step-loop buffers. After it the surface holds the impact's
 // crater; its springs and flags are as the last step left them. The run reads and writes only
@@ -635,6 +657,7 @@ ImpactResult impact_on_surface(const Scene& scene, Surface& surface, StepLoopBuf
         return curved_impact_on_surface(scene, surface, loops, skin_per_sphere_radius, laws,
                                         history);
     if (loops.list) loops.list->clear();  // this impact's touched set, a new list
+    set_removal_reference(scene, surface);
     const double reach = scene.projectile.radius + scene.surface.sphere_radius;
     const auto list_for = [&](double r) -> NeighbourList& {
         return loops.neighbour_list(surface, r, skin_per_sphere_radius * scene.surface.sphere_radius);

@@ -348,6 +348,8 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
     std::unique_ptr<detail::ImpactStorage> storage;
     detail::reset_surface(stream_impact_scene(scene, 1), storage);
     Surface& surface = storage->surface;
+    surface.aimed_half[0] = st.area ? 0.5 * (*st.area)[0] : 0.0;
+    surface.aimed_half[1] = st.area ? 0.5 * (*st.area)[1] : 0.0;
     const double skin_per_rs = storage->skin_per_sphere_radius;
     const auto half = roughness_half_sides(st);
     // A stream onto a tube (surface.shape = "cylinder"; docs/shapes.md, "Streams onto a tube"):
@@ -820,6 +822,7 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
                 row.displaced_volume = surface.area_per_sphere * below;
                 row.piled_volume = surface.area_per_sphere * above;
                 row.removed_volume = r.build_up ? r.build_up->removed : 0.0;
+                row.removed_in_area = r.build_up ? r.build_up->removed_in_area : 0.0;
             }
             if (laws) laws->add_to(row);
             out.impacts.push_back(row);

@@ -163,7 +163,8 @@ inline bool same_ring(const PileLedger& l, const kernels::PileRing& r) {
 struct RingSites {
     double cx = 0, cy = 0, radius = 0;
     std::vector<std::int32_t> sphere;  // surface index
-    std::vector<double> x, y, z0;      // position, start height (removal's reference)
+    std::vector<double> x, y, z0;      // position, removal's reference (the start height z0 or
+                                       // the mean surface: wear.removal_reference)
     std::vector<std::int32_t> slot;    // working-set slot, -1 if not in the list
     std::int64_t mapped_at = -1;       // the list's build count when `slot` was made
     kernels::PileRing ring{};          // whose sites `inner` and `outer` list
@@ -187,7 +188,8 @@ struct RingSites {
             sphere.push_back(i);
             x.push_back(g.x(I));
             y.push_back(g.y(I, J));
-            z0.push_back(surface.spheres.z0[i]);
+            // (wear.removal_reference: z0, or the mean surface before the impact)
+            z0.push_back(surface.removal_reference.at(I, J, surface.spheres.z0[i]));
         });
         slot.assign(sphere.size(), -1);
         mapped_at = -1;
@@ -257,13 +259,14 @@ struct RingSites {
 };
 
 // Rises the sites `codes` of the ring by `rise` (`rise_ahead` ahead), with their strains and
-// (removal) the loss of what stands above z0; returns the volume removed [m^3]. `view`: the
+// (removal) the loss of what stands above the reference; adds the volume removed [m^3] to
+// st.removed_volume (and of it, what left the aimed area, to st.removed_in_area). `view`: the
 // driver's view of the ring's sites (SurfaceSites, ListSites below).
 template <class Sites>
-double raise_sites(const std::vector<std::int32_t>& codes, const RingSites& sites,
-                   Surface& surface, const BuildUpRule& rule, double rise, double rise_ahead,
-                   double strain, double strain_ahead, Sites&& view) {
-    double removed = 0.0, top = surface.top;
+void raise_sites(const std::vector<std::int32_t>& codes, const RingSites& sites,
+                 Surface& surface, RunState& st, const BuildUpRule& rule, double rise,
+                 double rise_ahead, double strain, double strain_ahead, Sites&& view) {
+    double removed = 0.0, in_area = 0.0, top = surface.top;
     for (const std::int32_t code : codes) {
         const bool ahead = code < 0;
         const auto e = static_cast<std::size_t>(ahead ? ~code : code);
@@ -272,13 +275,18 @@ double raise_sites(const std::vector<std::int32_t>& codes, const RingSites& site
         if (rule.removal) {  // (without removal nothing reads the strain)
             double& s = view.strain(e);
             s += ahead ? strain_ahead : strain;
-            removed += remove_above_start(z, sites.z0[e], s, rule);
+            const double h = remove_above_start(z, sites.z0[e], s, rule);
+            removed += h;
+            if (h > 0.0 && std::abs(sites.x[e]) < surface.aimed_half[0] &&
+                std::abs(sites.y[e]) < surface.aimed_half[1])
+                in_area += h;
         }
         top = std::max(top, z);
         view.raised(e, z);
     }
     surface.top = top;
-    return rule.area_per_sphere * removed;
+    st.removed_volume += rule.area_per_sphere * removed;
+    st.removed_in_area += rule.area_per_sphere * in_area;
 }
 
 // Applies the ledger to its ring's outer sites and closes it (`view` as in raise_sites).
@@ -288,9 +296,8 @@ void apply_ledger(RingSites& sites, Surface& surface, RunState& st, const BuildU
     PileLedger& l = st.ledger;
     if (!l.open) return;
     sites.list_ring(surface, ring_of(l), view);
-    st.removed_volume += raise_sites(sites.outer, sites, surface, rule, l.rise_all,
-                                     l.rise_all + l.rise_ahead, l.strain_all,
-                                     l.strain_all + l.strain_ahead, view);
+    raise_sites(sites.outer, sites, surface, st, rule, l.rise_all, l.rise_all + l.rise_ahead,
+                l.strain_all, l.strain_all + l.strain_ahead, view);
     l = PileLedger{};
     sites.bound(view);
 }
@@ -322,9 +329,8 @@ void pile_into_ledger(RingSites& sites, Surface& surface, RunState& st, const Bu
     const double inv_a = 1.0 / std::sqrt(ring.inner2);
     const double strain_all = kernels::strain_increment(rise.all, inv_a);
     const double strain_ahead = kernels::strain_increment(rise.ahead, inv_a);
-    st.removed_volume += raise_sites(sites.inner, sites, surface, rule, rise.all,
-                                     rise.all + rise.ahead, strain_all, strain_all + strain_ahead,
-                                     view);
+    raise_sites(sites.inner, sites, surface, st, rule, rise.all, rise.all + rise.ahead,
+                strain_all, strain_all + strain_ahead, view);
     if (!l.open) {
         l = PileLedger{true, ring.cx, ring.cy, ring.inner2, ring.outer2, ring.ex, ring.ey,
                        0.0, 0.0, 0.0, 0.0};

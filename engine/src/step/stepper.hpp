@@ -147,6 +147,9 @@ struct RunState {
     PendingPile pile;                 // build-up still to apply (none without build-up)
     PileLedger ledger;                // and its rises summed but not yet applied
     double removed_volume = 0;        // removed from the surface so far (wear.removal) [m^3]
+    // of it, from sites inside a stream's aimed area (Surface::aimed_half; a stream's impact
+    // never stops mid-run, so no saved state holds it) [m^3]
+    double removed_in_area = 0;
 };
 
 // The wear a run still has to apply in step 1 of its next step, as either driver gives it
