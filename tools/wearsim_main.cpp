@@ -177,8 +177,8 @@ int run_stream_scene(const RunOptions& opt, const wearsim::Scene& scene, const f
     const bool tube = scene.surface.curved();  // a stream onto a tube (docs/shapes.md)
     wearsim::StreamCsvWriter csv(out / "stream.csv", scene.stream->erosion_laws,
                                  scene.model.build_up != wearsim::BuildUp::none, tube,
-                                 scene.model.removal_reference ==
-                                     wearsim::RemovalReference::mean_surface);
+                                 scene.model.removal_reference !=
+                                     wearsim::RemovalReference::start_plane);
     wearsim::StreamOptions options;
     options.threads = opt.threads;
     options.checkpoint = out / "stream.state";

@@ -53,6 +53,8 @@ enum class RemovalReference {
     start_plane,   // the site's start height z0 (today's rule)
     mean_surface,  // the mean height of the surface about the site before the impact (a mean
                    // line over a disc of 2 rigid-plastic contact radii, as a profilometer's)
+    aimed_mean,    // inside a stream's aimed area, the mean height of its sites before the
+                   // impact (the area's mean depth, as a scar's); outside it z0
 };
 
 // The surface's elastic response beyond each sphere's own contact (docs/model.md, "Elastic
@@ -170,13 +172,17 @@ inline constexpr std::array<RegisteredModel<Removal>, 4> kRemovals{{
      "(cutting and deformation wear, Bitter 1963)"},
 }};
 
-inline constexpr std::array<RegisteredModel<RemovalReference>, 2> kRemovalReferences{{
+inline constexpr std::array<RegisteredModel<RemovalReference>, 3> kRemovalReferences{{
     {RemovalReference::start_plane, "start_plane",
      "a site whose strain reaches wear.critical_strain loses what stands above its start height"},
     {RemovalReference::mean_surface, "mean_surface",
      "it loses what stands above the mean height of the surface within two rigid-plastic contact "
      "radii of it, as it was before the impact (a profilometer's mean line: the receding floor "
      "of an eroded area, not the start plane; a stream's impacts)"},
+    {RemovalReference::aimed_mean, "aimed_mean",
+     "a site inside a stream's aimed area (stream.area) loses what stands above the mean height "
+     "of the area's sites before the impact (the scar's mean depth), one outside it what "
+     "stands above its start height"},
 }};
 
 inline constexpr std::array<RegisteredModel<SurfaceElasticity>, 2> kElasticities{{

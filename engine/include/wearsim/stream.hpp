@@ -46,7 +46,7 @@ struct StreamImpact {
     // (displaced - piled = removed to rounding; wear_volume, the net loss, is the removed volume)
     double displaced_volume = 0, piled_volume = 0, removed_volume = 0;  // [m^3]
     // of removed_volume, what left sites inside stream.area (about the origin); stream.csv's
-    // removed_in_area with wear.removal_reference = "mean_surface" only [m^3]
+    // removed_in_area with a wear.removal_reference other than "start_plane" only [m^3]
     double removed_in_area = 0;
     // With stream.erosion_laws (else 0): the volume the closed-form laws of the CFD/DEM codes
     // give for this impact's speed, angle, mass and diameter 2 R_p (kernels/erosion_laws.hpp,
@@ -241,7 +241,7 @@ class StreamCsvWriter {
 public:
     // erosion_laws: the closed-form laws' columns; build_up: displaced, piled and removed volumes
     // tube: a stream onto a cylinder, the local angle and phi columns
-    // in_area: removed_in_area after removed_volume (wear.removal_reference = "mean_surface")
+    // in_area: removed_in_area after removed_volume (a wear.removal_reference not "start_plane")
     explicit StreamCsvWriter(const std::filesystem::path& file, bool erosion_laws = false,
                              bool build_up = false, bool tube = false, bool in_area = false);
     void on_impact(const StreamImpact& row);

@@ -305,6 +305,42 @@ void make_removal_reference(Surface& surface, double x, double y, double region,
         }
 }
 
+void make_aimed_reference(Surface& surface) {
+    const LatticeGeometry& g = surface.lattice;
+    RemovalReferenceField& f = surface.removal_reference;
+    const double hx = surface.aimed_half[0], hy = surface.aimed_half[1];
+    f.on = hx > 0.0 && hy > 0.0;
+    if (!f.on) return;
+    const std::int64_t r0 = static_cast<std::int64_t>(std::floor(-hx / g.row_pitch)) - 1,
+                       r1 = static_cast<std::int64_t>(std::ceil(hx / g.row_pitch)) + 1;
+    const std::int64_t c0 = static_cast<std::int64_t>(std::floor(-hy / g.spacing)) - 2,
+                       c1 = static_cast<std::int64_t>(std::ceil(hy / g.spacing)) + 2;
+    f.row0 = r0, f.column0 = c0, f.rows = r1 - r0 + 1, f.columns = c1 - c0 + 1;
+    f.height.assign(static_cast<std::size_t>(f.rows * f.columns), std::nan(""));
+    double sum = 0.0;
+    std::int64_t n = 0;
+    for (std::int64_t I = r0; I <= r1; ++I)
+        for (std::int64_t J = c0; J <= c1; ++J) {
+            if (!(std::abs(g.x(I)) < hx && std::abs(g.y(I, J)) < hy)) continue;
+            if (g.bounded && (I < g.row_lo || I > g.row_hi || J < g.column_lo || J > g.column_hi))
+                continue;
+            double z = 0.0;
+            if (g.bounded) {
+                z = surface.spheres.z[static_cast<std::size_t>(g.patch_slot(I, J))];
+            } else if (const auto it = surface.slot_of_site.find(site_key(I, J));
+                       it != surface.slot_of_site.end()) {
+                z = surface.spheres.z[static_cast<std::size_t>(it->second)];
+            }
+            sum += z;
+            ++n;
+        }
+    const double mean = n > 0 ? sum / static_cast<double>(n) : 0.0;
+    for (std::int64_t I = r0; I <= r1; ++I)
+        for (std::int64_t J = c0; J <= c1; ++J)
+            if (std::abs(g.x(I)) < hx && std::abs(g.y(I, J)) < hy)
+                f.height[static_cast<std::size_t>((I - r0) * f.columns + (J - c0))] = mean;
+}
+
 double crater_depth(const Surface& surface) {
     if (surface.curved.curved()) return crater_depth(surface, site_order(surface));
     const auto& a = surface.spheres;

@@ -193,7 +193,8 @@ struct RemovalReferenceField {
         if (!on) return z0;
         const std::int64_t i = I - row0, j = J - column0;
         if (i < 0 || i >= rows || j < 0 || j >= columns) return z0;
-        return height[static_cast<std::size_t>(i * columns + j)];
+        const double h = height[static_cast<std::size_t>(i * columns + j)];
+        return std::isnan(h) ? z0 : h;  // (NaN: a site the field does not set)
     }
 };
 
@@ -394,6 +395,12 @@ double mean_surface_height(const Surface& surface, double x, double y, double ra
 // per row, in site order, so the field depends on the surface only (a run resumed from a
 // checkpoint makes the same).
 void make_removal_reference(Surface& surface, double x, double y, double region, double window);
+
+// wear.removal_reference = "aimed_mean": sets surface.removal_reference, for every site inside
+// the aimed area (|x| < aimed_half[0], |y| < aimed_half[1]), to the mean height z of those
+// sites as stored now (not stored yet: 0), summed in site order; the field is off without an
+// aimed area.
+void make_aimed_reference(Surface& surface);
 
 // Wear volume a_s sum_i (z0 - z_i) (Eq. 6), summed in site order (so the same on a patch and
 // on the unbounded lattice, where the spheres not stored add exact zeros).

@@ -624,8 +624,11 @@ template <class Laws>
 // stream's earlier impacts' craters and piles; on a fresh flat every reference is 0 = z0), over
 // every site a ring can reach: those within the approach, the travel the impact may have (R_p)
 // and three rigid-plastic contact radii a_p = sqrt(2 R_p h_p) (a ring reaches 2 a from its
-// contact of radius a) of the aim; the window is 2 a_p (at least 2 d). Otherwise off (z0).
+// contact of radius a) of the aim; the window is 2 a_p (at least 2 d). "aimed_mean" sets the
+// aimed area's mean (make_aimed_reference). Otherwise off (z0).
 inline void set_removal_reference(const Scene& scene, Surface& surface) {
+    if (scene.model.removal_reference == RemovalReference::aimed_mean)
+        return make_aimed_reference(surface);  // (a stream's aimed area; off outside a stream)
     if (scene.model.removal_reference != RemovalReference::mean_surface) {
         surface.removal_reference.on = false;
         return;
