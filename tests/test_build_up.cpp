@@ -348,6 +348,7 @@ void expect_build_up_stream_resumes(const Scene& s, const std::string& tag) {
         EXPECT_EQ(resumed.impacts[k].cor, whole.impacts[k].cor) << k;
         EXPECT_EQ(resumed.impacts[k].removed_volume, whole.impacts[k].removed_volume) << k;
         EXPECT_EQ(resumed.impacts[k].piled_volume, whole.impacts[k].piled_volume) << k;
+        EXPECT_EQ(resumed.impacts[k].removed_in_area, whole.impacts[k].removed_in_area) << k;
     }
     // each impact: displaced - piled = removed = its net loss, to rounding; the summary's sums
     ASSERT_TRUE(whole.summary.build_up);
@@ -409,11 +410,12 @@ TEST(BuildUp, MeanSurfaceIsTheStartPlaneOnAFreshFlat) {
 
 // The point of the option (docs/build_up_study.md section 7, "A reference that recedes"): a
 // stream's aimed square sinks below z0, so with the start plane no site inside it stands above
-// its reference and all late removal is on the rim outside; with the mean surface the lips
-// standing above the receding floor leave inside it. Normal impacts at 35 m/s on r_s = 50 um
-// over 1 mm x 1 mm, eps_c 0.2: over impacts 21-40 start_plane removes nothing inside the
-// square (measured: 0), mean_surface removes there (measured: ...).
-TEST(BuildUp, MeanSurfaceRemovesInsideTheSunkenSquare) {
+// its reference and all late removal is on the rim outside; with a receding reference the lips
+// standing above the floor leave inside it. Normal impacts at 35 m/s on r_s = 50 um over 2 mm x
+// 2 mm, eps_c 0.2, over impacts 31-60: start_plane removes on the rim and next to nothing
+// inside the square (measured 1.1 % of its removal, the square's edge), "aimed_mean" and
+// "mean_surface" 82 % and 24 % of theirs.
+TEST(BuildUp, RecedingReferencesRemoveInsideTheSunkenSquare) {
     Scene s = wearsim::test::fig5_oblique();
     s.surface.sphere_radius = 50e-6;
     s.surface.spacing = 120e-6;
@@ -423,27 +425,44 @@ TEST(BuildUp, MeanSurfaceRemovesInsideTheSunkenSquare) {
     s.run.start_gap = 80e-6;
     s.model.build_up = BuildUp::pile_up;
     s.model.removal = Removal::critical_strain;
-    s.stream = stream_of(40, 1e-3, 90.0, 1);
+    s.stream = stream_of(60, 2e-3, 90.0, 1);
     s.impact = {};
-    const auto late_in_area = [](const wearsim::StreamResult& r, double& all) {
-        double in = 0;
-        all = 0;
-        for (const wearsim::StreamImpact& row : r.impacts)
-            if (row.impact > 20) in += row.removed_in_area, all += row.removed_volume;
-        return in;
+    const auto late = [](const wearsim::StreamResult& r, double& in_area) {
+        double all = 0;
+        in_area = 0;
+        for (const wearsim::StreamImpact& row : r.impacts) {
+            EXPECT_LE(row.removed_in_area, row.removed_volume) << row.impact;
+            EXPECT_GE(row.removed_in_area, 0.0) << row.impact;
+            if (row.impact > 30) in_area += row.removed_in_area, all += row.removed_volume;
+        }
+        return all;
     };
-    double plane_all = 0, mean_all = 0;
-    const double plane = late_in_area(wearsim::run_stream(s), plane_all);
-    s.model.removal_reference = wearsim::RemovalReference::mean_surface;
-    const wearsim::StreamResult m = wearsim::run_stream(s);
-    const double mean = late_in_area(m, mean_all);
-    EXPECT_GT(plane_all, 0.0);  // the start plane removes, on the rim
-    EXPECT_EQ(plane, 0.0);      // and nothing inside the square
-    EXPECT_GT(mean, 0.1 * mean_all);
-    for (const wearsim::StreamImpact& row : m.impacts) {
-        EXPECT_LE(row.removed_in_area, row.removed_volume) << row.impact;
-        EXPECT_GE(row.removed_in_area, 0.0) << row.impact;
+    double plane_in = -1;
+    const double plane_all = late(wearsim::run_stream(s), plane_in);
+    std::printf("late removal, inside / all [mm^3]: start_plane %g / %g", plane_in * 1e9,
+                plane_all * 1e9);
+    EXPECT_GT(plane_all, 0.0);                // the start plane removes, on the rim
+    EXPECT_LT(plane_in, 0.02 * plane_all);    // and next to nothing inside the square
+    for (const auto ref : {wearsim::RemovalReference::aimed_mean,
+                           wearsim::RemovalReference::mean_surface}) {
+        s.model.removal_reference = ref;
+        double in = 0;
+        const double all = late(wearsim::run_stream(s), in);
+        std::printf(", %s %g / %g", ref == wearsim::RemovalReference::aimed_mean ? "aimed_mean"
+                                                                                : "mean_surface",
+                    in * 1e9, all * 1e9);
+        EXPECT_GT(in, 0.1 * all) << static_cast<int>(ref);
+        EXPECT_GT(in, 0.0) << static_cast<int>(ref);
     }
+    std::printf("\n");
+}
+
+// "aimed_mean" resumes bit for bit too (its reference is made from the surface before each
+// impact), with the volumes' accounting of expect_build_up_stream_resumes.
+TEST(BuildUp, AimedMeanStreamResumesBitForBit) {
+    Scene s = build_up_stream();
+    s.model.removal_reference = wearsim::RemovalReference::aimed_mean;
+    expect_build_up_stream_resumes(s, "_aimed_mean");
 }
 
 // The same with run.dt = "adaptive": each impact's steps follow it, the free flight's from the

@@ -56,9 +56,10 @@ std::vector<std::uint8_t> stream_checkpoint_image(const Scene& scene, const Surf
     }
     put_bytes(w, c.reached);
     put_bytes(w, save_state(scene, surface, RunState{}, PendingWear{}, 0.0).bytes);
-    // wear.removal_reference other than "start_plane": each row's removed_in_area (absent otherwise, so
-    // the image of every other stream is as it was)
-    if (scene.model.removal_reference != RemovalReference::start_plane)
+    // With build-up (wear.build_up): each row's removed_in_area, after the saved state (absent
+    // without build-up, so the image of every other stream is as it was; an image of an earlier
+    // engine without it reads as 0)
+    if (scene.model.build_up != BuildUp::none)
         for (const StreamImpact& r : c.rows) w.put(r.removed_in_area);
     if (surface.curved.curved()) {
         // A tube's (docs/shapes.md, "Streams onto a tube"; absent on the flat, whose image is as
@@ -115,10 +116,8 @@ StreamCheckpoint load_stream_checkpoint(const std::vector<std::uint8_t>& bytes, 
     SavedState state;
     state.bytes = get_bytes(r);
     const bool curved = surface.curved.curved();
-    if (scene.model.removal_reference != RemovalReference::start_plane) {
-        if (c.rows.size() > r.remaining() / 8) Reader::fail("it ends early");
+    if (scene.model.build_up != BuildUp::none && !curved && r.remaining() == 8 * c.rows.size())
         for (StreamImpact& row : c.rows) row.removed_in_area = r.get<double>();
-    }
     if (!curved && !r.at_end()) Reader::fail("it has bytes after its end");
     RunState run;
     PendingWear pending;
