@@ -318,6 +318,7 @@ TEST(BuildUp, DefaultIsThePaperModel) {
     const Scene s = wearsim::test::fig5_oblique();
     EXPECT_EQ(s.model.build_up, BuildUp::none);
     EXPECT_EQ(s.model.removal, Removal::none);
+    EXPECT_EQ(s.model.removal_reference, wearsim::RemovalReference::start_plane);
     EXPECT_FALSE(wearsim::run_impact(s).build_up);
 }
 
@@ -336,6 +337,7 @@ void expect_build_up_stream_resumes(const Scene& s, const std::string& tag) {
         EXPECT_EQ(resumed.impacts[k].cor, whole.impacts[k].cor) << k;
         EXPECT_EQ(resumed.impacts[k].removed_volume, whole.impacts[k].removed_volume) << k;
         EXPECT_EQ(resumed.impacts[k].piled_volume, whole.impacts[k].piled_volume) << k;
+        EXPECT_EQ(resumed.impacts[k].removed_in_area, whole.impacts[k].removed_in_area) << k;
     }
     // each impact: displaced - piled = removed = its net loss, to rounding; the summary's sums
     ASSERT_TRUE(whole.summary.build_up);
@@ -369,6 +371,87 @@ Scene build_up_stream() {
 }
 
 TEST(BuildUp, StreamResumesBitForBit) { expect_build_up_stream_resumes(build_up_stream(), ""); }
+
+// wear.removal_reference = "mean_surface": the reference is made from the surface before each
+// impact (no state of its own), and each row's removed_in_area is in the checkpoint.
+TEST(BuildUp, MeanSurfaceStreamResumesBitForBit) {
+    Scene s = build_up_stream();
+    s.model.removal_reference = wearsim::RemovalReference::mean_surface;
+    expect_build_up_stream_resumes(s, "_mean_surface");
+}
+
+// On a fresh flat the mean surface is the start plane, every reference 0 = z0: a single impact
+// is the same bit for bit with either reference.
+TEST(BuildUp, MeanSurfaceIsTheStartPlaneOnAFreshFlat) {
+    Scene s = fine_fig5(BuildUp::pile_up, StepLoop::neighbour_list);
+    s.model.removal = Removal::critical_strain;
+    s.model.critical_strain = 0.01;
+    const ImpactResult plane = wearsim::run_impact(s);
+    s.model.removal_reference = wearsim::RemovalReference::mean_surface;
+    const ImpactResult mean = wearsim::run_impact(s);
+    ASSERT_TRUE(plane.build_up && mean.build_up);
+    EXPECT_GT(plane.build_up->removed, 0.0);
+    EXPECT_EQ(mean.build_up->removed, plane.build_up->removed);
+    EXPECT_EQ(mean.wear_volume_normal, plane.wear_volume_normal);
+    EXPECT_EQ(mean.steps, plane.steps);
+}
+
+// The point of the option (docs/build_up_study.md section 7, "A reference that recedes"): a
+// stream's aimed square sinks below z0, so with the start plane no site inside it stands above
+// its reference and all late removal is on the rim outside; with a receding reference the lips
+// standing above the floor leave inside it. Normal impacts at 35 m/s on r_s = 50 um over 2 mm x
+// 2 mm, eps_c 0.2, over impacts 31-60: start_plane removes on the rim and next to nothing
+// inside the square (measured 1.1 % of its removal, the square's edge), "aimed_mean" and
+// "mean_surface" 82 % and 24 % of theirs.
+TEST(BuildUp, RecedingReferencesRemoveInsideTheSunkenSquare) {
+    Scene s = wearsim::test::fig5_oblique();
+    s.surface.sphere_radius = 50e-6;
+    s.surface.spacing = 120e-6;
+    s.surface.rows.reset();
+    s.surface.columns.reset();
+    s.run.dt.reset();
+    s.run.start_gap = 80e-6;
+    s.model.build_up = BuildUp::pile_up;
+    s.model.removal = Removal::critical_strain;
+    s.stream = stream_of(60, 2e-3, 90.0, 1);
+    s.impact = {};
+    const auto late = [](const wearsim::StreamResult& r, double& in_area) {
+        double all = 0;
+        in_area = 0;
+        for (const wearsim::StreamImpact& row : r.impacts) {
+            EXPECT_LE(row.removed_in_area, row.removed_volume) << row.impact;
+            EXPECT_GE(row.removed_in_area, 0.0) << row.impact;
+            if (row.impact > 30) in_area += row.removed_in_area, all += row.removed_volume;
+        }
+        return all;
+    };
+    double plane_in = -1;
+    const double plane_all = late(wearsim::run_stream(s), plane_in);
+    std::printf("late removal, inside / all [mm^3]: start_plane %g / %g", plane_in * 1e9,
+                plane_all * 1e9);
+    EXPECT_GT(plane_all, 0.0);                // the start plane removes, on the rim
+    EXPECT_LT(plane_in, 0.02 * plane_all);    // and next to nothing inside the square
+    for (const auto ref : {wearsim::RemovalReference::aimed_mean,
+                           wearsim::RemovalReference::mean_surface}) {
+        s.model.removal_reference = ref;
+        double in = 0;
+        const double all = late(wearsim::run_stream(s), in);
+        std::printf(", %s %g / %g", ref == wearsim::RemovalReference::aimed_mean ? "aimed_mean"
+                                                                                : "mean_surface",
+                    in * 1e9, all * 1e9);
+        EXPECT_GT(in, 0.1 * all) << static_cast<int>(ref);
+        EXPECT_GT(in, 0.0) << static_cast<int>(ref);
+    }
+    std::printf("\n");
+}
+
+// "aimed_mean" resumes bit for bit too (its reference is made from the surface before each
+// impact), with the volumes' accounting of expect_build_up_stream_resumes.
+TEST(BuildUp, AimedMeanStreamResumesBitForBit) {
+    Scene s = build_up_stream();
+    s.model.removal_reference = wearsim::RemovalReference::aimed_mean;
+    expect_build_up_stream_resumes(s, "_aimed_mean");
+}
 
 // The same with run.dt = "adaptive": each impact's steps follow it, the free flight's from the
 // gap to the surface's top, which the piles raise and the checkpoint keeps.

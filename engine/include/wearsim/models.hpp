@@ -47,6 +47,16 @@ enum class Removal {
     cutting_and_critical_strain,  // both: cutting and deformation wear (Bitter 1963)
 };
 
+// The height above which a site's material leaves once its strain reaches wear.critical_strain
+// (wear.removal_reference; docs/model.md section 3, "Build-up and removal").
+enum class RemovalReference {
+    start_plane,   // the site's start height z0 (today's rule)
+    mean_surface,  // the mean height of the surface about the site before the impact (a mean
+                   // line over a disc of 2 rigid-plastic contact radii, as a profilometer's)
+    aimed_mean,    // inside a stream's aimed area, the mean height of its sites before the
+                   // impact (the area's mean depth, as a scar's); outside it z0
+};
+
 // The surface's elastic response beyond each sphere's own contact (docs/model.md, "Elastic
 // surface"; engine/src/step/half_space_response.hpp).
 enum class SurfaceElasticity {
@@ -83,6 +93,7 @@ struct ModelSpec {
     Removal removal = Removal::none;
     // eps_c of Removal::critical_strain (docs/model.md section 3: its meaning and source).
     double critical_strain = 0.2;
+    RemovalReference removal_reference = RemovalReference::start_plane;
     bool operator==(const ModelSpec&) const = default;
 };
 
@@ -161,6 +172,19 @@ inline constexpr std::array<RegisteredModel<Removal>, 4> kRemovals{{
     {Removal::cutting_and_critical_strain, "cutting+critical_strain",
      "both: the lateral flow's chip leaves, and piled sites leave at wear.critical_strain "
      "(cutting and deformation wear, Bitter 1963)"},
+}};
+
+inline constexpr std::array<RegisteredModel<RemovalReference>, 3> kRemovalReferences{{
+    {RemovalReference::start_plane, "start_plane",
+     "a site whose strain reaches wear.critical_strain loses what stands above its start height"},
+    {RemovalReference::mean_surface, "mean_surface",
+     "it loses what stands above the mean height of the surface within two rigid-plastic contact "
+     "radii of it, as it was before the impact (a profilometer's mean line: the receding floor "
+     "of an eroded area, not the start plane; a stream's impacts)"},
+    {RemovalReference::aimed_mean, "aimed_mean",
+     "a site inside a stream's aimed area (stream.area) loses what stands above the mean height "
+     "of the area's sites before the impact (the scar's mean depth), one outside it what "
+     "stands above its start height"},
 }};
 
 inline constexpr std::array<RegisteredModel<SurfaceElasticity>, 2> kElasticities{{
