@@ -7,6 +7,7 @@ add_executable(wearsim_tests
   test_grid.cpp
   test_shape_lattice.cpp
   test_shapes.cpp
+  test_surface_mesh.cpp
   test_impact_physics.cpp
   test_lammps_anchor.cpp
   test_scene_file.cpp

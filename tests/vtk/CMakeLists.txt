@@ -11,7 +11,7 @@ if(WEARSIM_NO_PYVTK)
   message(STATUS "wearsim VTK tests skipped: ${Python3_EXECUTABLE} has no vtk module (python3-vtk9)")
   return()
 endif()
-foreach(check surface half_space series killed stream clump)
+foreach(check surface half_space series killed stream clump shapes)
   add_test(NAME vtk.${check}
     COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/check_vtk.py
       $<TARGET_FILE:wearsim_cli> ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_BINARY_DIR} ${check})

@@ -5,6 +5,7 @@ independent reader of the format: every array equals the CSV files' numbers, bit
     check_vtk.py WEARSIM SOURCE_DIR WORK CHECK
 
 CHECK: surface (the Fig. 5 impact: surface.vtu against surface.csv, trajectory.vtp against history.csv),
+shapes (impacts on a cylinder, a sphere and meshes: surface.vtu a triangulated surface of the sites),
 half_space (the elastic depth array), series (run.vtk_every: the .pvd and its files; results
 unchanged by the snapshots, in both step loops), killed (a run killed midway leaves a readable
 series). Exit 77 (skipped) if the vtk module is missing.
@@ -52,14 +53,14 @@ def read_csv(path):
     return {k: [float(r[k]) for r in rows] for k in rows[0]}
 
 
-def read_xml(path, kind):
+def read_xml(path, kind, empty_ok=False):
     reader = {"vtu": vtk.vtkXMLUnstructuredGridReader, "vtp": vtk.vtkXMLPolyDataReader}[kind]()
     reader.SetFileName(path)
     reader.Update()
     if reader.GetErrorCode() != 0:
         fail(f"VTK could not read {path} (error code {reader.GetErrorCode()})")
     data = reader.GetOutput()
-    if data.GetNumberOfPoints() == 0:
+    if data.GetNumberOfPoints() == 0 and not empty_ok:
         fail(f"{path}: no points read")
     return data
 
@@ -163,13 +164,13 @@ def check_half_space():
         fail("no elastic depth: the array is not tested")
 
 
-def read_series(out):
+def read_series(out, empty_ok=False):
     entries = ET.parse(os.path.join(out, "surface.pvd")).getroot().findall("./Collection/DataSet")
     if not entries:
         fail("surface.pvd lists no file")
     frames = []
     for e in entries:
-        data = read_xml(os.path.join(out, e.get("file")), "vtu")
+        data = read_xml(os.path.join(out, e.get("file")), "vtu", empty_ok)
         if float(array(data, "TimeValue", "field")[0]) != float(e.get("timestep")):
             fail(f"{e.get('file')}: TimeValue differs from the .pvd's timestep")
         frames.append((float(e.get("timestep")), data))
@@ -297,6 +298,168 @@ def check_clump():
         fail("the tilted dimer's spheres start at one height: the orientation was not applied")
 
 
+def cells_of(data):
+    """The cells as (type, [point ids])."""
+    out = []
+    ids = vtk.vtkIdList()
+    for c in range(data.GetNumberOfCells()):
+        data.GetCellPoints(c, ids)
+        out.append((data.GetCellType(c), [ids.GetId(k) for k in range(ids.GetNumberOfIds())]))
+    return out
+
+
+def check_curved_surface(what, data, out, spacing, shape, radius=None, mesh_facets=None):
+    """surface.vtu of an impact on a curved target against surface.csv: its first points the
+    stored sites (surface.csv's rows, their centres now, stored = 1), the site arrays bit for
+    bit, unit normals, displacement_vector_m = -s n, the wear volume sum a s; then the border
+    (stored = 0): undisturbed sites on the shape (radius R from its axis or centre, the exact
+    normal), no displacement. Cells: triangles wound outward, between neighbours (edges under
+    2 d), every stored site inside them (each of its edges shared by two triangles), and a
+    VTK_VERTEX for each point in no triangle. On a mesh target the STL's facets, all of them."""
+    s = read_csv(os.path.join(out, "surface.csv"))
+    summary = json.load(open(os.path.join(out, "summary.json")))
+    n = len(s["x"])
+    np_ = data.GetNumberOfPoints()
+    stored = array(data, "stored")
+    if list(stored[:n]) != [1] * n or any(stored[n:]):
+        fail(f"{what}: {np_} points, stored {list(stored)}; surface.csv has {n} sites, first")
+    if mesh_facets is not None and np_ != n:
+        fail(f"{what}: a mesh target's file has {np_ - n} border points")
+    pts = vtk_to_numpy(data.GetPoints().GetData())
+    for k, c in enumerate("xyz"):
+        same(f"{what} point {c}", pts[:n, k], s[c])
+    for name, col in (("depth_m", "depth"), ("z0_m", "z0"), ("displacement_m", "displacement"), ("area_m2", "area")):
+        same(f"{what} {name}", array(data, name)[:n], s[col])
+    normal = array(data, "normal")
+    for k, c in enumerate(("nx", "ny", "nz")):
+        same(f"{what} normal[{k}]", normal[:n, k], s[c])
+    if abs((normal ** 2).sum(axis=1) - 1).max() > 1e-12:
+        fail(f"{what}: a normal is not a unit vector")
+    disp = array(data, "displacement_vector_m")
+    want = -(normal.T * array(data, "displacement_m")).T
+    if abs(disp - want).max() > 0 or max(s["displacement"]) <= 0:
+        fail(f"{what}: displacement_vector_m is not -displacement_m normal, or there is no wear")
+    split = array(data, "depth_normal_m") + array(data, "depth_scratch_m")
+    if abs(split - array(data, "displacement_m")).max() > 1e-12 * max(s["displacement"]):
+        fail(f"{what}: depth_normal_m + depth_scratch_m is not displacement_m")
+    wv = float(sum(a * d for a, d in zip(s["area"], s["displacement"])))
+    if abs(wv - summary["wear_volume"]) > 1e-9 * summary["wear_volume"]:
+        fail(f"{what}: sum area_m2 displacement_m = {wv}, wear_volume = {summary['wear_volume']}")
+    # the border: undisturbed sites of the shape
+    for i in range(n, np_):
+        x, y, z = pts[i]
+        if shape == "cylinder":
+            centre = (0.0, y, -radius)
+        else:
+            centre = (0.0, 0.0, -radius)
+        r = math.dist(pts[i], centre)
+        exact = [(p - q) / r for p, q in zip(pts[i], centre)]
+        if abs(r - radius) > 1e-12 * radius or max(abs(a - b) for a, b in zip(exact, normal[i])) > 1e-12:
+            fail(f"{what}: border point {i} at {pts[i]} is not on the {shape} with its normal")
+        if array(data, "displacement_m")[i] != 0 or array(data, "depth_m")[i] != 0:
+            fail(f"{what}: border point {i} has a displacement")
+    cells = cells_of(data)
+    tris = [ids for t, ids in cells if t == vtk.VTK_TRIANGLE]
+    verts = [ids for t, ids in cells if t == vtk.VTK_VERTEX]
+    if len(tris) + len(verts) != len(cells):
+        fail(f"{what}: a cell that is neither a triangle nor a vertex")
+    if not tris:
+        fail(f"{what}: no triangles")
+    used = {k for t in tris for k in t}
+    if sorted(k for v in verts for k in v) != sorted(set(range(np_)) - used) or any(len(v) != 1 for v in verts):
+        fail(f"{what}: the vertex cells are not the points in no triangle")
+    directed, uses = set(), {}
+    for t in tris:
+        a, b, c = (pts[k] for k in t)
+        cross = [(b[1] - a[1]) * (c[2] - a[2]) - (b[2] - a[2]) * (c[1] - a[1]),
+                 (b[2] - a[2]) * (c[0] - a[0]) - (b[0] - a[0]) * (c[2] - a[2]),
+                 (b[0] - a[0]) * (c[1] - a[1]) - (b[1] - a[1]) * (c[0] - a[0])]
+        out_n = normal[t[0]] + normal[t[1]] + normal[t[2]]
+        if sum(x * y for x, y in zip(cross, out_n)) <= 0:
+            fail(f"{what}: triangle {t} is not wound counter-clockwise seen from outside")
+        if mesh_facets is None and min(t) >= n:
+            fail(f"{what}: triangle {t} of border points only")
+        for u, v in ((t[0], t[1]), (t[1], t[2]), (t[2], t[0])):
+            if (u, v) in directed:
+                fail(f"{what}: the edge {u}-{v} of two triangles in one direction (overlap or turned)")
+            directed.add((u, v))
+            e = (min(u, v), max(u, v))
+            uses[e] = uses.get(e, 0) + 1
+            if mesh_facets is None and math.dist(pts[u], pts[v]) >= 2 * spacing:
+                fail(f"{what}: an edge {math.dist(pts[u], pts[v])} m long (sites not neighbours)")
+    if mesh_facets is not None:
+        if len(tris) != mesh_facets or verts:
+            fail(f"{what}: {len(tris)} triangles, {len(verts)} vertex cells; the mesh has {mesh_facets} facets")
+    elif verts or any(k != 2 for e, k in uses.items() if min(e) < n):
+        fail(f"{what}: a stored site on the surface's edge (the border should close it)")
+    print(f"check_vtk: {what}: {n} sites, {np_ - n} border sites, {len(tris)} triangles")
+
+
+def check_shapes():
+    """Impacts on a cylinder, a sphere and two meshes (tests/cli/tiny_mesh.toml's plate and a
+    patch of a tube from tools/mesh_stl.py) with --vtk: surface.vtu a surface mesh of the stored
+    sites (check_curved_surface); the files byte-identical run to run, their worn sites the same
+    in both step loops, the results those of the run without VTK; run.vtk_every on a tube leaves the results alone
+    and its last frame is surface.vtu's surface."""
+    tube = os.path.join(SOURCE, "tests", "vtk", "tiny_tube.toml")
+    mesh = os.path.join(SOURCE, "tests", "cli", "tiny_mesh.toml")
+    stl = os.path.join(WORK, "tube_patch.stl")
+    os.makedirs(WORK, exist_ok=True)
+    subprocess.run([sys.executable, os.path.join(SOURCE, "tools", "mesh_stl.py"), "cylinder",
+                    "--radius", "5e-3", "--spacing", "0.6e-3", "--rows", "21", "--columns", "15",
+                    "--out", stl], check=True, capture_output=True)
+    facets = {"mesh_plate": 2 * 10 * 10, "mesh_tube": 2 * 20 * 14}
+    cases = (("cylinder", tube, []), ("sphere", tube, ["--set", "surface.shape=sphere"]),
+             ("mesh_plate", mesh, []), ("mesh_tube", mesh, ["--set", f"surface.mesh={json.dumps(stl)}"]))
+    for name, scene, extra in cases:
+        files = {}
+        for loop in ("neighbour_list", "reference"):
+            out = os.path.join(WORK, f"shape_{name}_{loop}")
+            run(scene, out, "--vtk", "--set", "run.step_loop=" + loop, *extra)
+            run(scene, out + "_plain", "--set", "run.step_loop=" + loop, *extra)
+            for f in ("summary.json", "surface.csv", "history.csv"):
+                a, b = (open(os.path.join(d, f)).read() for d in (out, out + "_plain"))
+                if f == "summary.json":
+                    a, b = (json.loads(x) for x in (a, b))
+                    for x in (a, b):
+                        x.pop("wall_time"), x["scene"]["output"].pop("vtk")
+                if a != b:
+                    fail(f"{name} ({loop}): {f} differs with --vtk")
+            summary = json.load(open(os.path.join(out, "summary.json")))
+            data = read_xml(os.path.join(out, "surface.vtu"), "vtu")
+            check_curved_surface(f"{name} ({loop})", data, out, summary["resolution"]["spacing"],
+                                 summary["scene"]["surface"]["shape"], summary["scene"]["surface"].get("radius"),
+                                 facets.get(name))
+            run(scene, out + "_again", "--vtk", "--set", "run.step_loop=" + loop, *extra)
+            if (open(os.path.join(out + "_again", "surface.vtu"), "rb").read() !=
+                    open(os.path.join(out, "surface.vtu"), "rb").read()):
+                fail(f"{name} ({loop}): surface.vtu differs between two runs")
+            # the worn sites (the fast loop stores a few more untouched ones, as in surface.csv)
+            pts = vtk_to_numpy(data.GetPoints().GetData())
+            disp = array(data, "displacement_m")
+            files[loop] = sorted((tuple(float(c) for c in p), float(d)) for p, d in zip(pts, disp) if d > 0)
+        if files["neighbour_list"] != files["reference"]:
+            fail(f"{name}: the worn sites of surface.vtu differ between the step loops")
+    for loop in ("neighbour_list", "reference"):
+        out = os.path.join(WORK, "shape_series_" + loop)
+        run(tube, out, "--set", "run.vtk_every=40", "--set", "run.step_loop=" + loop)
+        plain = json.load(open(os.path.join(WORK, f"shape_cylinder_{loop}_plain", "summary.json")))
+        summary = json.load(open(os.path.join(out, "summary.json")))
+        for key in ("wear_volume", "wear_volume_normal", "wear_volume_scratch", "cor", "crater_depth", "steps"):
+            if summary[key] != plain[key]:
+                fail(f"tube series ({loop}): {key} = {summary[key]} with run.vtk_every, {plain[key]} without")
+        frames = read_series(out, empty_ok=True)  # (step 0, before any contact, may have no site)
+        if len(frames) < 3:
+            fail(f"tube series ({loop}): {len(frames)} frames")
+        last = frames[-1][1]
+        check_curved_surface(f"tube series last frame ({loop})", last, out, summary["resolution"]["spacing"],
+                             "cylinder", summary["scene"]["surface"]["radius"])
+        if any(array(frames[0][1], "displacement_m") != 0):
+            fail(f"tube series ({loop}): the first frame (step 0) is not the untouched surface")
+        if not any((array(d, "displacement_m") > 0).any() for _, d in frames[1:-1]):
+            fail(f"tube series ({loop}): no frame during the run shows wear")
+
+
 {"surface": check_surface_run, "half_space": check_half_space, "series": check_series,
- "killed": check_killed, "stream": check_stream, "clump": check_clump}[CHECK]()
+ "killed": check_killed, "stream": check_stream, "clump": check_clump, "shapes": check_shapes}[CHECK]()
 print(f"check_vtk: {CHECK}: ok")

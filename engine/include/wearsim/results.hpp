@@ -79,6 +79,18 @@ struct SurfaceSnapshot {
     // outward unit normal n_i at the start, its area a_i^0 [m^2], and its displacement s_i along
     // -n_i [m] (= depth_normal + depth_scratch; the wear volume is sum a_i^0 s_i).
     std::vector<double> nx, ny, nz, area, displacement;
+    bool curved = false;  // a curved target's (also when it holds no site yet)
+    // A curved target's surface mesh over these sites, for the VTK file (docs/vtk.md, "Curved
+    // targets"), when asked for (else empty). On a cylinder or a sphere, whose sites exist only
+    // where a search reached them, the lattice's triangles with at least one corner among the
+    // sites above, and `border`: their other corners, sites no search reached (undisturbed: at
+    // their start, displacement 0), in site order. `triangles` holds three indices per
+    // triangle, counter-clockwise seen from outside: k < x.size() the site k above, else border
+    // site k - x.size(). A mesh target's triangles are its facets (every site is above).
+    struct Border {
+        std::vector<double> x, y, z, nx, ny, nz, area;
+    } border;
+    std::vector<std::int64_t> triangles;
 };
 
 // How well the surface lattice resolves the contact (docs/accuracy.md, "Resolution"): the

@@ -64,10 +64,91 @@ void field_value(std::string& x, std::string_view type, std::string_view name, c
 
 void write(const fs::path& file, const std::string& text) { detail::write_text_file(file, text); }
 
+// A curved target's surface.vtu (docs/vtk.md, "Curved targets"): the sites, then the border of
+// unstored corners, as points; the triangles, and a VTK_VERTEX for each point in none.
+void write_curved_surface_vtu(const fs::path& file, const SurfaceSnapshot& s, double sphere_radius,
+                              double time, std::int64_t step) {
+    const std::size_t n = s.x.size();
+    const SurfaceSnapshot::Border& g = s.border;
+    const std::size_t m = g.x.size(), np = n + m;
+    if (s.y.size() != n || s.z.size() != n || s.z0.size() != n || s.depth_normal.size() != n ||
+        s.depth_scratch.size() != n || s.nx.size() != n || s.ny.size() != n || s.nz.size() != n ||
+        s.area.size() != n || s.displacement.size() != n || !s.elastic_depth_at_max_load.empty() ||
+        g.y.size() != m || g.z.size() != m || g.nx.size() != m || g.ny.size() != m ||
+        g.nz.size() != m || g.area.size() != m || s.triangles.size() % 3 != 0)
+        throw std::invalid_argument("write_surface_vtu: the snapshot's arrays differ in length");
+    const std::size_t triangles = s.triangles.size() / 3;
+    std::vector<std::uint8_t> used(np, 0);
+    for (const std::int64_t k : s.triangles) {
+        if (k < 0 || static_cast<std::size_t>(k) >= np)
+            throw std::invalid_argument("write_surface_vtu: a triangle's corner is not a point");
+        used[static_cast<std::size_t>(k)] = 1;
+    }
+    std::vector<std::int64_t> lone;  // points in no triangle
+    for (std::size_t i = 0; i < np; ++i)
+        if (!used[i]) lone.push_back(static_cast<std::int64_t>(i));
+    const std::size_t cells = triangles + lone.size();
+    // point i: site i (i < n), else border site i - n (undisturbed: no displacement)
+    const auto site = [&](const std::vector<double>& a, const std::vector<double>& b) {
+        return [&a, &b, n](std::size_t i) { return i < n ? a[i] : b[i - n]; };
+    };
+    const auto x = site(s.x, g.x), y = site(s.y, g.y), z = site(s.z, g.z);
+    const auto z0 = site(s.z0, g.z), nx = site(s.nx, g.nx), ny = site(s.ny, g.ny), nz = site(s.nz, g.nz);
+    const auto area = site(s.area, g.area);
+    const auto or_zero = [n](const std::vector<double>& a) {
+        return [&a, n](std::size_t i) { return i < n ? a[i] : 0.0; };
+    };
+    const auto displacement = or_zero(s.displacement);
+    const auto scalar = [&](std::string& out, std::string_view name, const auto& get) {
+        data_array(out, "Float64", name, 1, np, [&](std::size_t i) { return shortest_number(get(i)); });
+    };
+    const auto vector = [&](std::string& out, std::string_view name, const auto& get) {
+        data_array(out, "Float64", name, 3, 3 * np, [&](std::size_t k) { return shortest_number(get(k / 3, k % 3)); });
+    };
+    std::string o = head("UnstructuredGrid");
+    o += "  <UnstructuredGrid>\n    <FieldData>\n";
+    field_value(o, "Float64", "TimeValue", shortest_number(time));
+    field_value(o, "Int64", "step", std::to_string(step));
+    o += "    </FieldData>\n";
+    o += "    <Piece NumberOfPoints=\"" + std::to_string(np) + "\" NumberOfCells=\"" +
+         std::to_string(cells) + "\">\n";
+    o += "      <PointData Scalars=\"displacement_m\" Vectors=\"displacement_vector_m\" "
+         "Normals=\"normal\">\n";
+    scalar(o, "displacement_m", displacement);
+    // the site's move along -n_i: -s_i n_i (its centre now minus its start, to rounding)
+    vector(o, "displacement_vector_m", [&](std::size_t i, std::size_t c) {
+        return -(displacement(i) * (c == 0 ? nx(i) : c == 1 ? ny(i) : nz(i)));
+    });
+    vector(o, "normal", [&](std::size_t i, std::size_t c) { return c == 0 ? nx(i) : c == 1 ? ny(i) : nz(i); });
+    scalar(o, "area_m2", area);
+    data_array(o, "UInt8", "stored", 1, np, [n](std::size_t i) { return std::string(i < n ? "1" : "0"); });
+    scalar(o, "depth_m", [&](std::size_t i) { return z0(i) - z(i); });  // surface.csv's depth
+    scalar(o, "z0_m", z0);
+    const std::string r = shortest_number(sphere_radius);
+    data_array(o, "Float64", "radius_m", 1, np, [&](std::size_t) { return r; });
+    scalar(o, "depth_normal_m", or_zero(s.depth_normal));
+    scalar(o, "depth_scratch_m", or_zero(s.depth_scratch));
+    o += "      </PointData>\n      <Points>\n";
+    vector(o, "", [&](std::size_t i, std::size_t c) { return c == 0 ? x(i) : c == 1 ? y(i) : z(i); });
+    o += "      </Points>\n      <Cells>\n";
+    data_array(o, "Int64", "connectivity", 1, 3 * triangles + lone.size(), [&](std::size_t i) {
+        return std::to_string(i < 3 * triangles ? s.triangles[i] : lone[i - 3 * triangles]);
+    });
+    data_array(o, "Int64", "offsets", 1, cells, [&](std::size_t i) {
+        return std::to_string(i < triangles ? 3 * (i + 1) : 3 * triangles + (i - triangles) + 1);
+    });
+    data_array(o, "UInt8", "types", 1, cells, [&](std::size_t i) {  // VTK_TRIANGLE, VTK_VERTEX
+        return std::string(i < triangles ? "5" : "1");
+    });
+    o += "      </Cells>\n    </Piece>\n  </UnstructuredGrid>\n</VTKFile>\n";
+    write(file, o);
+}
+
 }  // namespace
 
 void write_surface_vtu(const fs::path& file, const SurfaceSnapshot& s, double sphere_radius,
                        double time, std::int64_t step) {
+    if (s.curved) return write_curved_surface_vtu(file, s, sphere_radius, time, step);
     const std::size_t n = s.x.size();
     const bool split = !s.depth_normal.empty(), elastic = !s.elastic_depth_at_max_load.empty();
     if (s.y.size() != n || s.z.size() != n || s.z0.size() != n ||

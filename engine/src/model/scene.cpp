@@ -324,7 +324,12 @@ static void validate_shape(const Scene& scene) {
         unsupported("with surface.elasticity = \"half_space\"");
     if (scene.model.build_up != BuildUp::none) unsupported("with wear.build_up");
     if (!scene.run.dt && scene.run.dt_adaptive) unsupported("with run.dt = \"adaptive\"");
-    if (scene.run.vtk || scene.run.vtk_every != 0) unsupported("with output.vtk or run.vtk_every");
+    // VTK: an impact's surface mesh (docs/vtk.md, "Curved targets"); a stream's not yet
+    if (scene.kind() == SceneKind::stream && (scene.run.vtk || scene.run.vtk_every != 0))
+        throw InputError("surface.shape", shape,
+                         "\"flat\" in a stream scene with output.vtk or run.vtk_every (a curved "
+                         "target's VTK surface is written for single impacts so far: docs/vtk.md, "
+                         "Curved targets)");
     // A mesh's geometry is its file's: the aim is checked when the run has read it
     // (impact_run.hpp: an aim whose line misses every site is refused naming impact.aim).
     if (mesh) return;

@@ -293,7 +293,7 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
     auto surface_sample = [&] {
         stepper.finish();
         history->on_surface(st.step, adaptive ? st.time : static_cast<double>(st.step) * dt,
-                            snapshot(surface));
+                            snapshot(surface, SnapshotCells::triangles));
     };
     if (surface_every > 0) surface_sample();
 
@@ -478,7 +478,10 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         resolution_of(scene, max_patch_radius2, first_contact >= 0, res.crater_depth,
                       res.max_depth + aim_surface_height);
     if (scene.run.surface_snapshot) {
-        res.surface = snapshot(surface);
+        // (a curved target's triangles for the VTK file only: docs/vtk.md)
+        res.surface = snapshot(surface, scene.run.vtk || scene.run.vtk_every > 0
+                                            ? SnapshotCells::triangles
+                                            : SnapshotCells::none);
         if constexpr (requires { stepper.elastic_depth_at_max_load(surface.spheres, {}); })
             res.surface.elastic_depth_at_max_load =
                 stepper.elastic_depth_at_max_load(surface.spheres, site_order(surface));

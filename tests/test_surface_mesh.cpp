@@ -1,0 +1,209 @@
+// The triangles of a curved target's VTK surface (engine/src/io/snapshot.hpp add_surface_mesh;
+// docs/vtk.md, "Curved targets"): over the stored sites of a cylinder and a sphere, each
+// triangle once, wound outward, edges between neighbouring sites; on a whole sphere a closed
+// surface but for the two polar rings' holes.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <map>
+#include <numbers>
+#include <set>
+#include <utility>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+#include "io/snapshot.hpp"
+#include "lattice/surface.hpp"
+
+namespace wearsim {
+namespace {
+
+Surface curved_surface(SurfaceShape shape, double radius, double spacing) {
+    SurfaceSpec spec;
+    spec.shape = shape;
+    spec.radius = radius;
+    spec.spacing = spacing;
+    spec.sphere_radius = spacing / 2.4;
+    return make_lattice_surface(spec);
+}
+
+void store_within(Surface& s, const Eigen::Vector3d& p, double radius) {
+    for_each_curved_sphere_within(s, p.x(), p.y(), p.z(), radius, [](std::int32_t) {});
+}
+
+// A snapshot's points: its sites, then its border (SurfaceSnapshot::border).
+struct Points {
+    std::vector<Eigen::Vector3d> at, normal;
+    explicit Points(const SurfaceSnapshot& s) {
+        for (std::size_t i = 0; i < s.x.size(); ++i) {
+            at.emplace_back(s.x[i], s.y[i], s.z[i]);
+            normal.emplace_back(s.nx[i], s.ny[i], s.nz[i]);
+        }
+        for (std::size_t i = 0; i < s.border.x.size(); ++i) {
+            at.emplace_back(s.border.x[i], s.border.y[i], s.border.z[i]);
+            normal.emplace_back(s.border.nx[i], s.border.ny[i], s.border.nz[i]);
+        }
+    }
+};
+
+struct MeshCheck {
+    std::map<std::pair<std::int64_t, std::int64_t>, int> edges;  // undirected edge -> its uses
+    std::vector<int> valence;                                    // triangles per point
+    std::set<std::array<double, 9>> by_position;                 // each triangle's corners, first the least
+    double area = 0;
+};
+
+// Each triangle's corners distinct, wound outward (its normal along the sites' normals), its
+// edges at most `longest` long; every directed edge once (a consistently wound surface); each
+// border point a corner of a triangle that has a stored corner.
+MeshCheck check_triangles(const SurfaceSnapshot& s, double longest) {
+    const Points p(s);
+    const std::vector<std::int64_t>& t = s.triangles;
+    const auto np = static_cast<std::int64_t>(p.at.size()), n = static_cast<std::int64_t>(s.x.size());
+    MeshCheck m;
+    m.valence.assign(p.at.size(), 0);
+    EXPECT_EQ(t.size() % 3, 0u);
+    std::set<std::pair<std::int64_t, std::int64_t>> directed;
+    for (std::size_t f = 0; f + 2 < t.size(); f += 3) {
+        const std::int64_t k[3] = {t[f], t[f + 1], t[f + 2]};
+        EXPECT_TRUE(k[0] < n || k[1] < n || k[2] < n) << "a triangle of border points only";
+        for (int a = 0; a < 3; ++a) {
+            EXPECT_GE(k[a], 0);
+            EXPECT_LT(k[a], np);
+            if (k[a] < 0 || k[a] >= np) return m;
+            ++m.valence[static_cast<std::size_t>(k[a])];
+            const std::int64_t u = k[a], v = k[(a + 1) % 3];
+            EXPECT_NE(u, v);
+            EXPECT_TRUE(directed.insert({u, v}).second) << "directed edge twice: " << u << " " << v;
+            ++m.edges[{std::min(u, v), std::max(u, v)}];
+            EXPECT_LT((p.at[u] - p.at[v]).norm(), longest);
+        }
+        const Eigen::Vector3d& a = p.at[k[0]], & b = p.at[k[1]], & c = p.at[k[2]];
+        const Eigen::Vector3d cross = (b - a).cross(c - a);
+        EXPECT_GT(cross.dot(p.normal[k[0]] + p.normal[k[1]] + p.normal[k[2]]), 0.0) << "triangle " << f / 3;
+        m.area += cross.norm() / 2;
+        int first = 0;  // the rotation that starts at the least corner (the winding kept)
+        for (int q = 1; q < 3; ++q)
+            if (std::lexicographical_compare(p.at[k[q]].data(), p.at[k[q]].data() + 3,
+                                             p.at[k[first]].data(), p.at[k[first]].data() + 3))
+                first = q;
+        std::array<double, 9> key{};
+        for (int q = 0; q < 3; ++q)
+            for (int e = 0; e < 3; ++e) key[3 * q + e] = p.at[k[(first + q) % 3]][e];
+        m.by_position.insert(key);
+    }
+    for (const auto& [e, uses] : m.edges) EXPECT_LE(uses, 2);
+    for (std::size_t i = s.x.size(); i < p.at.size(); ++i) EXPECT_GT(m.valence[i], 0) << "border point " << i;
+    return m;
+}
+
+// Every stored site is inside the surface: each of its edges is shared by two triangles (the
+// border closes the fan about it).
+void expect_stored_sites_inside(const SurfaceSnapshot& s, const MeshCheck& m) {
+    const auto n = static_cast<std::int64_t>(s.x.size());
+    for (const auto& [e, uses] : m.edges)
+        if (e.first < n || e.second < n) EXPECT_EQ(uses, 2) << "edge " << e.first << "-" << e.second;
+}
+
+TEST(SurfaceMesh, FlatHasNoTriangles) {
+    SurfaceSpec spec;
+    Surface s = make_lattice_surface(spec);
+    for_each_sphere_within(s, 0, 0, 1e-3, 2e-3, [](std::int32_t) {});
+    ASSERT_GT(s.spheres.size(), 0u);
+    const SurfaceSnapshot snap = snapshot(s, SnapshotCells::triangles);
+    EXPECT_TRUE(snap.triangles.empty());
+    EXPECT_TRUE(snap.border.x.empty());
+}
+
+// A band of the tube all around it (|y| < 3 d from its axis): the rolled-up triangular lattice,
+// six triangles about every stored site, across the back of the tube too, the border only at the
+// band's two ends; and a patch's triangles those of the band there.
+TEST(SurfaceMesh, CylinderIsTheRolledUpLattice) {
+    const double d = 0.6e-3, R = 5e-3;
+    Surface s = curved_surface(SurfaceShape::cylinder, R, d);
+    store_within(s, {0.0, 0.0, -R}, std::sqrt(R * R + 9 * d * d));
+    const SurfaceSnapshot snap = snapshot(s, SnapshotCells::triangles);
+    const detail::CylinderLattice& g = *s.curved.cylinder;
+    const MeshCheck m = check_triangles(snap, 1.01 * d);
+    expect_stored_sites_inside(snap, m);
+    double ymax = 0;
+    for (const double y : snap.y) ymax = std::max(ymax, std::abs(y));
+    for (std::size_t k = 0; k < snap.x.size(); ++k) EXPECT_EQ(m.valence[k], 6) << "site " << k;
+    for (const double y : snap.border.y) EXPECT_GT(std::abs(y), ymax);
+    EXPECT_EQ(snap.border.x.size(), 2 * static_cast<std::size_t>(g.rows()));  // a site beyond each row's ends
+    std::int64_t back = 0;  // triangles across the back of the tube (rows row_hi and row_lo)
+    for (std::size_t f = 0; f < snap.triangles.size(); f += 3) {
+        int lo = 0, hi = 0;
+        for (int a = 0; a < 3; ++a) {
+            const auto k = static_cast<std::size_t>(snap.triangles[f + a]);
+            const double x = k < snap.x.size() ? snap.x[k] : snap.border.x[k - snap.x.size()];
+            const double z = k < snap.x.size() ? snap.z[k] : snap.border.z[k - snap.x.size()];
+            const double theta = std::atan2(x, z + R);
+            lo += theta < g.theta(g.row_lo()) + 0.5 * (g.theta(1) - g.theta(0)) ? 1 : 0;
+            hi += theta > g.theta(g.row_hi()) - 0.5 * (g.theta(1) - g.theta(0)) ? 1 : 0;
+        }
+        if (lo > 0 && hi > 0) ++back;
+    }
+    EXPECT_GT(back, 0);
+    // the stored band's triangles: N sides (chord 2 R sin(pi / N)) of a length between 2 (ymax
+    // - d) and 2 ymax + 2 d (with the border)
+    const double chord = 2 * R * std::sin(std::numbers::pi / static_cast<double>(g.rows()));
+    EXPECT_GT(m.area, static_cast<double>(g.rows()) * chord * (2 * ymax - 2 * d));
+    EXPECT_LT(m.area, static_cast<double>(g.rows()) * chord * (2 * ymax + 2 * d));
+    // a patch about the crest: its triangles are the band's where the band has them
+    Surface part = curved_surface(SurfaceShape::cylinder, R, d);
+    store_within(part, {0.0, 0.0, 0.0}, 2.5 * d);
+    const SurfaceSnapshot ps = snapshot(part, SnapshotCells::triangles);
+    const MeshCheck pm = check_triangles(ps, 1.01 * d);
+    expect_stored_sites_inside(ps, pm);
+    ASSERT_GT(ps.border.x.size(), 0u);
+    for (const auto& f : pm.by_position) EXPECT_TRUE(m.by_position.count(f)) << "a patch triangle not in the band";
+}
+
+// The whole sphere: the rings' strips close around the x axis, every edge shared by two
+// triangles but those of the two polar rings (the holes about the poles, where no site is), and
+// the area within the polyhedron's error of 4 pi R^2; a patch's triangles the whole's there.
+TEST(SurfaceMesh, SphereStripsCloseAroundIt) {
+    for (const double R : {3e-3, 7.7e-3}) {
+        const double d = 0.6e-3;
+        Surface s = curved_surface(SurfaceShape::sphere, R, d);
+        store_within(s, {0.0, 0.0, -R}, R * 1.01);  // from the centre: every site
+        const detail::SphereLattice& g = *s.curved.sphere;
+        std::int64_t sites = 0;
+        for (std::int64_t I = g.ring_lo(); I <= g.ring_hi(); ++I) sites += g.sites_in_ring(I);
+        const SurfaceSnapshot snap = snapshot(s, SnapshotCells::triangles);
+        ASSERT_EQ(static_cast<std::int64_t>(snap.x.size()), sites);
+        EXPECT_TRUE(snap.border.x.empty());
+        const MeshCheck m = check_triangles(snap, 2.0 * d);
+        const double polar = R * std::cos(g.latitude(g.ring_hi()));  // the polar rings' radius
+        for (const auto& [e, uses] : m.edges) {
+            if (uses == 2) continue;
+            for (const std::int64_t k : {e.first, e.second})  // on a polar ring
+                EXPECT_NEAR(std::abs(snap.x[static_cast<std::size_t>(k)]),
+                            R * std::sin(g.latitude(g.ring_hi())), 1e-12 * R)
+                    << "R " << R << ": an edge of one triangle off the polar rings (radius " << polar << ")";
+        }
+        for (std::size_t k = 0; k < snap.x.size(); ++k) EXPECT_GE(m.valence[k], 3) << k;
+        const double sphere = 4 * std::numbers::pi * R * R;
+        EXPECT_GT(m.area, 0.9 * sphere) << R;
+        EXPECT_LT(m.area, sphere) << R;  // (inscribed, with the polar holes)
+        for (const Eigen::Vector3d& q : {Eigen::Vector3d(0.3 * R, 0.0, 0.0), Eigen::Vector3d(0.0, 0.0, -1.9 * R),
+                                         Eigen::Vector3d(-0.9 * R, 0.1 * R, -R)}) {
+            Surface part = curved_surface(SurfaceShape::sphere, R, d);
+            store_within(part, q, 2.5 * d);
+            const SurfaceSnapshot ps = snapshot(part, SnapshotCells::triangles);
+            ASSERT_GT(ps.x.size(), 0u);
+            ASSERT_GT(ps.border.x.size(), 0u);
+            const MeshCheck pm = check_triangles(ps, 2.0 * d);
+            expect_stored_sites_inside(ps, pm);
+            for (const auto& f : pm.by_position) EXPECT_TRUE(m.by_position.count(f)) << "a patch triangle not in the whole";
+        }
+    }
+}
+
+}  // namespace
+}  // namespace wearsim
