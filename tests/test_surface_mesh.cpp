@@ -102,11 +102,17 @@ MeshCheck check_triangles(const SurfaceSnapshot& s, double longest) {
 }
 
 // Every stored site is inside the surface: each of its edges is shared by two triangles (the
-// border closes the fan about it).
-void expect_stored_sites_inside(const SurfaceSnapshot& s, const MeshCheck& m) {
+// border closes the fan about it), but an edge of the hole about a sphere's pole (`hole`:
+// both its ends on a polar ring).
+template <class Hole>
+void expect_stored_sites_inside(const SurfaceSnapshot& s, const MeshCheck& m, Hole&& hole) {
     const auto n = static_cast<std::int64_t>(s.x.size());
     for (const auto& [e, uses] : m.edges)
-        if (e.first < n || e.second < n) EXPECT_EQ(uses, 2) << "edge " << e.first << "-" << e.second;
+        if ((e.first < n || e.second < n) && !(hole(e.first) && hole(e.second)))
+            EXPECT_EQ(uses, 2) << "edge " << e.first << "-" << e.second;
+}
+void expect_stored_sites_inside(const SurfaceSnapshot& s, const MeshCheck& m) {
+    expect_stored_sites_inside(s, m, [](std::int64_t) { return false; });
 }
 
 TEST(SurfaceMesh, FlatHasNoTriangles) {
@@ -119,13 +125,13 @@ TEST(SurfaceMesh, FlatHasNoTriangles) {
     EXPECT_TRUE(snap.border.x.empty());
 }
 
-// A band of the tube all around it (|y| < 3 d from its axis): the rolled-up triangular lattice,
+// A band of the tube all around it (|y| < 2.75 d: sites up to 2 d, or 2.5 d on odd rows): the rolled-up triangular lattice,
 // six triangles about every stored site, across the back of the tube too, the border only at the
 // band's two ends; and a patch's triangles those of the band there.
 TEST(SurfaceMesh, CylinderIsTheRolledUpLattice) {
     const double d = 0.6e-3, R = 5e-3;
     Surface s = curved_surface(SurfaceShape::cylinder, R, d);
-    store_within(s, {0.0, 0.0, -R}, std::sqrt(R * R + 9 * d * d));
+    store_within(s, {0.0, 0.0, -R}, std::sqrt(R * R + 2.75 * 2.75 * d * d));  // |y| < 2.75 d
     const SurfaceSnapshot snap = snapshot(s, SnapshotCells::triangles);
     const detail::CylinderLattice& g = *s.curved.cylinder;
     const MeshCheck m = check_triangles(snap, 1.01 * d);
@@ -199,7 +205,12 @@ TEST(SurfaceMesh, SphereStripsCloseAroundIt) {
             ASSERT_GT(ps.x.size(), 0u);
             ASSERT_GT(ps.border.x.size(), 0u);
             const MeshCheck pm = check_triangles(ps, 2.0 * d);
-            expect_stored_sites_inside(ps, pm);
+            const Points pp(ps);
+            expect_stored_sites_inside(ps, pm, [&](std::int64_t k) {
+                return std::abs(std::abs(pp.at[static_cast<std::size_t>(k)].x()) -
+                                R * std::sin(g.latitude(g.ring_hi()))) < 1e-12 * R;
+            });
+            EXPECT_GT(ps.x.size(), 10u);
             for (const auto& f : pm.by_position) EXPECT_TRUE(m.by_position.count(f)) << "a patch triangle not in the whole";
         }
     }
