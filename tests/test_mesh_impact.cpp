@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "paper_scenes.hpp"
+#include "stored_sites_checks.hpp"
 #include "temp_path.hpp"
 #include "wearsim/error.hpp"
 #include "wearsim/impact.hpp"
@@ -252,45 +253,7 @@ TEST(MeshImpact, BothLoopsAgreeToTheBit) {
     const auto ref = run(s, wearsim::StepLoop::reference);
     const auto fast = run(s, wearsim::StepLoop::neighbour_list);
     ASSERT_GT(ref.wear_volume, 0.0);
-    EXPECT_EQ(bits(fast.wear_volume), bits(ref.wear_volume));
-    EXPECT_EQ(bits(fast.wear_volume_normal), bits(ref.wear_volume_normal));
-    EXPECT_EQ(bits(fast.wear_volume_scratch), bits(ref.wear_volume_scratch));
-    EXPECT_EQ(bits(fast.cor), bits(ref.cor));
-    EXPECT_EQ(fast.steps, ref.steps);
-    for (int k = 0; k < 3; ++k) {
-        EXPECT_EQ(bits(fast.rebound_velocity[k]), bits(ref.rebound_velocity[k]));
-        EXPECT_EQ(bits(fast.rebound_angular_velocity[k]), bits(ref.rebound_angular_velocity[k]));
-    }
-    const double e0 = ref.energy_initial.total();
-    EXPECT_NEAR(fast.energy_balance_error, ref.energy_balance_error, 1e-12);
-    EXPECT_NEAR(fast.energy_final.wear, ref.energy_final.wear, 1e-12 * e0);
-    // every site stored up front, in site order, in both: the same surface to the bit
-    ASSERT_EQ(fast.surface.x.size(), ref.surface.x.size());
-    std::size_t moved = 0, same = 0;
-    for (std::size_t i = 0; i < ref.surface.x.size(); ++i) {
-        same += bits(fast.surface.x[i]) == bits(ref.surface.x[i]) &&
-                bits(fast.surface.y[i]) == bits(ref.surface.y[i]) &&
-                bits(fast.surface.z[i]) == bits(ref.surface.z[i]) &&
-                bits(fast.surface.displacement[i]) == bits(ref.surface.displacement[i]);
-        moved += ref.surface.displacement[i] > 0.0;
-    }
-    EXPECT_EQ(same, ref.surface.x.size());
-    EXPECT_GT(moved, 20u);
-    // the sum of a_i s_i over the snapshot is the run's WV (site order)
-    double wv = 0;
-    for (std::size_t i = 0; i < ref.surface.x.size(); ++i)
-        wv += ref.surface.area[i] * ref.surface.displacement[i];
-    EXPECT_EQ(bits(wv), bits(ref.wear_volume));
-    // and runs on one workspace (reset: the sites back where they started) are the first
-    wearsim::Workspace w;
-    for (const auto loop : {wearsim::StepLoop::neighbour_list, wearsim::StepLoop::reference,
-                            wearsim::StepLoop::neighbour_list}) {
-        Scene again = s;
-        again.execution.step_loop = loop;
-        const auto r = wearsim::run_impact(again, w);
-        EXPECT_EQ(bits(r.wear_volume), bits(ref.wear_volume));
-        EXPECT_EQ(bits(r.cor), bits(ref.cor));
-    }
+    wearsim_test::expect_loops_agree_on_stored_sites(s, ref, fast);
 }
 
 // ---- what is refused ------------------------------------------------------------------------------
