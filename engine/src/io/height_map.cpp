@@ -17,6 +17,7 @@
 
 #include "util/text.hpp"
 #include "wearsim/error.hpp"
+#include "util/files.hpp"
 
 namespace wearsim {
 namespace {
@@ -154,16 +155,10 @@ HeightGrid parse_height_map(std::string_view text, const std::string& file, doub
 
 HeightGrid read_height_map(const std::filesystem::path& file, double scale) {
     const std::string name = file.string();
-    std::error_code ec;
-    if (!std::filesystem::exists(file, ec)) throw map_error(name, "no such file");
-    if (std::filesystem::is_directory(file, ec)) throw map_error(name, "it is a directory");
-    errno = 0;
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw map_error(name, std::string("cannot read it: ") + std::strerror(errno));
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    if (in.bad()) throw map_error(name, std::string("cannot read it: ") + std::strerror(errno));
-    return parse_height_map(bytes.str(), name, scale);
+    const std::string bytes = detail::read_input_bytes(file, [&](const std::string& why) {
+        return map_error(name, why);
+    });
+    return parse_height_map(bytes, name, scale);
 }
 
 }  // namespace wearsim

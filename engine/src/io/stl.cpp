@@ -16,6 +16,7 @@
 
 #include "util/text.hpp"
 #include "wearsim/error.hpp"
+#include "util/files.hpp"
 
 namespace wearsim {
 namespace {
@@ -386,16 +387,10 @@ StlFile parse_stl(std::string_view bytes, const std::string& file, double scale)
 
 StlFile read_stl(const std::filesystem::path& file, double scale) {
     const std::string name = file.string();
-    std::error_code ec;
-    if (!std::filesystem::exists(file, ec)) throw mesh_error(name, "no such file");
-    if (std::filesystem::is_directory(file, ec)) throw mesh_error(name, "it is a directory");
-    errno = 0;
-    std::ifstream in(file, std::ios::binary);
-    if (!in) throw mesh_error(name, std::string("cannot read it: ") + std::strerror(errno));
-    std::ostringstream bytes;
-    bytes << in.rdbuf();
-    if (in.bad()) throw mesh_error(name, std::string("cannot read it: ") + std::strerror(errno));
-    return parse_stl(bytes.str(), name, scale);
+    const std::string bytes = detail::read_input_bytes(file, [&](const std::string& why) {
+        return mesh_error(name, why);
+    });
+    return parse_stl(bytes, name, scale);
 }
 
 }  // namespace wearsim

@@ -9,6 +9,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <sstream>
 #include <string>
 #include <system_error>
 
@@ -17,6 +18,23 @@
 namespace wearsim::detail {
 
 inline std::string system_reason() { return errno ? std::strerror(errno) : "unknown reason"; }
+
+// The bytes of an input file, read whole (an STL mesh, a height map). `fail(why)` makes the
+// exception thrown for a missing file, a directory or a failed read, so that each reader names
+// its own scene key and file.
+template <class Fail>
+std::string read_input_bytes(const std::filesystem::path& file, Fail&& fail) {
+    std::error_code ec;
+    if (!std::filesystem::exists(file, ec)) throw fail("no such file");
+    if (std::filesystem::is_directory(file, ec)) throw fail("it is a directory");
+    errno = 0;
+    std::ifstream in(file, std::ios::binary);
+    if (!in) throw fail(std::string("cannot read it: ") + std::strerror(errno));
+    std::ostringstream bytes;
+    bytes << in.rdbuf();
+    if (in.bad()) throw fail(std::string("cannot read it: ") + std::strerror(errno));
+    return bytes.str();
+}
 
 // `tmp` renamed to `file` (atomic on one file system), or IoError.
 inline void rename_into_place(const std::filesystem::path& tmp, const std::filesystem::path& file) {
