@@ -589,4 +589,22 @@ TEST(MeshSites, NormalsThatCancelAreRefused) {
     }
 }
 
+TEST(MeshSites, VertexSitesMustBeAboutTheSpacingApart) {
+    // A cube of side a, two facets per face: 12 edges of a and 6 diagonals of a sqrt(2), so the
+    // median edge is a; surface.spacing within a factor 2 of it passes, beyond it is refused.
+    const TriangleMesh m = read("cube_edges", ascii_stl(cube(1e-3, {0, 0, 0}))).mesh;
+    EXPECT_DOUBLE_EQ(wearsim::median_edge_length(m), 1e-3);
+    for (const double d : {0.5e-3, 1e-3, 2e-3})
+        EXPECT_NO_THROW(wearsim::check_vertex_spacing(m, d, "cube.stl")) << d;
+    for (const double d : {0.49e-3, 2.05e-3}) {
+        try {
+            wearsim::check_vertex_spacing(m, d, "cube.stl");
+            ADD_FAILURE() << "no InputError at " << d;
+        } catch (const wearsim::InputError& e) {
+            EXPECT_EQ(e.key(), "surface.spacing");
+            EXPECT_HAS(std::string(e.what()), "the median edge of \"cube.stl\" is 0.001 m");
+        }
+    }
+}
+
 }  // namespace

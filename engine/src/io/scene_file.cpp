@@ -1184,7 +1184,8 @@ detail::MeshTouch first_touch_of(const detail::MeshTarget& target, const Scene& 
 // A mesh target's or a height map's file and aim, checked when the scene is read, before any
 // output is written (the run reads the file again when it makes its surface, impact_run.hpp
 // make_mesh_surface): the STL as read_stl checks it (InputError naming surface.mesh and the line
-// or facet) and its vertex normals (surface.mesh_sites: a vertex whose facets cancel) or its
+// or facet) and its vertex sites (surface.spacing: their spacing; surface.mesh_sites: a vertex
+// whose facets cancel) or its
 // lattice sites (surface.spacing: none, or too many), or the
 // height map as read_height_map checks it (surface.height_map and the line) and its sites (at
 // least one, not too many); and the aim (mesh_target.hpp aimed_first_touch, the run's own test:
@@ -1196,10 +1197,12 @@ void check_mesh_target(const Scene& scene) {
     detail::MeshTarget target;
     if (spec.shape == SurfaceShape::mesh && spec.mesh) {
         target.mesh = read_stl(*spec.mesh, spec.mesh_scale).mesh;
-        if (spec.mesh_sites == MeshSiteRule::lattice)
+        if (spec.mesh_sites == MeshSiteRule::lattice) {
             (void)lattice_sites(target.mesh, spec.spacing, *spec.mesh);  // (surface.spacing)
-        else
+        } else {
+            check_vertex_spacing(target.mesh, spec.spacing, *spec.mesh);
             (void)vertex_normals_area_weighted(target.mesh);
+        }
     } else if (spec.shape == SurfaceShape::height_map && spec.height_map) {
         target = make_height_map_target(read_height_map(*spec.height_map, spec.height_map_scale),
                                         LatticeGeometry::of_spacing(spec.spacing),

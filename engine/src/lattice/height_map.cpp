@@ -87,7 +87,7 @@ std::size_t height_map_site_count(const HeightGrid& grid, const LatticeGeometry&
 void check_height_map_sites(const HeightGrid& grid, const LatticeGeometry& lattice,
                             const std::string& file) {
     const std::size_t n = height_map_site_count(grid, lattice);
-    if (n >= 1 && n <= kMaxHeightMapSites) return;
+    if (n >= 1 && n <= kMaxLatticeSites) return;
     const auto m = [](double v) { return detail::shortest_number(v) + " m"; };
     const std::string rectangle = "x in [" + m(grid.x.front()) + ", " + m(grid.x.back()) +
                                   "], y in [" + m(grid.y.front()) + ", " + m(grid.y.back()) + "]";

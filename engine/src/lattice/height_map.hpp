@@ -55,9 +55,9 @@ std::size_t height_map_site_count(const HeightGrid& grid, const LatticeGeometry&
 // Where height_map_sites puts the lattice's sites (I, J): its rows (MeshTarget::LatticeRows).
 detail::MeshTarget::LatticeRows height_map_rows(const HeightGrid& grid, const LatticeGeometry& lattice);
 
-// At least one site and at most kMaxHeightMapSites (about 2.5 GB of sites and surface arrays):
-// else an InputError naming surface.height_map and the file.
-inline constexpr std::size_t kMaxHeightMapSites = 10'000'000;
+// At least one site and at most kMaxLatticeSites (mesh_sites.hpp: the same cap as a mesh's laid
+// lattice, about 2.5 GB of sites and surface arrays): else an InputError naming
+// surface.height_map and the file.
 void check_height_map_sites(const HeightGrid& grid, const LatticeGeometry& lattice,
                             const std::string& file);
 

@@ -504,6 +504,36 @@ MeshSites vertex_sites(const TriangleMesh& mesh) {
     return s;
 }
 
+double median_edge_length(const TriangleMesh& mesh) {
+    std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+    edges.reserve(3 * mesh.facets.size());
+    for (const auto& f : mesh.facets)
+        for (int k = 0; k < 3; ++k)
+            edges.emplace_back(std::min(f[k], f[(k + 1) % 3]), std::max(f[k], f[(k + 1) % 3]));
+    std::sort(edges.begin(), edges.end());
+    edges.erase(std::unique(edges.begin(), edges.end()), edges.end());
+    if (edges.empty()) return 0.0;
+    std::vector<double> length(edges.size());
+    for (std::size_t e = 0; e < edges.size(); ++e)
+        length[e] = (mesh.vertices[edges[e].second] - mesh.vertices[edges[e].first]).norm();
+    const auto mid = length.begin() + static_cast<std::ptrdiff_t>(length.size() / 2);
+    std::nth_element(length.begin(), mid, length.end());
+    return *mid;
+}
+
+void check_vertex_spacing(const TriangleMesh& mesh, double spacing, const std::string& file) {
+    const double edge = median_edge_length(mesh);
+    if (edge <= kVertexSpacingTolerance * spacing && edge * kVertexSpacingTolerance >= spacing)
+        return;
+    const auto m = [](double v) { return detail::shortest_number(v) + " m"; };
+    throw InputError("surface.spacing", m(spacing),
+                     "with surface.mesh_sites = \"vertices\" the spacing of the mesh's vertices "
+                     "within a factor " + detail::shortest_number(kVertexSpacingTolerance) +
+                         " (the median edge of " + detail::quote(file) + " is " + m(edge) +
+                         "): give it, or surface.mesh_sites = \"lattice\" to lay sites at "
+                         "surface.spacing over the facets");
+}
+
 double mesh_area(const TriangleMesh& mesh) {
     double sum = 0;
     for (const Eigen::Vector3d& a : facet_area_vectors(mesh)) sum += a.norm();

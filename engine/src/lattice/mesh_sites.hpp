@@ -55,6 +55,18 @@ std::vector<double> vertex_areas_mixed_voronoi(const TriangleMesh& mesh);
 // The sites of surface.mesh_sites = "vertices": area-weighted normals, barycentric areas.
 MeshSites vertex_sites(const TriangleMesh& mesh);
 
+// The median length of the mesh's edges (each edge once) [m].
+double median_edge_length(const TriangleMesh& mesh);
+
+// With surface.mesh_sites = "vertices" the vertices are the sites, and surface.spacing must be
+// their spacing: a_s (the flow overlap, run.dt = "auto", the resolution estimate) comes from it.
+// A mesh whose median edge is more than kVertexSpacingTolerance times surface.spacing, or less
+// than its inverse, is an InputError naming surface.spacing (the mesh `file`): with vertices far
+// apart against d the particle meets a sparse layer of sites (it can pass between them) and the
+// wear law's areas are not the sites'; "lattice" lays sites at d over any facets.
+inline constexpr double kVertexSpacingTolerance = 2.0;
+void check_vertex_spacing(const TriangleMesh& mesh, double spacing, const std::string& file);
+
 // The sites of surface.mesh_sites = "lattice" (docs/shapes.md, "Sites laid over the facets"): the
 // flat's triangular lattice of spacing d laid over each panel, a set of edge-connected facets
 // within 1e-4 d of one plane (the plane of its largest facet): a plate split into any triangles

@@ -553,6 +553,8 @@ inline Surface make_mesh_surface(const Scene& scene) {
             LatticeGeometry::of_spacing(spec.spacing), *spec.height_map, cell_hint));
     } else {
         StlFile stl = read_stl(*spec.mesh, spec.mesh_scale);
+        if (spec.mesh_sites == MeshSiteRule::vertices)
+            check_vertex_spacing(stl.mesh, spec.spacing, *spec.mesh);
         MeshSites sites = spec.mesh_sites == MeshSiteRule::lattice
                               ? lattice_sites(stl.mesh, spec.spacing, *spec.mesh)
                               : vertex_sites(stl.mesh);
