@@ -207,6 +207,41 @@ TEST(ShapeImpact, LocalAngleOfAnOffCrestImpact) {
     }
 }
 
+// ---- the lattice rules --------------------------------------------------------------------------
+// surface.sphere_radius = "auto" and "limit" choose r_s and d from the particle's contact, which
+// on a shape of R much larger than the contact radius is the flat's: the same lattice as the
+// flat's rule, to the bit, and the flat's result to the flat limit's error. At R = 100 R_p a
+// fixed lattice gives the flat's WV within 0.2 % (the lattice's noise, the convex deficit
+// -0.05 % / -0.09 %: above); "auto" measured -0.23 % / -0.27 % (cylinder / sphere), checked at
+// 1 %. The limit's rungs amplify that noise (Richardson): the shape's limit must lie within
+// the two limits' stated uncertainties of the flat's (measured -0.32 % / -0.92 % against
+// +-1.5 % and +-1.4 %).
+TEST(ShapeImpact, LatticeRulesGiveTheFlatsLatticeAndResult) {
+    const double Rp = 0.01;
+    Scene automatic = flat();
+    automatic.surface.sphere_radius_auto = true;
+    Scene limit = flat();
+    limit.surface.sphere_radius_limit = true;
+    const wearsim::ImpactResult flat_auto = run(automatic), flat_limit = run(limit);
+    ASSERT_TRUE(flat_limit.resolution.limit);
+    for (const SurfaceShape shape : {SurfaceShape::cylinder, SurfaceShape::sphere}) {
+        SCOPED_TRACE(name(shape));
+        for (Scene* s : {&automatic, &limit}) {
+            s->surface.shape = shape;
+            s->surface.radius = 100 * Rp;
+        }
+        const wearsim::ImpactResult a = run(automatic), l = run(limit);
+        EXPECT_EQ(bits(a.resolution.sphere_radius), bits(flat_auto.resolution.sphere_radius));
+        EXPECT_EQ(bits(a.resolution.spacing), bits(flat_auto.resolution.spacing));
+        EXPECT_NEAR(a.wear_volume, flat_auto.wear_volume, 0.01 * flat_auto.wear_volume);
+        ASSERT_TRUE(l.resolution.limit);
+        EXPECT_EQ(bits(l.resolution.sphere_radius), bits(flat_limit.resolution.sphere_radius));
+        EXPECT_NEAR(l.wear_volume, flat_limit.wear_volume,
+                    l.resolution.limit->uncertainty + flat_limit.resolution.limit->uncertainty);
+        EXPECT_NE(bits(l.wear_volume), bits(flat_limit.wear_volume));  // (the shape's own run)
+    }
+}
+
 // ---- what is refused ------------------------------------------------------------------------------
 TEST(ShapeImpact, UnsupportedProtocolsAreRefusedNamingTheShape) {
     const auto key_of = [](const Scene& s) {

@@ -1191,7 +1191,9 @@ detail::MeshTouch first_touch_of(const detail::MeshTarget& target, const Scene& 
 // least one, not too many); and the aim (mesh_target.hpp aimed_first_touch, the run's own test:
 // impact.aim when it is off a height map's rectangle or its line of flight misses the sites; a
 // stream's drawn aims, check_stream_aims).
-void check_mesh_target(const Scene& scene) {
+void check_mesh_target(const Scene& input) {
+    // (surface.sphere_radius = "auto" / "limit": the lattice the run lays, the finest rung's)
+    const Scene scene = resolve_lattice(input);
     const SurfaceSpec& spec = scene.surface;
     const double reach = scene.projectile.radius + spec.sphere_radius;
     detail::MeshTarget target;

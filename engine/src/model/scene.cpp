@@ -341,9 +341,17 @@ static void validate_shape(const Scene& scene) {
         break;
     }
     if (scene.projectile.shape != "sphere") unsupported("with a clump projectile (projectile.shape)");
-    if (s.sphere_radius_auto || s.sphere_radius_limit)
-        unsupported(std::string("with surface.sphere_radius = \"") +
-                    (s.sphere_radius_auto ? "auto" : "limit") + "\" (give a radius and spacing)");
+    // The lattice rules (surface.sphere_radius = "auto" / "limit") choose r_s and d from the
+    // contact, which on a shape of radius R much larger than the contact radius is the flat's:
+    // on every shape that lays its sites at d; a mesh's vertices are its sites at the file's
+    // spacing (check_vertex_spacing).
+    if ((s.sphere_radius_auto || s.sphere_radius_limit) && mesh &&
+        s.mesh_sites == MeshSiteRule::vertices)
+        throw InputError("surface.sphere_radius",
+                         s.sphere_radius_auto ? "auto" : "limit",
+                         "a length with surface.mesh_sites = \"vertices\" (the mesh's vertices are "
+                         "its sites, at the file's spacing: give their radius and spacing, or "
+                         "surface.mesh_sites = \"lattice\" to lay the lattice the rule chooses)");
     if (s.rows || s.columns)
         unsupported("with surface.rows and surface.columns (a curved target is implicit and "
                     "unbounded like the flat without them)");
