@@ -2,13 +2,16 @@
 // ASCII STL meshes of the model's own lattices, for the tests of mesh targets (the C++ twin of
 // tools/mesh_stl.py: the engine's site arithmetic in double precision, written with the
 // shortest round-trip digits, so the same bits): a plate whose vertices are the flat lattice's
-// sites, and the lattice's rows through any site function, triangulated as the triangular lattice.
+// sites, a patch of a cylinder whose vertices are the analytic cylinder's sites, and the
+// lattice's rows through any site function, triangulated as the triangular lattice.
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <numbers>
 #include <string>
 #include <utility>
 
@@ -65,6 +68,27 @@ inline std::string plate_stl(double d, long rows, long columns) {
     return lattice_stl([&](long I, long J) { return P{static_cast<double>(I) * pitch, site_y(I, J, d), 0.0}; },
                        [](const P&) { return P{0.0, 0.0, 1.0}; }, -(rows / 2), rows, columns);
 }
+
+// The analytic cylinder's sites (CylinderLattice: N rows, row I at theta = 2 pi I / N; the axis
+// along y at depth R), and an open patch of them, rows i0 .. i0 + rows - 1 about the crest.
+struct Tube {
+    double R, d;
+    long N;
+    double step;
+    Tube(double radius, double spacing) : R(radius), d(spacing) {
+        const double around = 2.0 * std::numbers::pi * R / (d * std::sqrt(3.0) / 2.0);
+        N = std::max<long>(2, 2 * std::llround(around / 2.0));
+        step = 2.0 * std::numbers::pi / static_cast<double>(N);
+    }
+    P site(long I, long J) const {
+        const double t = static_cast<double>(I) * step, s = std::sin(t), c = std::cos(t);
+        return {R * s, site_y(I, J, d), R * c - R};
+    }
+    std::string stl(long i0, long rows, long columns) const {
+        return lattice_stl([&](long I, long J) { return site(I, J); },
+                           [&](const P& x) { return P{x[0], 0.0, x[2] + R}; }, i0, rows, columns);
+    }
+};
 
 // The text in a file of the test's own (temp_path.hpp).
 inline std::filesystem::path write(const std::string& stem, const std::string& text) {

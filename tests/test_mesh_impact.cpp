@@ -35,30 +35,10 @@ using wearsim_test::P;
 using wearsim_test::lattice_stl;
 using wearsim_test::plate_stl;
 using wearsim_test::site_y;
+using wearsim_test::Tube;
 using wearsim_test::write;
 
 std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
-
-// The analytic cylinder's sites (CylinderLattice: N rows, row I at theta = 2 pi I / N).
-struct Tube {
-    double R, d;
-    long N;
-    double step;
-    Tube(double radius, double spacing) : R(radius), d(spacing) {
-        const double around = 2.0 * std::numbers::pi * R / (d * std::sqrt(3.0) / 2.0);
-        N = std::max<long>(2, 2 * std::llround(around / 2.0));
-        step = 2.0 * std::numbers::pi / static_cast<double>(N);
-    }
-    P site(long I, long J) const {
-        const double t = static_cast<double>(I) * step, s = std::sin(t), c = std::cos(t);
-        return {R * s, site_y(I, J, d), R * c - R};
-    }
-    std::string stl(long i0, long rows, long columns) const {
-        return lattice_stl([&](long I, long J) { return site(I, J); },
-                           [&](const P& x) { return P{x[0], 0.0, x[2] + R}; }, i0, rows, columns);
-    }
-};
-
 
 Scene fig4(double angle_deg = 90.0) {
     Scene s = wearsim::test::fig4_normal();

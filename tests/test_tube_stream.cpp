@@ -17,6 +17,7 @@
 #include "wearsim/impact.hpp"
 #include "wearsim/kernels/erosion_laws.hpp"
 #include "wearsim/stream.hpp"
+#include "lattice_stl.hpp"
 #include "stored_sites_checks.hpp"
 #include "stream_resume.hpp"
 
@@ -216,6 +217,52 @@ TEST(TubeStream, WearAroundTheTubeAndLawsAtTheLocalAngle) {
         EXPECT_EQ(row.finnie_volume, wearsim::kernels::finnie_volume(
                                          row.mass, row.speed, row.local_angle_deg * deg, 1.7e9));
     }
+}
+
+// The tube in cross-flow as an STL mesh (issue 27: "the same on an STL tube within 2 % of the
+// analytic"): an open patch of the analytic tube's sites (131 rows, +-97 deg about the crest, and
+// 25 columns, +-7.5 mm along the axis: every site an impact of the 6 mm band can reach) as a
+// mesh whose vertices are the sites, under the same stream (a mesh's stream takes the flat's
+// aims and direction, the tube's the same draws). The sites are the same points; their normals
+// (area-weighted over the facets) and areas (barycentric) differ from the exact ones by the
+// facets' error, (d/R)^2 = 9e-4: the first impact's wear by 8e-4 of the mean, later ones by up to
+// 0.37 % (the worn surfaces carry it on). Measured (these 100 impacts): the total within 6e-5 of
+// the analytic, each 15 deg band of |phi| of the sites' displaced volume within 3.4e-4; checked
+// at 0.5 % and, for the bands of over 4 % of the wear, 1 % (the issue asks for 2 %).
+TEST(TubeStream, AnStlTubeOfTheSitesGivesTheAnalyticStream) {
+    const Scene analytic = tube_stream(100);
+    Scene mesh = analytic;
+    mesh.surface.shape = wearsim::SurfaceShape::mesh;
+    mesh.surface.radius.reset();
+    const wearsim_test::Tube tube(kR, analytic.surface.spacing);
+    mesh.surface.mesh = wearsim_test::write("stl_tube.stl", tube.stl(-65, 131, 25)).string();
+    const StreamResult a = run(analytic), m = run(mesh);
+    ASSERT_EQ(a.impacts.size(), m.impacts.size());
+    for (std::size_t k = 0; k < a.impacts.size(); ++k) {  // the same draws
+        EXPECT_EQ(a.impacts[k].aim_x, m.impacts[k].aim_x);
+        EXPECT_EQ(a.impacts[k].speed, m.impacts[k].speed);
+    }
+    EXPECT_NEAR(m.summary.wear_volume, a.summary.wear_volume, 5e-3 * a.summary.wear_volume);
+    const auto bands = [](const wearsim::SurfaceSnapshot& s) {
+        std::array<double, 7> v{};
+        for (std::size_t i = 0; i < s.x.size(); ++i) {
+            const double phi = std::abs(std::atan2(s.nx[i], s.nz[i])) * 180.0 / std::numbers::pi;
+            v[std::min<std::size_t>(6, static_cast<std::size_t>(phi / 15.0))] +=
+                s.area[i] * s.displacement[i];
+        }
+        return v;
+    };
+    const auto ba = bands(a.surface), bm = bands(m.surface);
+    double total = 0;
+    for (const double v : ba) total += v;
+    EXPECT_NEAR(total, a.summary.wear_volume, 1e-9 * total);  // (the bands hold all the wear)
+    int checked = 0;
+    for (std::size_t k = 0; k < ba.size(); ++k) {
+        if (ba[k] < 0.04 * total) continue;
+        ++checked;
+        EXPECT_NEAR(bm[k], ba[k], 1e-2 * ba[k]) << "band " << 15 * k << " deg";
+    }
+    EXPECT_GE(checked, 4);  // (the 0-75 deg bands: 37, 21, 15, 21, 6 % of the wear)
 }
 
 // The keys a tube stream refuses, each naming its key.
