@@ -57,7 +57,7 @@ set(WEARSIM_UNIT_TESTS Kernels Simd Lattice GridVsBruteForce HertzClosedForm tex
 set(WEARSIM_VALIDATION_TESTS LammpsAnchor LammpsClump ScratchAnchor ScratchLoads Fig4Ratio
   Fig5Oblique sweep_paper_claims StabilityMatrix SampledStabilityMatrix
   AutoStepOnTheStabilityMatrix ResolutionLadder ResolutionLimitLadder AutoTimeStep
-  HalfSpaceImpact.ElasticPlasticImpactAgainstThornton)
+  HalfSpaceImpact.ElasticPlasticImpactAgainstThornton AdaptiveDtOnShapes)
 # Of those, run as integration: the one matrix case that stops with the passed-through guard
 # (on the lattice) and the half-space's depth guard, which no other test reaches (milliseconds).
 set(WEARSIM_VALIDATION_EXCEPT */StabilityMatrix.*/V_1000_E_1GPa)

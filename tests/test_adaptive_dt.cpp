@@ -289,6 +289,68 @@ INSTANTIATE_TEST_SUITE_P(
                       AccuracyCase{"dimer_60deg_spinning", spinning_dimer()}),
     [](const auto& info) { return std::string(info.param.name); });
 
+// On a shape (docs/shapes.md): the state in the nominal contact's frame, its normal n the
+// kernel's vertical (impact_run.hpp); the bounds, as dt = "auto", the scene's (its angle). Fig. 4
+// (R_p = 1 cm, the paper's lattice) falling vertically onto a cylinder of R = 1 m at b = 0.5 m
+// (local angle 60.3 deg: a lateral flow in the tangent plane, which the global frame's
+// horizontal speed of 0 misses) and onto a sphere of R = 0.5 m off its pole at (0.15, 0.1) m
+// (local angle 70 deg, the tangent off both axes), and at 30 deg head-on onto the cylinder's
+// flank (phi = -60 deg, local angle 90 deg, the line through the axis): there the contact's flow
+// speed is V, the scene's first-contact w_0 = 0.56 V, so the first contact's step is that much
+// shorter than "auto"'s (the global frame, V / 2 down, took auto's step: a.dt = auto's, and
+// erred by -9.8e-4 against the local frame's -6.1e-4; measured with the frame switched off).
+// Measured: -4.5e-4 (auto -2.9e-4) in 2.0x fewer steps; -5.3e-4 (auto -3.4e-4) in 1.9x fewer;
+// -6.1e-4 (auto -5.1e-4) in 1.09x fewer. The flat's bound, 1.5 tol against the ladder's limit,
+// in fewer steps than auto. About 5 s each (the curved loops are scalar and the ladder's
+// dt / 16 is most of it): validation.
+struct ShapeCase {
+    const char* name;
+    Scene scene;
+    bool head_on = false;
+};
+void PrintTo(const ShapeCase& c, std::ostream* os) { *os << c.name; }
+class AdaptiveDtOnShapes : public ::testing::TestWithParam<ShapeCase> {};
+
+TEST_P(AdaptiveDtOnShapes, WearVolumeWithinTheToleranceOfTheLadderLimitInFewerSteps) {
+    const Scene& s = GetParam().scene;
+    const double limit = ladder_limit(s);
+    const auto a = run(adaptive(s));
+    const auto fixed = run(with_auto(s));
+    std::printf("%-24s limit %.9g  auto %.9g (%+.1e, %lld steps)  adaptive %.9g (%+.1e, %lld "
+                "steps, shortest %.3g of auto's)\n",
+                GetParam().name, limit, fixed.wear_volume, fixed.wear_volume / limit - 1,
+                static_cast<long long>(fixed.steps), a.wear_volume, a.wear_volume / limit - 1,
+                static_cast<long long>(a.steps), a.dt / fixed.dt);
+    EXPECT_NEAR(a.wear_volume / limit - 1.0, 0.0, 1.5 * s.run.tolerance);
+    EXPECT_LT(a.steps, fixed.steps);
+    EXPECT_NEAR(a.cor, fixed.cor, 1e-3);
+    if (GetParam().head_on) EXPECT_LT(a.dt, 0.8 * fixed.dt);  // (measured 0.557)
+}
+
+Scene on_shape(wearsim::SurfaceShape shape, double R, double aim_x, double aim_y) {
+    Scene s = wearsim::test::fig4_normal();
+    s.surface.rows.reset();
+    s.surface.columns.reset();
+    s.surface.shape = shape;
+    s.surface.radius = R;
+    s.impact.aim = {aim_x, aim_y};
+    return s;
+}
+Scene flank_head_on() {
+    Scene s = on_shape(wearsim::SurfaceShape::cylinder, 1.0, 0.0, 0.0);
+    s.impact.angle = 30 * wearsim::test::kDeg;
+    const double reach = s.projectile.radius + s.surface.sphere_radius;
+    s.impact.aim = {-(1.0 + reach) / std::tan(s.impact.angle), 0.0};
+    return s;
+}
+INSTANTIATE_TEST_SUITE_P(
+    Shapes, AdaptiveDtOnShapes,
+    ::testing::Values(
+        ShapeCase{"cylinder_b0_5", on_shape(wearsim::SurfaceShape::cylinder, 1.0, 0.5, 0.0)},
+        ShapeCase{"sphere_off_pole", on_shape(wearsim::SurfaceShape::sphere, 0.5, 0.15, 0.1)},
+        ShapeCase{"cylinder_flank_head_on", flank_head_on(), true}),
+    [](const auto& info) { return std::string(info.param.name); });
+
 // ---- determinism ------------------------------------------------------------------------------
 
 std::uint64_t bits(double v) { return std::bit_cast<std::uint64_t>(v); }
@@ -445,6 +507,7 @@ TEST(AdaptiveDt, RefusedWhereItIsNotBuilt) {
     stream.surface.columns.reset();
     EXPECT_NO_THROW(wearsim::validate(stream));  // (tests/test_stream.cpp, "AdaptiveDt")
     EXPECT_NO_THROW(wearsim::validate(adaptive(wearsim::test::fig5_oblique(45))));
+    EXPECT_NO_THROW(wearsim::validate(adaptive(flank_head_on())));  // (AdaptiveDtOnShapes)
 }
 
 }  // namespace

@@ -236,10 +236,10 @@ TEST(MeshImpact, BadKeysAndFilesAreRefusedNamingTheKey) {
     patch.surface.rows = 21;
     patch.surface.columns = 21;
     EXPECT_EQ(key_of_validate(patch), "surface.shape");
-    Scene adaptive = s;
+    Scene adaptive = s;  // (runs on every shape: tests/test_adaptive_dt.cpp AdaptiveDtOnShapes)
     adaptive.run.dt.reset();
     adaptive.run.dt_adaptive = true;
-    EXPECT_EQ(key_of_validate(adaptive), "surface.shape");
+    EXPECT_EQ(key_of_validate(adaptive), "(accepted)");
     // at run time: the file's problems name surface.mesh and the facet; a missed mesh the aim
     Scene missing = on_mesh(wearsim_test::temp_path("none.stl"));
     EXPECT_NE(message_of_run(missing).find("surface.mesh"), std::string::npos);

@@ -358,7 +358,8 @@ static void validate_shape(const Scene& scene) {
     if (scene.model.elasticity != SurfaceElasticity::none)
         unsupported("with surface.elasticity = \"half_space\"");
     if (scene.model.build_up != BuildUp::none) unsupported("with wear.build_up");
-    if (!scene.run.dt && scene.run.dt_adaptive) unsupported("with run.dt = \"adaptive\"");
+    // (run.dt = "adaptive" on a shape: the sphere's rule in the nominal contact's frame,
+    // impact_run.hpp integrate)
     // A mesh's or height map's geometry is its file's: the aim is checked when the scene is read
     // and when the run has read the file (mesh_target.hpp aimed_first_touch: an aim off a height
     // map, or whose line misses every site, is refused naming impact.aim; a stream's drawn aims,

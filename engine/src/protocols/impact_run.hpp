@@ -183,12 +183,28 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
     // The adaptive step from the state at the end of a step (or at t = 0: free flight): a pure
     // function of the particle, the step's contact counts and stiffness, and whether the impact
     // has touched yet, so both loops, any thread and a resumed run choose the same steps.
+    // On a shape the kernel's vertical and horizontal are the nominal contact's normal n and its
+    // tangent plane (the flow rule's frame at each site is within a / R of it: docs/shapes.md),
+    // and the gap is the centre's height above its first-touch position along n, less the
+    // largest displacement of a site (CurvedSites::sink): the time to that position along the
+    // straight line of flight is gap / (-V . n), as the flat's to the sphere tops.
     const auto next_dt = [&](const StepSums& sums, bool touched_yet) {
         kernels::AdaptiveStepState a;
-        a.vz = p.v.z();
-        a.vh = std::sqrt(p.v.x() * p.v.x() + p.v.y() * p.v.y());
+        if (shape_impact) {
+            const std::array<double, 3>& n = shape_impact->normal;
+            const std::array<double, 3>& c = shape_impact->contact_point;
+            const double vn = p.v.x() * n[0] + p.v.y() * n[1] + p.v.z() * n[2];
+            const Vec3 vt = p.v - vn * Vec3(n[0], n[1], n[2]);
+            a.vz = vn;
+            a.vh = vt.norm();
+            a.gap = (p.x.x() - c[0]) * n[0] + (p.x.y() - c[1]) * n[1] + (p.x.z() - c[2]) * n[2] -
+                    reach - surface.curved.sink;
+        } else {
+            a.vz = p.v.z();
+            a.vh = std::sqrt(p.v.x() * p.v.x() + p.v.y() * p.v.y());
+            a.gap = p.x.z() - reach - surface.top;
+        }
         a.omega = std::sqrt(sums.stiffness / p.mass);
-        a.gap = p.x.z() - reach - surface.top;
         a.before_first_contact = !touched_yet;
         a.contacts = sums.contacts;
         a.flowing_vertical = sums.flowing_vertical;
