@@ -30,6 +30,7 @@ add_executable(wearsim_tests
   test_rigid_body.cpp
   test_clump.cpp
   test_build_up.cpp
+  test_shape_build_up.cpp
   test_erosion_laws.cpp
   test_adaptive_dt.cpp
   test_stl.cpp

@@ -384,6 +384,15 @@ double wear_volume(const Surface& surface, std::span<const std::int32_t> changed
 DisplacedVolumes displaced_volumes(const Surface& surface, std::span<const std::int32_t> changed) {
     const auto& a = surface.spheres;
     double below = 0.0, above = 0.0, highest = 0.0;
+    if (surface.curved.curved()) {  // a_i^0 s_i, s_i = wear_normal + wear_scratch (< 0: risen)
+        for (const std::int32_t i : changed) {
+            const double s = a.wear_normal[i] + a.wear_scratch[i];
+            if (s > 0.0) below += surface.curved.area[i] * s;
+            else above -= surface.curved.area[i] * s;
+            highest = std::max(highest, -s);
+        }
+        return {below, above, highest};
+    }
     for (const std::int32_t i : changed) {
         const double dz = a.z0[i] - a.z[i];
         if (dz > 0.0) below += dz;

@@ -412,7 +412,8 @@ double wear_volume(const Surface& surface, std::span<const std::int32_t> changed
 
 // The volumes below and above the start heights, a_s sum_i max(z0 - z_i, 0) and
 // a_s sum_i max(z_i - z0, 0) (wear.build_up: displaced and piled; displaced - piled is the
-// volume removed), and the highest pile, over `changed` as wear_volume's, in their order.
+// volume removed), and the highest pile, over `changed` as wear_volume's, in their order. On a
+// curved target the same of the depths s_i along -n_i, weighted by the areas a_i^0.
 struct DisplacedVolumes {
     double displaced = 0, piled = 0;  // [m^3]
     double highest = 0;               // max_i (z_i - z0), 0 if nothing stands above [m]

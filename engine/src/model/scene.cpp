@@ -349,7 +349,6 @@ static void validate_shape(const Scene& scene) {
                     "unbounded like the flat without them)");
     if (scene.model.elasticity != SurfaceElasticity::none)
         unsupported("with surface.elasticity = \"half_space\"");
-    if (scene.model.build_up != BuildUp::none) unsupported("with wear.build_up");
     if (!scene.run.dt && scene.run.dt_adaptive) unsupported("with run.dt = \"adaptive\"");
     // A mesh's or height map's geometry is its file's: the aim is checked when the scene is read
     // and when the run has read the file (mesh_target.hpp aimed_first_touch: an aim off a height

@@ -753,6 +753,7 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
             }
             double sum = 0;
             double tube_normal = 0, tube_scratch = 0;  // on a tube: sum a_i^0 ds of each part
+            double below = 0, above = 0;  // build-up: the changes below and above the start
             if (shaped) {
                 // sum a_i^0 (s_after - s_before): the first impact's is the single impact's
                 // wear volume bit for bit (s_before = 0, the same sites in site order)
@@ -763,14 +764,19 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
                                       (depth_normal[i] + depth_scratch[i]));
                     tube_normal += area[i] * (w.normal_after[e] - depth_normal[i]);
                     tube_scratch += area[i] * (w.scratch_after[e] - depth_scratch[i]);
+                    if (build_up) {  // (s_i < 0: risen above the start, wear.build_up)
+                        const double before = depth_normal[i] + depth_scratch[i],
+                                     after = w.normal_after[e] + w.scratch_after[e];
+                        below += area[i] * (std::max(after, 0.0) - std::max(before, 0.0));
+                        above += area[i] * (std::max(-after, 0.0) - std::max(-before, 0.0));
+                    }
                     depth_normal[i] = w.normal_after[e];
                     depth_scratch[i] = w.scratch_after[e];
                 }
             } else {
                 for (std::size_t e = 0; e < w.changed.size(); ++e) sum += z[w.changed[e]] - w.z_after[e];
             }
-            double below = 0, above = 0;  // build-up: the changes below and above z0
-            if (build_up)
+            if (build_up && !shaped)
                 for (std::size_t e = 0; e < w.changed.size(); ++e) {
                     const std::int32_t i = w.changed[e];
                     const double before = a.z0[i] - z[i], after = a.z0[i] - w.z_after[e];
@@ -839,8 +845,8 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
             row.steps = r.steps;
             row.under_resolved = r.resolution.under_resolved;
             if (build_up) {
-                row.displaced_volume = surface.area_per_sphere * below;
-                row.piled_volume = surface.area_per_sphere * above;
+                row.displaced_volume = shaped ? below : surface.area_per_sphere * below;
+                row.piled_volume = shaped ? above : surface.area_per_sphere * above;
                 row.removed_volume = r.build_up ? r.build_up->removed : 0.0;
                 row.removed_in_area = r.build_up ? r.build_up->removed_in_area : 0.0;
             }

@@ -121,7 +121,9 @@ StreamCheckpoint load_stream_checkpoint(const std::vector<std::uint8_t>& bytes, 
     SavedState state;
     state.bytes = get_bytes(r);
     const bool curved = surface.curved.curved();
-    if (scene.model.build_up != BuildUp::none && !curved && r.remaining() == 8 * c.rows.size())
+    // (a shape's image has its block after them: an image with build-up on a shape always has
+    // them, no earlier engine ran one)
+    if (scene.model.build_up != BuildUp::none && (curved || r.remaining() == 8 * c.rows.size()))
         for (StreamImpact& row : c.rows) row.removed_in_area = r.get<double>();
     if (!curved && !r.at_end()) Reader::fail("it has bytes after its end");
     RunState run;

@@ -25,6 +25,8 @@
 #include <limits>
 #include <numbers>
 #include <vector>
+#include <cstdio>
+#include <cstdlib>
 
 #include "lattice/neighbour_list.hpp"
 #include "lattice/surface.hpp"
@@ -87,6 +89,7 @@ inline void record_pile(RunState& st, const BuildUpRule& rule, double px, double
     const auto e = pile_direction(ws.ex, ws.ey);
     st.pile = PendingPile{cx, cy, a * a, e[0], e[1], rule.area_per_sphere * sum_normal,
                           rule.area_per_sphere * sum_scratch};
+    if (std::getenv("DBGPILE")) std::fprintf(stderr, "F %ld %g %g %g %g %g\n", (long)st.step, cx, cy, a, st.pile.volume_all, st.pile.volume_ahead);
 }
 
 // Step 5 of a clump (RigidClump): its spheres in contact as one contact region. The centre c is
@@ -399,6 +402,270 @@ struct ListSites {
         L.touch(sites.sphere[e]);
         const double dx = sites.x[e] - L.centre.x(), dy = sites.y[e] - L.centre.y(),
                      dz = z - L.centre.z();
+        if (dx * dx + dy * dy + dz * dz < L.radius * L.radius) L.built = false;
+    }
+};
+
+
+// ---- a curved target (surface.shape != "flat"; docs/shapes.md, "Build-up and removal on a
+// shape") ----
+// The flat's rule in the tangent plane of the contact's centre site: the ring a < rho < max(2 a,
+// a + 2 d) about c, rho a site's undisturbed centre's distance from c in the tangent plane of
+// n_c (sites on the far side, n_i . n_c <= 0, left out); the rise h = V / sum a_i^0 over the
+// ring's sites (theirs differ in area), ahead by the tangential velocity; a site rises along
+// its own +n_i (its depth s_i = wear_normal + wear_scratch falls by h, the rise counted in
+// wear_normal); removal takes what stands above the start, s_i < 0, back to s_i = 0. There is
+// no ledger: every step's rises go to every ring site at once (a few hundred sites a step).
+
+// Stored curved site i's undisturbed frame: its centre x0_i on the shape, normal, area.
+inline SiteFrame undisturbed_site(const Surface& surface, std::int32_t i) {
+    const CurvedSites& c = surface.curved;
+    if (c.mesh) {
+        const auto k = static_cast<std::size_t>(i);  // (a mesh's slot i is its site i)
+        return {c.mesh->sites.position[k], c.mesh->sites.normal[k], c.area[k]};
+    }
+    const std::int64_t key = surface.spheres.site[static_cast<std::size_t>(i)];
+    return c.cylinder ? c.cylinder->site(site_row(key), site_column(key))
+                      : c.sphere->site(site_row(key), site_column(key));
+}
+
+// Step 5 on a curved target: the ring's plane, the tangent plane of the contact site k whose
+// undisturbed centre x0_k is nearest the particle's centre p in its own tangent plane (the site
+// under the particle; ties: the lowest site), its normal n_c = n_k; its centre c, the foot of p
+// on that plane (on the flat: the particle's horizontal position, as the flat's ring before its
+// d/4 grid); the inner radius a, the largest distance of a contact's undisturbed centre from c in
+// that plane, rounded up to d/8 (at least d/8); e the unit tangential velocity. contacts(f):
+// f(slot) for each contact of the step, in any order (the same set in both drivers);
+// volume_all = sum a_i^0 dz iV, volume_ahead = sum a_i^0 dz_x iL. (The site nearest p in space
+// is no centre: in a plastic crater every contact is about R_p + r_s - delta from p.)
+template <class Contacts>
+void record_curved_pile(RunState& st, const BuildUpRule& rule, const Surface& surface,
+                        const Vec3& p, const Vec3& v, Contacts&& contacts, double volume_all,
+                        double volume_ahead) {
+    thread_local std::vector<SiteFrame> frames;
+    thread_local std::vector<std::int32_t> slots;
+    frames.clear(), slots.clear();
+    contacts([&](std::int32_t i) {
+        slots.push_back(i);
+        frames.push_back(undisturbed_site(surface, i));
+    });
+    const std::vector<std::int64_t>& key = surface.spheres.site;
+    std::size_t best = frames.size();
+    double best2 = std::numeric_limits<double>::infinity();
+    for (std::size_t m = 0; m < frames.size(); ++m) {
+        const Vec3 d = p - frames[m].centre;
+        const double dn = d.dot(frames[m].normal), t2 = d.squaredNorm() - dn * dn;
+        if (t2 < best2 || (t2 == best2 && key[slots[m]] < key[slots[best]])) best2 = t2, best = m;
+    }
+    if (best == frames.size()) return;
+    const Vec3 n = frames[best].normal;
+    const Vec3 c = p - (p - frames[best].centre).dot(n) * n;
+    double far2 = 0.0;
+    for (const SiteFrame& f : frames) {
+        const Vec3 d = f.centre - c;
+        const double dn = d.dot(n);
+        far2 = std::max(far2, d.squaredNorm() - dn * dn);
+    }
+    const double step = 0.125 * rule.spacing;
+    const double a = std::max(step, std::ceil(std::sqrt(far2) / step) * step);
+    const Vec3 vt = v - v.dot(n) * n;
+    const double speed = vt.norm();
+    const Vec3 e = speed > 0.0 ? Vec3(vt / speed) : Vec3::Zero();
+    st.pile = PendingPile{c.x(), c.y(), a * a, e.x(), e.y(), volume_all,
+                          volume_ahead, c.z(), n.x(), n.y(), n.z(), e.z()};
+    if (std::getenv("DBGPILE")) std::fprintf(stderr, "C %ld %g %g %g %g %g\n", (long)st.step, c.x(), c.y(), a, volume_all, volume_ahead);
+}
+
+// The sites a curved run's rings can reach (every site whose undisturbed centre is within
+// `radius` of a centre, in site order, stored now; made again, 1.25 times as wide as the ring,
+// when a ring outgrows them), with their undisturbed frames and (the fast driver) their slots in
+// the working set; and of those the ring's own (index e, or ~e ahead) with their areas' sums.
+struct CurvedRingSites {
+    Vec3 centre = Vec3::Zero();
+    double radius = 0;
+    std::vector<std::int32_t> sphere;  // surface index
+    std::vector<Vec3> x0, n;           // undisturbed centre, normal
+    std::vector<double> area;          // a_i^0
+    std::vector<std::int32_t> slot;    // working-set slot, -1 if not in the list
+    std::int64_t mapped_at = -1;
+    PendingPile ring{};  // whose sites `members` lists (its centre, normal, radii, direction)
+    bool listed = false;
+    std::vector<std::int32_t> members;
+    double area_all = 0, area_ahead = 0;
+
+    void make(Surface& surface, const Vec3& c, double r) {
+        centre = c, radius = r;
+        sphere.clear(), x0.clear(), n.clear(), area.clear();
+        const CurvedSites& cs = surface.curved;
+        const auto add = [&](std::int32_t i, const SiteFrame& f) {
+            sphere.push_back(i), x0.push_back(f.centre), n.push_back(f.normal);
+            area.push_back(f.area);
+        };
+        if (cs.mesh) {
+            std::vector<std::int32_t> near;
+            cs.mesh->for_each_candidate(c, r, [&](std::int32_t i) {
+                if ((cs.mesh->sites.position[static_cast<std::size_t>(i)] - c).squaredNorm() < r * r)
+                    near.push_back(i);
+            });
+            std::sort(near.begin(), near.end());  // (slot i is site i: site order)
+            for (const std::int32_t i : near) add(i, undisturbed_site(surface, i));
+        } else {
+            const auto visit = [&](std::int64_t I, std::int64_t J, const SiteFrame& f) {
+                const auto it = surface.slot_of_site.find(site_key(I, J));
+                add(it != surface.slot_of_site.end() ? it->second : surface.add_curved_site(I, J, f),
+                    f);
+            };
+            if (cs.cylinder)
+                cs.cylinder->for_each_site_within(c, r, visit);
+            else
+                cs.sphere->for_each_site_within(c, r, visit);
+        }
+        slot.assign(sphere.size(), -1);
+        mapped_at = -1;
+        listed = false;
+    }
+    void map(const NeighbourList& L) {
+        for (std::size_t e = 0; e < sphere.size(); ++e) {
+            const auto i = static_cast<std::size_t>(sphere[e]);
+            slot[e] = i < L.slot_of_sphere.size() ? L.slot_of_sphere[i] : -1;
+        }
+        mapped_at = L.builds;
+    }
+    static bool same(const PendingPile& a, const PendingPile& b) {
+        return a.cx == b.cx && a.cy == b.cy && a.cz == b.cz && a.nx == b.nx && a.ny == b.ny &&
+               a.nz == b.nz && a.contact_radius2 == b.contact_radius2 && a.ex == b.ex &&
+               a.ey == b.ey && a.ez == b.ez;
+    }
+    // The sites of the ring of pile p (its outer radius^2 outer2), made wider first if they do
+    // not hold it.
+    void list_ring(Surface& surface, const PendingPile& p, double outer2, double spacing) {
+        const Vec3 c(p.cx, p.cy, p.cz), nc(p.nx, p.ny, p.nz), e(p.ex, p.ey, p.ez);
+        const double outer = std::sqrt(outer2);
+        // (a site within `outer` of c in the tangent plane, on the near side of a convex shape
+        // of radius >= outer, is within sqrt(2) outer of c in space: 1.5 outer holds it)
+        if (sphere.empty() || !((c - centre).norm() + 1.5 * outer < radius))
+            make(surface, c, 2.0 * outer + 2.0 * spacing);
+        if (listed && same(p, ring)) return;
+        members.clear();
+        double all = 0.0, ahead = 0.0;
+        for (std::size_t k = 0; k < sphere.size(); ++k) {
+            if (!(n[k].dot(nc) > 0.0)) continue;  // (the shape's far side)
+            const Vec3 d = x0[k] - c;
+            const double dn = d.dot(nc), rho2 = d.squaredNorm() - dn * dn;
+            if (!(rho2 > p.contact_radius2 && rho2 < outer2)) continue;
+            const bool is_ahead = d.dot(e) > 0.0;
+            members.push_back(static_cast<std::int32_t>(is_ahead ? ~k : k));
+            all += area[k];
+            if (is_ahead) ahead += area[k];
+        }
+        area_all = all, area_ahead = ahead;
+        ring = p;
+        listed = true;
+    }
+};
+
+// Step 1 on a curved target: the last step's pile onto its ring's sites at once, with their
+// strains and (removal) the loss of what stands above the start; (cutting) the lateral flow's
+// volume leaves. `view`: the driver's view of the ring's sites (CurvedSurfaceSites,
+// CurvedListSites below).
+template <class Sites>
+void pile_onto_curved_ring(CurvedRingSites& sites, Surface& surface, RunState& st,
+                           const BuildUpRule& rule, Sites&& view) {
+    const PendingPile& pile = st.pile;
+    if (!pile.any()) return;
+    const kernels::PileRing r =
+        kernels::pile_ring(0.0, 0.0, pile.contact_radius2, rule.spacing, 0.0, 0.0);
+    sites.list_ring(surface, pile, r.outer2, rule.spacing);
+    if (sites.members.empty())
+        throw RunError("the pile-up ring around the contact at " +
+                       format_position(pile.cx, pile.cy) +
+                       " holds no site of the shape (the mesh's edge): the build-up would be "
+                       "wrong");
+    const double chip = rule.cutting ? pile.volume_ahead : 0.0;
+    st.removed_volume += chip;
+    const kernels::PileRise rise = kernels::curved_pile_rise(
+        pile.volume_all, pile.volume_ahead - chip, sites.area_all, sites.area_ahead);
+    const double inv_a = 1.0 / std::sqrt(pile.contact_radius2);
+    const double strain_all = kernels::strain_increment(rise.all, inv_a);
+    const double strain_ahead = strain_all + kernels::strain_increment(rise.ahead, inv_a);
+    const double rise_ahead = rise.all + rise.ahead;
+    CurvedSites& cs = surface.curved;
+    double removed = 0.0, in_area = 0.0;
+    for (const std::int32_t code : sites.members) {
+        const bool ahead = code < 0;
+        const auto e = static_cast<std::size_t>(ahead ? ~code : code);
+        const double h = ahead ? rise_ahead : rise.all;
+        const Vec3& n = sites.n[e];
+        double &x = view.x(e), &y = view.y(e), &z = view.z(e), &wn = view.wear_normal(e);
+        x += h * n.x(), y += h * n.y(), z += h * n.z();
+        wn -= h;  // (s_i = wear_normal + wear_scratch falls by h)
+        if (rule.removal) {
+            double& strain = view.strain(e);
+            strain += ahead ? strain_ahead : strain_all;
+            const double s = wn + view.wear_scratch(e);
+            if (strain >= rule.critical_strain && s < 0.0) {  // back to the start, s_i = 0
+                const double v = sites.area[e] * -s;
+                removed += v;
+                const Vec3& x0 = sites.x0[e];
+                if (std::abs(x0.x()) < surface.aimed_half[0] &&
+                    std::abs(x0.y()) < surface.aimed_half[1])
+                    in_area += v;
+                x = x0.x(), y = x0.y(), z = x0.z();
+                wn = -view.wear_scratch(e);
+                strain = 0.0;
+            }
+        }
+        // the searches' bound: no site farther than sink from its undisturbed centre
+        cs.sink = std::max(cs.sink, -(wn + view.wear_scratch(e)));
+        view.raised(e, x, y, z);
+    }
+    st.removed_volume += removed;
+    st.removed_in_area += in_area;
+    st.pile = PendingPile{};
+}
+
+// The drivers' views of a curved ring's sites: position, wear_normal, wear_scratch and strain
+// of site e as the driver holds them, and raised(e, x, y, z) after each rise.
+struct CurvedSurfaceSites {
+    CurvedRingSites& sites;
+    SurfaceArrays& sp;
+    double& x(std::size_t e) const { return sp.x[sites.sphere[e]]; }
+    double& y(std::size_t e) const { return sp.y[sites.sphere[e]]; }
+    double& z(std::size_t e) const { return sp.z[sites.sphere[e]]; }
+    double& wear_normal(std::size_t e) const { return sp.wear_normal[sites.sphere[e]]; }
+    double& wear_scratch(std::size_t e) const { return sp.wear_scratch[sites.sphere[e]]; }
+    double& strain(std::size_t e) const { return sp.plastic_strain[sites.sphere[e]]; }
+    static void raised(std::size_t, double, double, double) {}
+};
+// The fast driver's: as ListSites (a site in the working set there, one outside it on the
+// surface arrays, the list marked stale if it has come within the list's radius).
+struct CurvedListSites {
+    CurvedRingSites& sites;
+    NeighbourList& L;
+    SurfaceArrays& sp;
+    std::int32_t k(std::size_t e) const {
+        if (sites.mapped_at != L.builds) sites.map(L);
+        return sites.slot[e];
+    }
+    double& x(std::size_t e) const { const auto s = k(e); return s >= 0 ? L.x[s] : sp.x[sites.sphere[e]]; }
+    double& y(std::size_t e) const { const auto s = k(e); return s >= 0 ? L.y[s] : sp.y[sites.sphere[e]]; }
+    double& z(std::size_t e) const { const auto s = k(e); return s >= 0 ? L.z[s] : sp.z[sites.sphere[e]]; }
+    double& wear_normal(std::size_t e) const {
+        const auto s = k(e);
+        return s >= 0 ? L.wear_normal[s] : sp.wear_normal[sites.sphere[e]];
+    }
+    double& wear_scratch(std::size_t e) const {
+        const auto s = k(e);
+        return s >= 0 ? L.wear_scratch[s] : sp.wear_scratch[sites.sphere[e]];
+    }
+    double& strain(std::size_t e) const {
+        const auto s = k(e);
+        return s >= 0 ? L.plastic_strain[s] : sp.plastic_strain[sites.sphere[e]];
+    }
+    void raised(std::size_t e, double x, double y, double z) const {
+        if (sites.slot[e] >= 0) return;
+        L.touch(sites.sphere[e]);
+        const double dx = x - L.centre.x(), dy = y - L.centre.y(), dz = z - L.centre.z();
         if (dx * dx + dy * dy + dz * dz < L.radius * L.radius) L.built = false;
     }
 };

@@ -536,7 +536,21 @@ private:
             if (build_up_.removal)
                 sp.plastic_strain[i] += kernels::strain_increment(dzn + dzs, inv_a);
         });
-        if constexpr (Body::single) {
+        if constexpr (kCurvedSites) {  // (a sphere) the volumes sum a_i^0 dz, in contact order
+            const CurvedSites& cs = surface_.curved;
+            double all = 0.0, ahead = 0.0;
+            response_.for_each_pending_move([&](std::int32_t i, double dzn, double dzs) {
+                all += cs.area[i] * dzn;
+                ahead += cs.area[i] * dzs;
+            });
+            record_curved_pile(
+                state_, build_up_, surface_, Body::centre(0), Body::full_step_velocity(0),
+                [&](auto&& f) {
+                    response_.for_each_pending_move(
+                        [&](std::int32_t i, double, double) { f(i); });
+                },
+                all, ahead);
+        } else if constexpr (Body::single) {
             const Vec3& x = Body::centre(0);
             const kernels::WearStep ws = wear_step(Body::full_step_velocity(0), dt, Body::reach(0),
                                                    surface_.area_per_sphere, k_.hardness,
@@ -551,7 +565,11 @@ private:
     // Build-up, step 1: the last step's pile into the ledger; before the contact test: the
     // ledger onto the ring's sites if one could be within reach (build_up.hpp).
     WEARSIM_OUT_OF_LINE void pile_step() {
-        pile_into_ledger(ring_sites_, surface_, state_, build_up_, ring_view());
+        if constexpr (kCurvedSites)
+            pile_onto_curved_ring(curved_ring_, surface_, state_, build_up_,
+                                  CurvedSurfaceSites{curved_ring_, surface_.spheres});
+        else
+            pile_into_ledger(ring_sites_, surface_, state_, build_up_, ring_view());
     }
     // (the body's reach about its centre: R_p + r_s, a clump's bounding R_b + r_s)
     WEARSIM_OUT_OF_LINE void settle_pile_before_contacts() {
@@ -570,6 +588,8 @@ private:
     const BuildUpRule build_up_;
     const StepConstants k_;
     RingSites ring_sites_;  // build-up's (build_up.hpp)
+    struct NoCurvedRing {};
+    [[no_unique_address]] std::conditional_t<kCurvedSites, CurvedRingSites, NoCurvedRing> curved_ring_;
 };
 
 }  // namespace wearsim::detail

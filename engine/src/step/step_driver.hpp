@@ -751,7 +751,11 @@ private:
     // Build-up (build_up.hpp), step 1: the last step's pile into the ledger; before the contact
     // test: the ledger onto the ring's sites if one could be within reach.
     WEARSIM_OUT_OF_LINE void pile_step(double) {
-        pile_into_ledger(ring_sites_, surface_, state_, build_up_, ring_view());
+        if constexpr (Sites::curved)
+            pile_onto_curved_ring(curved_ring_, surface_, state_, build_up_,
+                                  CurvedListSites{curved_ring_, list_, surface_.spheres});
+        else
+            pile_into_ledger(ring_sites_, surface_, state_, build_up_, ring_view());
     }
     // (the body's reach about its centre: R_p + r_s, a clump's bounding R_b + r_s)
     WEARSIM_OUT_OF_LINE void settle_pile_before_contacts() {
@@ -777,7 +781,20 @@ private:
             kernels::add_flow_strains(L.np, L.contact.data(), L.dz_normal.data(),
                                       L.dz_scratch.data(), 1.0 / std::sqrt(sums.patch_radius2),
                                       L.plastic_strain.data());
-        if constexpr (kSingle) {
+        if constexpr (Sites::curved) {  // the volumes sum a_i^0 dz, in site order
+            double all = 0.0, ahead = 0.0;
+            for (const std::int32_t k : frames_.order) {
+                all += frames_.area[k] * L.dz_normal[k];
+                ahead += frames_.area[k] * L.dz_scratch[k];
+            }
+            record_curved_pile(
+                state_, build_up_, surface_, Body::centre(0), Body::full_step_velocity(0),
+                [&](auto&& f) {
+                    for (const std::int32_t k : frames_.order)
+                        if (L.contact[k] != 0.0) f(L.index[k]);
+                },
+                all, ahead);
+        } else if constexpr (kSingle) {
             const Vec3& x = Body::centre(0);
             const kernels::WearStep ws = wear_step(Body::full_step_velocity(0), dt, Body::reach(0),
                                                    surface_.area_per_sphere, k_.hardness,
@@ -812,6 +829,8 @@ private:
     };
     struct NoFrames {};
     [[no_unique_address]] std::conditional_t<Sites::curved, CurvedFrames, NoFrames> frames_;
+    struct NoCurvedRing {};
+    [[no_unique_address]] std::conditional_t<Sites::curved, CurvedRingSites, NoCurvedRing> curved_ring_;
 };
 
 }  // namespace wearsim::detail

@@ -117,6 +117,11 @@ struct PendingPile {
     double ex = 0, ey = 0;          // unit horizontal direction of the particle's motion
     double volume_all = 0;          // a_s sum dz iV [m^3]: onto the whole ring
     double volume_ahead = 0;        // a_s sum dz_x iL [m^3]: onto its half ahead
+    // a curved target's (build_up.hpp record_curved_pile; unused on the flat): the ring's centre
+    // c = (cx, cy, cz), the undisturbed centre of the contact site nearest the particle, its
+    // normal n_c, and e = (ex, ey, ez) the particle's unit velocity in the tangent plane of n_c
+    // (0 without tangential motion); the volumes are then sum a_i^0 dz
+    double cz = 0, nx = 0, ny = 0, nz = 0, ez = 0;
     bool any() const { return volume_all + volume_ahead > 0.0; }
 };
 

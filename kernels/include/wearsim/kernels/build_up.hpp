@@ -63,6 +63,15 @@ inline PileRise pile_rise(double volume_all, double volume_ahead, long n_all, lo
     return {volume_all / (area_per_sphere * n_all), volume_ahead / (area_per_sphere * n_ahead)};
 }
 
+// The same on a curved target, whose sites differ in area: area_all = sum a_i^0 over the ring's
+// sites, area_ahead over those ahead (docs/shapes.md, "Build-up and removal on a shape"). The
+// rises times the areas give the volumes back to rounding.
+inline PileRise curved_pile_rise(double volume_all, double volume_ahead, double area_all,
+                                 double area_ahead) {
+    if (area_ahead == 0.0) return {(volume_all + volume_ahead) / area_all, 0.0};
+    return {volume_all / area_all, volume_ahead / area_ahead};
+}
+
 // The plastic strain of a site that moves by |dz| (down in the contact, up in the ring) under a
 // contact of radius a (inv_a = 1 / a): the shear of the plastic zone, whose depth in the
 // slip-line field is of the order of the contact radius, d(eps) = |dz| / a. Summed over a site's
