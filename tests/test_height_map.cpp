@@ -372,8 +372,11 @@ TEST(HeightMap, BadKeysAndFilesAreRefusedNamingTheKey) {
     clump.projectile.shape = "dimer";
     EXPECT_EQ(key_of_validate(clump), "surface.shape");
     Scene pile = s;
-    pile.model.build_up = wearsim::BuildUp::pile_up;
-    EXPECT_EQ(key_of_validate(pile), "surface.shape");
+    pile.model.build_up = wearsim::BuildUp::pile_up;  // (build-up runs on every shape)
+    EXPECT_EQ(key_of_validate(pile), "(accepted)");
+    pile.model.removal = wearsim::Removal::critical_strain;
+    pile.model.removal_reference = wearsim::RemovalReference::mean_surface;
+    EXPECT_EQ(key_of_validate(pile), "wear.removal_reference");  // (the flat lattice's only)
     Scene patch = s;
     patch.surface.rows = 21;
     patch.surface.columns = 21;

@@ -11,6 +11,7 @@
 #include <cstdint>
 #include <cstdio>
 #include <filesystem>
+#include <numbers>
 #include <string>
 
 #include "lattice_stl.hpp"
@@ -70,66 +71,65 @@ const char* loop_name(StepLoop l) { return l == StepLoop::reference ? "reference
 // rounding of a sum of a few hundred terms; the crater's V itself is a sum of ~1e4 moves. Without
 // removal the net sum a_i^0 s_i (the impact's wear volume) vanishes and the piled volume is the
 // displaced, to 1e-12 of it (a factor 1e3 over the flat's measured 2e-15, as test_build_up.cpp);
-// with removal (cutting and the strain's) the net is the removed volume, to the same.
-TEST(ShapeBuildUp, VolumeIsConserved) {
-    struct Case {
-        const char* name;
-        Scene scene;
-    };
-    for (const Removal removal : {Removal::none, Removal::cutting_and_critical_strain})
-        for (const Case& c : {Case{"cylinder", on(SurfaceShape::cylinder, 30 * kRp, removal)},
-                              Case{"sphere", on(SurfaceShape::sphere, 30 * kRp, removal)},
-                              Case{"mesh", on_plate(removal)}})
-            for (const StepLoop loop : {StepLoop::neighbour_list, StepLoop::reference}) {
-                SCOPED_TRACE(std::string(c.name) + " " + loop_name(loop) +
-                             (removal == Removal::none ? "" : " with removal"));
-                const ImpactResult r = run(c.scene, loop);
-                ASSERT_TRUE(r.build_up);
-                const auto& b = *r.build_up;
-                EXPECT_GT(b.displaced, 1e-12);  // the crater is there (~1e-11 m^3)
-                EXPECT_GT(b.max_pile_height, 0.0);
-                if (removal == Removal::none) {
-                    EXPECT_EQ(b.removed, 0.0);
-                    EXPECT_NEAR(b.piled, b.displaced, 1e-12 * b.displaced);
-                    EXPECT_LT(std::abs(r.wear_volume), 1e-12 * b.displaced);
-                } else {
-                    EXPECT_GT(b.removed, 0.0);
-                    EXPECT_NEAR(r.wear_volume, b.removed, 1e-12 * b.displaced);
-                    EXPECT_NEAR(b.displaced - b.piled, b.removed, 1e-12 * b.displaced);
-                }
-            }
+// with removal (cutting and the strain's) the net is the removed volume, to the same. Without
+// removal in the fast loop, with it in the reference (BothLoopsAgree: the loops give the same).
+enum class Target { cylinder, sphere, mesh };
+Scene target(Target t, Removal removal) {
+    return t == Target::cylinder ? on(SurfaceShape::cylinder, 30 * kRp, removal)
+           : t == Target::sphere ? on(SurfaceShape::sphere, 30 * kRp, removal)
+                                 : on_plate(removal);
 }
+class ShapeBuildUpVolume : public ::testing::TestWithParam<Target> {};
+TEST_P(ShapeBuildUpVolume, IsConserved) {
+    for (const Removal removal : {Removal::none, Removal::cutting_and_critical_strain}) {
+        SCOPED_TRACE(removal == Removal::none ? "no removal" : "removal");
+        const ImpactResult r = run(target(GetParam(), removal),
+                                   removal == Removal::none ? StepLoop::neighbour_list
+                                                            : StepLoop::reference);
+        ASSERT_TRUE(r.build_up);
+        const auto& b = *r.build_up;
+        EXPECT_GT(b.displaced, 1e-12);  // the crater is there (~1e-11 m^3)
+        EXPECT_GT(b.max_pile_height, 0.0);
+        if (removal == Removal::none) {
+            EXPECT_EQ(b.removed, 0.0);
+            EXPECT_NEAR(b.piled, b.displaced, 1e-12 * b.displaced);
+            EXPECT_LT(std::abs(r.wear_volume), 1e-12 * b.displaced);
+        } else {
+            EXPECT_GT(b.removed, 0.0);
+            EXPECT_NEAR(r.wear_volume, b.removed, 1e-12 * b.displaced);
+            EXPECT_NEAR(b.displaced - b.piled, b.removed, 1e-12 * b.displaced);
+        }
+    }
+}
+INSTANTIATE_TEST_SUITE_P(ShapeBuildUp, ShapeBuildUpVolume,
+                         ::testing::Values(Target::cylinder, Target::sphere, Target::mesh),
+                         [](const auto& i) {
+                             return std::string(i.param == Target::cylinder ? "cylinder"
+                                                : i.param == Target::sphere ? "sphere"
+                                                                            : "mesh");
+                         });
 
 // The flat limit: at the crest of a shape of radius R the build-up impact tends to the flat's as
 // R grows. Without build-up the shapes' WV is within 0.2 % of the flat's at R >= 50 R_p (the
-// lattice's rows, docs/shapes.md "Flat limit"); the ring is laid about another centre on a shape
-// (the contact site nearest the particle, not the particle on the d/4 grid) and the pile meets
-// later contacts, which moves WV, the piled volume and the lip height by up to 1 % (measured,
-// docs/shapes.md "Build-up and removal on a shape"): 3 % at R = 1000 R_p. At R = 10 R_p the
-// curvature's deficit shows in WV (larger than at 1000 R_p).
+// lattice's rows, docs/shapes.md "Flat limit"); with it the ring is laid about the particle's
+// foot exactly, where the flat's is on a d/4 grid with its inner radius widened by the shift,
+// and the pile meets later contacts: at R = 1000 R_p the displaced and piled volumes are 0.26 %
+// below the flat's, the lip 0.7 % higher (docs/shapes.md, "Build-up and removal on a shape"),
+// here bounded by 1.5 %. As R falls the lip grows (the convex target's contact is narrower, its
+// ring closer): +2 % (cylinder) and +6 % (sphere) at R = 10 R_p, more than at 1000 R_p.
 TEST(ShapeBuildUp, FlatLimit) {
     const ImpactResult flat = run(fine_fig5());
     ASSERT_TRUE(flat.build_up);
+    const auto rel = [](double a, double b) { return a / b - 1.0; };
     for (const SurfaceShape shape : {SurfaceShape::cylinder, SurfaceShape::sphere}) {
         SCOPED_TRACE(shape == SurfaceShape::cylinder ? "cylinder" : "sphere");
         const ImpactResult big = run(on(shape, 1000 * kRp)), small = run(on(shape, 10 * kRp));
-        const auto rel = [&](double a, double b) { return a / b - 1.0; };
-        const double wv = rel(big.wear_volume_normal + big.build_up->piled,
-                              flat.wear_volume_normal + flat.build_up->piled);
-        std::printf("  R = 1000 R_p: displaced %+.4f, piled %+.4f, lip %+.4f; R = 10 R_p: "
-                    "displaced %+.4f, lip %+.4f\n",
-                    rel(big.build_up->displaced, flat.build_up->displaced),
-                    rel(big.build_up->piled, flat.build_up->piled),
-                    rel(big.build_up->max_pile_height, flat.build_up->max_pile_height),
-                    rel(small.build_up->displaced, flat.build_up->displaced),
-                    rel(small.build_up->max_pile_height, flat.build_up->max_pile_height));
-        (void)wv;
-        EXPECT_LT(std::abs(rel(big.build_up->displaced, flat.build_up->displaced)), 0.03);
-        EXPECT_LT(std::abs(rel(big.build_up->piled, flat.build_up->piled)), 0.03);
-        EXPECT_LT(std::abs(rel(big.build_up->max_pile_height, flat.build_up->max_pile_height)), 0.03);
-        EXPECT_NEAR(big.cor, flat.cor, 0.01 * flat.cor);
-        EXPECT_GT(std::abs(rel(small.build_up->displaced, flat.build_up->displaced)),
-                  std::abs(rel(big.build_up->displaced, flat.build_up->displaced)));
+        const double lip_big = rel(big.build_up->max_pile_height, flat.build_up->max_pile_height);
+        EXPECT_LT(std::abs(rel(big.build_up->displaced, flat.build_up->displaced)), 0.015);
+        EXPECT_LT(std::abs(rel(big.build_up->piled, flat.build_up->piled)), 0.015);
+        EXPECT_LT(std::abs(lip_big), 0.015);
+        EXPECT_NEAR(big.cor, flat.cor, 0.002 * flat.cor);  // (measured 0.01 %)
+        EXPECT_GT(rel(small.build_up->max_pile_height, flat.build_up->max_pile_height), lip_big);
     }
 }
 
@@ -167,6 +167,73 @@ TEST(ShapeBuildUp, BothLoopsAgree) {
         EXPECT_EQ(same, a.x.size());
         EXPECT_GT(risen, 50u);  // (the ring's sites)
     }
+}
+
+// A stream onto a tube with build-up and removal (test_tube_stream.cpp's tube: R = 20 mm, a 1 mm
+// ball at 30 m/s in a cross flow over 4 mm about the crest): each impact's net change of sum a_i^0 s_i (its wear volume)
+// is its removed volume and displaced - piled is too, to the rounding of the sums (1e-12 of the
+// moved volume, as test_build_up.cpp's flat stream); both loops give the same rows to the bit (as
+// a single impact: BothLoopsAgree); a stop after impact 5 and a resume give the uninterrupted
+// stream bit for bit (the checkpoint holds the sites' x, y, depths and strains and each row's
+// removed_in_area, which the shape's block follows).
+Scene tube_stream(std::int64_t impacts) {
+    Scene s;
+    s.surface.sphere_radius = 0.25e-3;
+    s.surface.spacing = 0.6e-3;
+    s.surface.hardness = 1.7e9;
+    s.surface.shape = SurfaceShape::cylinder;
+    s.surface.radius = 20e-3;
+    s.projectile.radius = 1e-3;
+    s.projectile.density = 8000;
+    s.run.dt.reset();  // "auto"
+    s.model.build_up = BuildUp::pile_up;
+    s.model.removal = Removal::cutting_and_critical_strain;
+    s.model.critical_strain = 0.002;
+    wearsim::StreamSpec st;
+    st.impacts = impacts;
+    st.area = std::array<double, 2>{4e-3, 2e-3};
+    st.speed = 30;
+    st.angle = std::numbers::pi / 2;  // (a tube's cross flow: the local angles from the aims)
+    st.seed = 5;
+    s.stream = st;
+    return s;
+}
+TEST(ShapeBuildUp, TubeStreamRemovesAndResumesBitForBit) {
+    const Scene s = tube_stream(12);
+    const wearsim::StreamResult whole = wearsim::run_stream(s);
+    ASSERT_TRUE(whole.summary.build_up);
+    EXPECT_GT(whole.summary.build_up->removed_volume, 0.0);
+    for (const wearsim::StreamImpact& r : whole.impacts) {
+        const double scale = std::abs(r.displaced_volume) + std::abs(r.piled_volume) + 1e-30;
+        EXPECT_NEAR(r.displaced_volume - r.piled_volume, r.removed_volume, 1e-12 * scale) << r.impact;
+        EXPECT_NEAR(r.wear_volume, r.removed_volume, 1e-12 * scale) << r.impact;
+    }
+    Scene ref = s;
+    ref.execution.step_loop = StepLoop::reference;
+    const wearsim::StreamResult slow = wearsim::run_stream(ref);
+    ASSERT_EQ(slow.impacts.size(), whole.impacts.size());
+    for (std::size_t k = 0; k < whole.impacts.size(); ++k) {
+        EXPECT_EQ(bits(slow.impacts[k].cor), bits(whole.impacts[k].cor)) << k;
+        EXPECT_EQ(bits(slow.impacts[k].removed_volume), bits(whole.impacts[k].removed_volume)) << k;
+        EXPECT_EQ(bits(slow.impacts[k].piled_volume), bits(whole.impacts[k].piled_volume)) << k;
+    }
+    const wearsim_test::StoppedStream stopped =
+        wearsim_test::stop_and_resume(s, 1, 5, "shape_build_up");
+    ASSERT_FALSE(stopped.first.complete);
+    const wearsim::StreamResult& resumed = stopped.rest;
+    ASSERT_TRUE(resumed.complete);
+    EXPECT_EQ(resumed.resumed, 5);
+    ASSERT_EQ(resumed.impacts.size(), whole.impacts.size());
+    for (std::size_t k = 0; k < whole.impacts.size(); ++k) {
+        EXPECT_EQ(bits(resumed.impacts[k].wear_volume), bits(whole.impacts[k].wear_volume)) << k;
+        EXPECT_EQ(bits(resumed.impacts[k].cor), bits(whole.impacts[k].cor)) << k;
+        EXPECT_EQ(bits(resumed.impacts[k].removed_volume), bits(whole.impacts[k].removed_volume)) << k;
+        EXPECT_EQ(bits(resumed.impacts[k].removed_in_area), bits(whole.impacts[k].removed_in_area)) << k;
+        EXPECT_EQ(bits(resumed.impacts[k].piled_volume), bits(whole.impacts[k].piled_volume)) << k;
+    }
+    EXPECT_EQ(resumed.surface.x, whole.surface.x);
+    EXPECT_EQ(resumed.surface.z, whole.surface.z);
+    EXPECT_EQ(resumed.surface.displacement, whole.surface.displacement);
 }
 
 }  // namespace

@@ -241,8 +241,11 @@ TEST(SphereStream, RefusedKeys) {
     s.stream->angle_sd = 0.01;
     EXPECT_EQ(key_of(s), "stream.angle_sd");
     s = ball_stream(1);
-    s.model.build_up = wearsim::BuildUp::pile_up;
-    EXPECT_EQ(key_of(s), "surface.shape");
+    s.model.build_up = wearsim::BuildUp::pile_up;  // (build-up runs on every shape)
+    EXPECT_EQ(key_of(s), "");
+    s.model.removal = wearsim::Removal::critical_strain;
+    s.model.removal_reference = wearsim::RemovalReference::mean_surface;
+    EXPECT_EQ(key_of(s), "wear.removal_reference");  // (the flat lattice's only)
 }
 
 // A plate whose vertices are the flat lattice's sites gives the flat's stream: each impact's
@@ -351,8 +354,8 @@ TEST(MeshStream, AimsThatMissAreRefused) {
     EXPECT_EQ(key_of(h), "stream.jet_diameter");
     h.stream->jet_diameter = 0.5e-3;
     EXPECT_EQ(key_of(h), "");
-    h.model.build_up = wearsim::BuildUp::pile_up;
-    EXPECT_EQ(key_of(h), "surface.shape");
+    h.model.build_up = wearsim::BuildUp::pile_up;  // (build-up runs on every shape)
+    EXPECT_EQ(key_of(h), "");
 }
 
 }  // namespace

@@ -246,8 +246,11 @@ TEST(TubeStream, RefusedKeys) {
     s.surface.shape = wearsim::SurfaceShape::sphere;
     EXPECT_EQ(key_of(s), "stream.area");
     s = tube_stream(2);
-    s.model.build_up = wearsim::BuildUp::pile_up;
-    EXPECT_EQ(key_of(s), "surface.shape");
+    s.model.build_up = wearsim::BuildUp::pile_up;  // (build-up runs on every shape)
+    EXPECT_EQ(key_of(s), "");
+    s.model.removal = wearsim::Removal::critical_strain;
+    s.model.removal_reference = wearsim::RemovalReference::mean_surface;
+    EXPECT_EQ(key_of(s), "wear.removal_reference");  // (the flat lattice's only)
 }
 
 }  // namespace

@@ -25,8 +25,6 @@
 #include <limits>
 #include <numbers>
 #include <vector>
-#include <cstdio>
-#include <cstdlib>
 
 #include "lattice/neighbour_list.hpp"
 #include "lattice/surface.hpp"
@@ -89,7 +87,6 @@ inline void record_pile(RunState& st, const BuildUpRule& rule, double px, double
     const auto e = pile_direction(ws.ex, ws.ey);
     st.pile = PendingPile{cx, cy, a * a, e[0], e[1], rule.area_per_sphere * sum_normal,
                           rule.area_per_sphere * sum_scratch};
-    if (std::getenv("DBGPILE")) std::fprintf(stderr, "F %ld %g %g %g %g %g\n", (long)st.step, cx, cy, a, st.pile.volume_all, st.pile.volume_ahead);
 }
 
 // Step 5 of a clump (RigidClump): its spheres in contact as one contact region. The centre c is
@@ -473,7 +470,6 @@ void record_curved_pile(RunState& st, const BuildUpRule& rule, const Surface& su
     const Vec3 e = speed > 0.0 ? Vec3(vt / speed) : Vec3::Zero();
     st.pile = PendingPile{c.x(), c.y(), a * a, e.x(), e.y(), volume_all,
                           volume_ahead, c.z(), n.x(), n.y(), n.z(), e.z()};
-    if (std::getenv("DBGPILE")) std::fprintf(stderr, "C %ld %g %g %g %g %g\n", (long)st.step, c.x(), c.y(), a, volume_all, volume_ahead);
 }
 
 // The sites a curved run's rings can reach (every site whose undisturbed centre is within
