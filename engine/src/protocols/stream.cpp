@@ -818,8 +818,9 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
             row.wear_volume_scratch = r.wear_volume_scratch;
             if (shaped) {
                 // (the curved run's own sums are over every site so far: this impact's are the
-                // changes)
-                row.wear_volume = sum;
+                // changes; with build-up the volume removed, as on the flat: the change of
+                // sum a_i^0 s_i is that to rounding)
+                row.wear_volume = build_up ? (r.build_up ? r.build_up->removed : 0.0) : sum;
                 row.wear_volume_normal = tube_normal;
                 row.wear_volume_scratch = tube_scratch;
                 const ShapeImpact& si = *r.shape_impact;
