@@ -111,12 +111,14 @@ INSTANTIATE_TEST_SUITE_P(ShapeBuildUp, ShapeBuildUpVolume,
 
 // The flat limit: at the crest of a shape of radius R the build-up impact tends to the flat's as
 // R grows. Without build-up the shapes' WV is within 0.2 % of the flat's at R >= 50 R_p (the
-// lattice's rows, docs/shapes.md "Flat limit"); with it the ring is laid about the particle's
-// foot exactly, where the flat's is on a d/4 grid with its inner radius widened by the shift,
-// and the pile meets later contacts: at R = 1000 R_p the displaced and piled volumes are 0.26 %
-// below the flat's, the lip 0.7 % higher (docs/shapes.md, "Build-up and removal on a shape"),
-// here bounded by 1.5 %. As R falls the lip grows (the convex target's contact is narrower, its
-// ring closer): +2 % (cylinder) and +6 % (sphere) at R = 10 R_p, more than at 1000 R_p.
+// lattice's rows, docs/shapes.md "Flat limit"); with it the ring's centre is snapped to d/4 in
+// the tangents about the site under the particle, where the flat's grid is fixed, and the pile
+// meets later contacts: at R = 1000 R_p the displaced and piled volumes are 0.01 % below the
+// flat's, the lip 0.4 % (cylinder) and 0.2 % (sphere) higher, as on a plate mesh of the flat's
+// own sites (0.34 %: the rule's, not the shape's; docs/shapes.md, "Build-up and removal on a
+// shape"); bounded here by 1 %. As R falls the convex target's contact narrows: at R = 10 R_p
+// the crater is 0.3-0.5 % larger and the lip 0.8 % (cylinder) and 5.6 % (sphere) higher, both
+// more than at 1000 R_p.
 TEST(ShapeBuildUp, FlatLimit) {
     const ImpactResult flat = run(fine_fig5());
     ASSERT_TRUE(flat.build_up);
@@ -125,11 +127,14 @@ TEST(ShapeBuildUp, FlatLimit) {
         SCOPED_TRACE(shape == SurfaceShape::cylinder ? "cylinder" : "sphere");
         const ImpactResult big = run(on(shape, 1000 * kRp)), small = run(on(shape, 10 * kRp));
         const double lip_big = rel(big.build_up->max_pile_height, flat.build_up->max_pile_height);
-        EXPECT_LT(std::abs(rel(big.build_up->displaced, flat.build_up->displaced)), 0.015);
-        EXPECT_LT(std::abs(rel(big.build_up->piled, flat.build_up->piled)), 0.015);
-        EXPECT_LT(std::abs(lip_big), 0.015);
+        const double crater_big = rel(big.build_up->displaced, flat.build_up->displaced);
+        EXPECT_LT(std::abs(crater_big), 0.01);
+        EXPECT_LT(std::abs(rel(big.build_up->piled, flat.build_up->piled)), 0.01);
+        EXPECT_LT(std::abs(lip_big), 0.01);
         EXPECT_NEAR(big.cor, flat.cor, 0.002 * flat.cor);  // (measured 0.01 %)
         EXPECT_GT(rel(small.build_up->max_pile_height, flat.build_up->max_pile_height), lip_big);
+        EXPECT_GT(std::abs(rel(small.build_up->displaced, flat.build_up->displaced)),
+                  std::abs(crater_big));
     }
 }
 

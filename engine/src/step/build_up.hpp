@@ -406,13 +406,15 @@ struct ListSites {
 
 // ---- a curved target (surface.shape != "flat"; docs/shapes.md, "Build-up and removal on a
 // shape") ----
-// The flat's rule in the tangent plane of the contact's centre site: the ring a < rho < max(2 a,
-// a + 2 d) about c, rho a site's undisturbed centre's distance from c in the tangent plane of
-// n_c (sites on the far side, n_i . n_c <= 0, left out); the rise h = V / sum a_i^0 over the
-// ring's sites (theirs differ in area), ahead by the tangential velocity; a site rises along
-// its own +n_i (its depth s_i = wear_normal + wear_scratch falls by h, the rise counted in
-// wear_normal); removal takes what stands above the start, s_i < 0, back to s_i = 0. There is
-// no ledger: every step's rises go to every ring site at once (a few hundred sites a step).
+// The flat's rule in the tangent plane of the contact: the ring a < rho < max(2 a, a + 2 d)
+// about c, rho a site's undisturbed centre's distance from c in the tangent plane of n_c (sites
+// on the far side, n_i . n_c <= 0, left out); the rise h = V / sum a_i^0 over the ring's sites
+// (theirs differ in area), ahead by the tangential velocity; a site rises along its own +n_i
+// (its depth s_i = wear_normal + wear_scratch falls by h, the rise counted in wear_normal);
+// removal takes what stands above the start, s_i < 0, back to s_i = 0. There is no ledger:
+// every step's rises go to every ring site at once (a few hundred to a thousand sites a step);
+// c and e are snapped, as on the flat, so that the ring's sites are listed again only when it
+// changes.
 
 // Stored curved site i's undisturbed frame: its centre x0_i on the shape, normal, area.
 inline SiteFrame undisturbed_site(const Surface& surface, std::int32_t i) {
@@ -426,56 +428,18 @@ inline SiteFrame undisturbed_site(const Surface& surface, std::int32_t i) {
                       : c.sphere->site(site_row(key), site_column(key));
 }
 
-// Step 5 on a curved target: the ring's plane, the tangent plane of the contact site k whose
-// undisturbed centre x0_k is nearest the particle's centre p in its own tangent plane (the site
-// under the particle; ties: the lowest site), its normal n_c = n_k; its centre c, the foot of p
-// on that plane (on the flat: the particle's horizontal position, as the flat's ring before its
-// d/4 grid); the inner radius a, the largest distance of a contact's undisturbed centre from c in
-// that plane, rounded up to d/8 (at least d/8); e the unit tangential velocity. contacts(f):
-// f(slot) for each contact of the step, in any order (the same set in both drivers);
-// volume_all = sum a_i^0 dz iV, volume_ahead = sum a_i^0 dz_x iL. (The site nearest p in space
-// is no centre: in a plastic crater every contact is about R_p + r_s - delta from p.)
-template <class Contacts>
-void record_curved_pile(RunState& st, const BuildUpRule& rule, const Surface& surface,
-                        const Vec3& p, const Vec3& v, Contacts&& contacts, double volume_all,
-                        double volume_ahead) {
-    thread_local std::vector<SiteFrame> frames;
-    thread_local std::vector<std::int32_t> slots;
-    frames.clear(), slots.clear();
-    contacts([&](std::int32_t i) {
-        slots.push_back(i);
-        frames.push_back(undisturbed_site(surface, i));
-    });
-    const std::vector<std::int64_t>& key = surface.spheres.site;
-    std::size_t best = frames.size();
-    double best2 = std::numeric_limits<double>::infinity();
-    for (std::size_t m = 0; m < frames.size(); ++m) {
-        const Vec3 d = p - frames[m].centre;
-        const double dn = d.dot(frames[m].normal), t2 = d.squaredNorm() - dn * dn;
-        if (t2 < best2 || (t2 == best2 && key[slots[m]] < key[slots[best]])) best2 = t2, best = m;
-    }
-    if (best == frames.size()) return;
-    const Vec3 n = frames[best].normal;
-    const Vec3 c = p - (p - frames[best].centre).dot(n) * n;
-    double far2 = 0.0;
-    for (const SiteFrame& f : frames) {
-        const Vec3 d = f.centre - c;
-        const double dn = d.dot(n);
-        far2 = std::max(far2, d.squaredNorm() - dn * dn);
-    }
-    const double step = 0.125 * rule.spacing;
-    const double a = std::max(step, std::ceil(std::sqrt(far2) / step) * step);
-    const Vec3 vt = v - v.dot(n) * n;
-    const double speed = vt.norm();
-    const Vec3 e = speed > 0.0 ? Vec3(vt / speed) : Vec3::Zero();
-    st.pile = PendingPile{c.x(), c.y(), a * a, e.x(), e.y(), volume_all,
-                          volume_ahead, c.z(), n.x(), n.y(), n.z(), e.z()};
+// A unit tangent t1 of the plane of normal n (t2 = n x t1): a fixed function of n, so that the
+// snapped ring is the same in both drivers.
+inline Vec3 tangent_of(const Vec3& n) {
+    const Vec3 axis = std::abs(n.y()) < 0.9 ? Vec3(0.0, 1.0, 0.0) : Vec3(1.0, 0.0, 0.0);
+    return axis.cross(n).normalized();
 }
 
 // The sites a curved run's rings can reach (every site whose undisturbed centre is within
-// `radius` of a centre, in site order, stored now; made again, 1.25 times as wide as the ring,
-// when a ring outgrows them), with their undisturbed frames and (the fast driver) their slots in
-// the working set; and of those the ring's own (index e, or ~e ahead) with their areas' sums.
+// `radius` of a centre, in site order, stored now; made again about a ring's centre when a ring
+// outgrows them), with their undisturbed frames and (the fast driver) their slots in the working
+// set; of those the ring's own (index e, or ~e ahead) with their areas' sums; and the
+// undisturbed frames of the contacts by slot (made once per site).
 struct CurvedRingSites {
     Vec3 centre = Vec3::Zero();
     double radius = 0;
@@ -488,6 +452,24 @@ struct CurvedRingSites {
     bool listed = false;
     std::vector<std::int32_t> members;
     double area_all = 0, area_ahead = 0;
+    // by surface slot: the site it was made for (-1: none yet) and its undisturbed frame
+    std::vector<std::int64_t> frame_site;
+    std::vector<SiteFrame> frame;
+
+    // (the frames of every stored slot have their place: frame_of moves none of them)
+    void hold_frames(const Surface& surface) {
+        if (frame_site.size() < surface.spheres.size()) {
+            frame_site.resize(surface.spheres.size(), -1);
+            frame.resize(frame_site.size());
+        }
+    }
+    // (after hold_frames)
+    const SiteFrame& frame_of(const Surface& surface, std::int32_t i) {
+        const auto k = static_cast<std::size_t>(i);
+        const std::int64_t key = surface.spheres.site[k];
+        if (frame_site[k] != key) frame_site[k] = key, frame[k] = undisturbed_site(surface, i);
+        return frame[k];
+    }
 
     void make(Surface& surface, const Vec3& c, double r) {
         centre = c, radius = r;
@@ -535,13 +517,13 @@ struct CurvedRingSites {
     // The sites of the ring of pile p (its outer radius^2 outer2), made wider first if they do
     // not hold it.
     void list_ring(Surface& surface, const PendingPile& p, double outer2, double spacing) {
+        if (listed && same(p, ring)) return;
         const Vec3 c(p.cx, p.cy, p.cz), nc(p.nx, p.ny, p.nz), e(p.ex, p.ey, p.ez);
         const double outer = std::sqrt(outer2);
         // (a site within `outer` of c in the tangent plane, on the near side of a convex shape
         // of radius >= outer, is within sqrt(2) outer of c in space: 1.5 outer holds it)
         if (sphere.empty() || !((c - centre).norm() + 1.5 * outer < radius))
-            make(surface, c, 2.0 * outer + 2.0 * spacing);
-        if (listed && same(p, ring)) return;
+            make(surface, c, 1.5 * outer + 4.0 * spacing);
         members.clear();
         double all = 0.0, ahead = 0.0;
         for (std::size_t k = 0; k < sphere.size(); ++k) {
@@ -559,6 +541,57 @@ struct CurvedRingSites {
         listed = true;
     }
 };
+
+// Step 5 on a curved target: the ring's plane, the tangent plane of the contact site k whose
+// undisturbed centre x0_k is nearest the particle's centre p in its own tangent plane (the site
+// under the particle; ties: the lowest site), its normal n_c = n_k; its centre c, the foot of p
+// on that plane, snapped to a grid of d/4 in the plane's tangents (tangent_of) about x0_k (on the
+// flat: the flat's centre, the particle's horizontal position on the d/4 grid); the inner radius
+// a, the largest distance of a contact's undisturbed centre from c in that plane, rounded up to
+// d/8 (at least d/8); e the tangential velocity turned to the nearest of 64 directions in the
+// plane. contacts(f): f(slot) for each contact of the step, in any order (the same set in both
+// drivers); volume_all = sum a_i^0 dz iV, volume_ahead = sum a_i^0 dz_x iL. (The site nearest p
+// in space is no centre: in a plastic crater every contact is about R_p + r_s - delta from p.)
+template <class Contacts>
+void record_curved_pile(RunState& st, const BuildUpRule& rule, const Surface& surface,
+                        CurvedRingSites& sites, const Vec3& p, const Vec3& v,
+                        Contacts&& contacts, double volume_all, double volume_ahead) {
+    thread_local std::vector<const SiteFrame*> frames;
+    thread_local std::vector<std::int32_t> slots;
+    frames.clear(), slots.clear();
+    contacts([&](std::int32_t i) { slots.push_back(i); });
+    sites.hold_frames(surface);
+    for (const std::int32_t i : slots) frames.push_back(&sites.frame_of(surface, i));
+    const std::vector<std::int64_t>& key = surface.spheres.site;
+    std::size_t best = frames.size();
+    double best2 = std::numeric_limits<double>::infinity();
+    for (std::size_t m = 0; m < frames.size(); ++m) {
+        const Vec3 d = p - frames[m]->centre;
+        const double dn = d.dot(frames[m]->normal), t2 = d.squaredNorm() - dn * dn;
+        if (t2 < best2 || (t2 == best2 && key[slots[m]] < key[slots[best]])) best2 = t2, best = m;
+    }
+    if (best == frames.size()) return;
+    const Vec3 n = frames[best]->normal, x0 = frames[best]->centre;
+    const Vec3 t1 = tangent_of(n), t2 = n.cross(t1);
+    const Vec3 o = p - x0;
+    const double u = o.dot(t1), w = o.dot(t2), cu = rule.snap(u), cw = rule.snap(w);
+    const Vec3 c = x0 + cu * t1 + cw * t2;
+    // (as the flat's: the contacts' largest distance from the foot f of p plus |f - c|)
+    const Vec3 f = x0 + u * t1 + w * t2;
+    double far2 = 0.0;
+    for (const SiteFrame* s : frames) {
+        const Vec3 d = s->centre - f;
+        const double dn = d.dot(n);
+        far2 = std::max(far2, d.squaredNorm() - dn * dn);
+    }
+    const double shift = std::sqrt((u - cu) * (u - cu) + (w - cw) * (w - cw));
+    const double step = 0.125 * rule.spacing;
+    const double a = std::max(step, std::ceil((std::sqrt(far2) + shift) / step) * step);
+    const auto dir = pile_direction(v.dot(t1), v.dot(t2));  // (0, 0 without tangential motion)
+    const Vec3 e = dir[0] * t1 + dir[1] * t2;
+    st.pile = PendingPile{c.x(), c.y(), a * a, e.x(), e.y(), volume_all,
+                          volume_ahead, c.z(), n.x(), n.y(), n.z(), e.z()};
+}
 
 // Step 1 on a curved target: the last step's pile onto its ring's sites at once, with their
 // strains and (removal) the loss of what stands above the start; (cutting) the lateral flow's

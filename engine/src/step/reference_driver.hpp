@@ -544,7 +544,8 @@ private:
                 ahead += cs.area[i] * dzs;
             });
             record_curved_pile(
-                state_, build_up_, surface_, Body::centre(0), Body::full_step_velocity(0),
+                state_, build_up_, surface_, curved_ring_, Body::centre(0),
+                Body::full_step_velocity(0),
                 [&](auto&& f) {
                     response_.for_each_pending_move(
                         [&](std::int32_t i, double, double) { f(i); });

@@ -788,7 +788,8 @@ private:
                 ahead += frames_.area[k] * L.dz_scratch[k];
             }
             record_curved_pile(
-                state_, build_up_, surface_, Body::centre(0), Body::full_step_velocity(0),
+                state_, build_up_, surface_, curved_ring_, Body::centre(0),
+                Body::full_step_velocity(0),
                 [&](auto&& f) {
                     for (const std::int32_t k : frames_.order)
                         if (L.contact[k] != 0.0) f(L.index[k]);
