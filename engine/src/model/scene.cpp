@@ -357,7 +357,6 @@ static void validate_shape(const Scene& scene) {
                     "unbounded like the flat without them)");
     if (scene.model.elasticity != SurfaceElasticity::none)
         unsupported("with surface.elasticity = \"half_space\"");
-    if (scene.model.build_up != BuildUp::none) unsupported("with wear.build_up");
     // (run.dt = "adaptive" on a shape: the sphere's rule in the nominal contact's frame,
     // impact_run.hpp integrate)
     // A mesh's or height map's geometry is its file's: the aim is checked when the scene is read
