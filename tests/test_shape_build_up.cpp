@@ -15,6 +15,7 @@
 #include <string>
 
 #include "lattice_stl.hpp"
+#include "protocols/impact_run.hpp"
 #include "paper_scenes.hpp"
 #include "stream_resume.hpp"
 #include "wearsim/impact.hpp"
@@ -119,6 +120,46 @@ INSTANTIATE_TEST_SUITE_P(ShapeBuildUp, ShapeBuildUpVolume,
 // shape"); bounded here by 1 %. As R falls the convex target's contact narrows: at R = 10 R_p
 // the crater is 0.3-0.5 % larger and the lip 0.8 % (cylinder) and 5.6 % (sphere) higher, both
 // more than at 1000 R_p.
+// With build-up a later impact can come down over the pile of an earlier one, which stands
+// above the undisturbed shape: it must start clear of it, as the flat's starts start_gap above
+// surface.top (impact_run.hpp: the first touch of the shape offset by CurvedSites::sink). A
+// normal impact on a cylinder, then a second aimed straight over the highest site of its lip,
+// with start_gap (10 nm) far below the lip's height: the second's first step has no contact.
+// (Started start_gap above the undisturbed shape, it begins inside the lip: contacts at step 0.)
+TEST(ShapeBuildUp, AnImpactStartsClearOfThePilesOfEarlierOnes) {
+    Scene s = on(SurfaceShape::cylinder, 1000 * kRp);
+    s.impact.angle = std::numbers::pi / 2;
+    s.run.start_gap = 1e-8;
+    std::unique_ptr<wearsim::detail::ImpactStorage> storage;
+    wearsim::detail::reset_surface(s, storage);
+    wearsim::Surface& surface = storage->surface;
+    const ImpactResult first = wearsim::detail::impact_on_surface_with_scene_laws(
+        s, surface, storage->loops, storage->skin_per_sphere_radius, nullptr);
+    ASSERT_GT(first.max_depth, 0.0);
+    wearsim::clear_contact_state(surface);
+    const wearsim::SurfaceArrays& a = surface.spheres;
+    std::size_t top = 0;
+    for (std::size_t i = 0; i < a.size(); ++i)
+        if (-(a.wear_normal[i] + a.wear_scratch[i]) > -(a.wear_normal[top] + a.wear_scratch[top]))
+            top = i;
+    const double lip = -(a.wear_normal[top] + a.wear_scratch[top]);
+    ASSERT_GT(lip, 100 * s.run.start_gap);
+    struct FirstSteps final : wearsim::HistoryObserver {
+        int contacts = 0;  // over steps 0 and 1
+        std::int64_t seen = 0;
+        void on_sample(const wearsim::HistorySample& h) override {
+            if (h.step <= 1) contacts += h.contacts, ++seen;
+        }
+    } observer;
+    Scene second = s;
+    second.impact.aim = {a.x[top], a.y[top]};
+    const ImpactResult r = wearsim::detail::impact_on_surface_with_scene_laws(
+        second, surface, storage->loops, storage->skin_per_sphere_radius, &observer);
+    EXPECT_EQ(observer.seen, 2);
+    EXPECT_EQ(observer.contacts, 0) << "lip " << lip << " m";
+    EXPECT_GT(r.max_depth, 0.0);
+}
+
 TEST(ShapeBuildUp, FlatLimit) {
     const ImpactResult flat = run(fine_fig5());
     ASSERT_TRUE(flat.build_up);

@@ -126,6 +126,12 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         const double a[3] = {scene.impact.aim[0], scene.impact.aim[1], reach};
         const CurvedSites& cs = surface.curved;
         ShapeImpact si;
+        // With build-up a pile of earlier impacts can stand above the shape (as above the flat,
+        // whose start is above surface.top): the first touch is then that of the surface offset
+        // by the sites' largest displacement (CurvedSites::sink bounds the highest rise), so that
+        // the particle starts clear of every pile; 0 without build-up.
+        const double lift = scene.model.build_up != BuildUp::none ? cs.sink : 0.0;
+        const double touch = reach + lift;
         if (cs.mesh) {
             // A mesh or a height map (docs/shapes.md, "Impacts on a mesh"; the aim on the map,
             // aimed_first_touch): the first t at which the line comes
@@ -134,7 +140,7 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
             // that on a plate at z = 0 (t = 0 exactly) it starts where the flat's does, bit for
             // bit. The nominal normal is the touched facet's (or edge's, vertex's) there.
             const Vec3 av(a[0], a[1], a[2]), uv(u[0], u[1], u[2]);
-            const MeshTouch m = aimed_first_touch(*cs.mesh, av, uv, reach);
+            const MeshTouch m = aimed_first_touch(*cs.mesh, av, uv, touch);
             const double cot = normal_impact ? 0.0 : std::cos(th) / std::sin(th);
             const double gap = scene.run.start_gap;
             p.x = Vec3(scene.impact.aim[0] - gap * cot, scene.impact.aim[1], reach + gap) + m.t * uv;
@@ -143,11 +149,11 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
             const Vec3& n = m.normal;
             for (int k = 0; k < 3; ++k) {
                 si.normal[k] = n[k];
-                si.contact_point[k] = x[k] - reach * n[k];
+                si.contact_point[k] = x[k] - touch * n[k];
             }
         } else {
         const double R = cs.radius();
-        const double t = kernels::first_touch(cs.kind(), R, R + reach, a, u);
+        const double t = kernels::first_touch(cs.kind(), R, R + touch, a, u);
         if (!std::isfinite(t))  // (validate() refuses it first)
             throw InputError("impact.aim", "", "an aim whose line of flight reaches the target");
         const double back = t - scene.run.start_gap / std::sin(th);
@@ -159,7 +165,7 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         const double l = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
         for (int k = 0; k < 3; ++k) {
             si.normal[k] = q[k] / l;
-            si.contact_point[k] = x[k] - reach * si.normal[k];
+            si.contact_point[k] = x[k] - touch * si.normal[k];
         }
         }
         const double un = u[0] * si.normal[0] + u[1] * si.normal[1] + u[2] * si.normal[2];
