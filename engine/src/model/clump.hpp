@@ -6,6 +6,9 @@
 #pragma once
 
 #include <Eigen/Geometry>
+#include <cmath>
+#include <cstddef>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -48,6 +51,28 @@ Eigen::Quaterniond scene_orientation(const ProjectileSpec& p);
 inline double touch_height(const Scene& s) {
     return is_clump(s) ? s.surface.sphere_radius - make_clump(s).lowest
                        : s.projectile.radius + s.surface.sphere_radius;
+}
+
+// A clump's first touch on a curved target (docs/shapes.md, "Clumps on a shape"): its centre of
+// mass on the line a + t u (u unit), in its initial orientation (the spin left out, as the
+// flat's start leaves it out), the smallest t at which a clump sphere's centre x_k = a + R b_k +
+// t u is R_k + r_s from the sites' surface, and that sphere k. `touch(x, u, reach)` is the
+// shape's first touch of the line x + t u at the offset reach (NaN if it misses); t NaN if every
+// sphere's line misses. On a plane the sphere touching first is the lowest, at the flat's start.
+struct ClumpTouch {
+    double t = std::numeric_limits<double>::quiet_NaN();
+    std::size_t k = 0;
+};
+template <class Touch>
+ClumpTouch clump_first_touch(const ClumpBody& body, double rs, const Eigen::Vector3d& a,
+                             const Eigen::Vector3d& u, Touch&& touch) {
+    ClumpTouch best;
+    for (std::size_t k = 0; k < body.radius.size(); ++k) {
+        const double t = touch(Eigen::Vector3d(a + body.orientation * body.centre[k]), u,
+                               body.radius[k] + rs);
+        if (std::isfinite(t) && !(t >= best.t)) best = {t, k};  // (ties: the lowest k)
+    }
+    return best;
 }
 
 }  // namespace wearsim::detail

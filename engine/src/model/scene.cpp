@@ -9,6 +9,7 @@
 #include <cstdlib>
 #include <limits>
 #include <numbers>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -340,7 +341,15 @@ static void validate_shape(const Scene& scene) {
         // sphere, a mesh or a height map"
         break;
     }
-    if (scene.projectile.shape != "sphere") unsupported("with a clump projectile (projectile.shape)");
+    // A clump runs on every shape (docs/shapes.md, "Clumps on a shape"), without build-up.
+    const bool clump = detail::is_clump(scene);
+    require(!clump || scene.model.build_up == BuildUp::none, "wear.build_up",
+            [&] { return detail::quote(std::string(model_name(kBuildUps, scene.model.build_up))); },
+            [&] {
+                return "\"none\" with a clump projectile (projectile.shape = " +
+                       detail::quote(scene.projectile.shape) + ") on surface.shape = " + shape +
+                       " (build-up on a shape is a sphere's)";
+            });
     if (s.sphere_radius_auto || s.sphere_radius_limit)
         unsupported(std::string("with surface.sphere_radius = \"") +
                     (s.sphere_radius_auto ? "auto" : "limit") + "\" (give a radius and spacing)");
@@ -361,7 +370,11 @@ static void validate_shape(const Scene& scene) {
     // about r / R, so below R = r one contact would span normals a radian apart, where that law
     // means nothing. The lattice needs a few rows around the shape: 2 d
     // (shape_lattice.hpp check_shape_radius).
-    const double r = scene.projectile.radius + s.sphere_radius;
+    // (a clump's contacts reach R_k + r_s from its spheres' centres: its largest sphere's)
+    const std::optional<detail::ClumpBody> body =
+        clump ? std::optional<detail::ClumpBody>(detail::make_clump(scene)) : std::nullopt;
+    const double r = (body ? *std::max_element(body->radius.begin(), body->radius.end())
+                           : scene.projectile.radius) + s.sphere_radius;
     const double least = std::max(2.0 * s.spacing, r);
     require(std::isfinite(*s.radius) && *s.radius >= least, "surface.radius",
             [&] { return with_unit(*s.radius, "m"); }, [&] {
@@ -413,13 +426,24 @@ static void validate_shape(const Scene& scene) {
                     });
         return;
     }
-    // the particle's line must reach the shape (impact_run.hpp: its start before the first touch)
+    // the particle's line must reach the shape (impact_run.hpp: its start before the first touch;
+    // a clump's centre on the line through (aim_x, aim_y, z*), one of its spheres reaching it)
     const double th = scene.impact.angle;
     const double a[3] = {scene.impact.aim[0], scene.impact.aim[1], r};
     const double u[3] = {std::cos(th), 0.0, -std::sin(th)};
     const auto kind = s.shape == SurfaceShape::sphere ? kernels::CurvedShape::sphere
                                                       : kernels::CurvedShape::cylinder;
-    require(std::isfinite(kernels::first_touch(kind, *s.radius, *s.radius + r, a, u)), "impact.aim",
+    const auto on_shape = [&](const Eigen::Vector3d& ak, const Eigen::Vector3d& uk, double rk) {
+        const double pa[3] = {ak.x(), ak.y(), ak.z()}, pu[3] = {uk.x(), uk.y(), uk.z()};
+        return kernels::first_touch(kind, *s.radius, *s.radius + rk, pa, pu);
+    };
+    const double t = body ? detail::clump_first_touch(
+                                *body, s.sphere_radius,
+                                Eigen::Vector3d(a[0], a[1], detail::touch_height(scene)),
+                                Eigen::Vector3d(u[0], u[1], u[2]), on_shape)
+                                .t
+                          : kernels::first_touch(kind, *s.radius, *s.radius + r, a, u);
+    require(std::isfinite(t), "impact.aim",
             [&] { return "[" + with_unit(a[0], "m") + ", " + with_unit(a[1], "m") + "]"; }, [&] {
                 return "an aim whose line of flight reaches the " +
                        std::string(model_name(kSurfaceShapes, s.shape)) + " of radius " +

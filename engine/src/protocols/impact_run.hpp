@@ -126,6 +126,12 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         const double a[3] = {scene.impact.aim[0], scene.impact.aim[1], reach};
         const CurvedSites& cs = surface.curved;
         ShapeImpact si;
+        // A clump (docs/shapes.md, "Clumps on a shape"): its centre of mass on the same line,
+        // through (aim_x, aim_y, z*) (z* = reach, touch_height: the flat's), and the first touch
+        // its spheres' (model/clump.hpp clump_first_touch); the nominal normal and contact point
+        // are those of the sphere k* that touches first.
+        std::optional<ClumpBody> clump;
+        if (is_clump(scene)) clump = make_clump(scene);
         if (cs.mesh) {
             // A mesh or a height map (docs/shapes.md, "Impacts on a mesh"; the aim on the map,
             // aimed_first_touch): the first t at which the line comes
@@ -134,32 +140,71 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
             // that on a plate at z = 0 (t = 0 exactly) it starts where the flat's does, bit for
             // bit. The nominal normal is the touched facet's (or edge's, vertex's) there.
             const Vec3 av(a[0], a[1], a[2]), uv(u[0], u[1], u[2]);
-            const MeshTouch m = aimed_first_touch(*cs.mesh, av, uv, reach);
+            MeshTouch m;
+            Vec3 x;  // the centre of the touching sphere at the touch
+            double r = reach;
+            if (clump) {
+                // (a clump: moved by t - t0, t0 the same touch on the plane z = 0 in the facet
+                // test's arithmetic, so that on a plate at z = 0 it is 0 exactly: the flat's start)
+                const auto on_mesh = [&](const Vec3& ak, const Vec3& uk, double rk) {
+                    return mesh_first_touch(*cs.mesh, ak, uk, rk).t;
+                };
+                const auto on_plane = [](const Vec3& ak, const Vec3& uk, double rk) {
+                    return (rk - ak.z()) / uk.z();
+                };
+                const ClumpTouch ct = clump_first_touch(*clump, rs, av, uv, on_mesh);
+                if (!std::isfinite(ct.t))
+                    throw InputError("impact.aim", "", "an aim whose line of flight brings the "
+                                     "clump within reach of the mesh's sites (" + cs.mesh->key + ")");
+                const ClumpTouch plane = clump_first_touch(*clump, rs, av, uv, on_plane);
+                const Vec3 ak = av + clump->orientation * clump->centre[ct.k];
+                r = clump->radius[ct.k] + rs;
+                m = mesh_first_touch(*cs.mesh, ak, uv, r);
+                m.t = ct.t - plane.t;
+                x = ak + ct.t * uv;
+            } else {
+                m = aimed_first_touch(*cs.mesh, av, uv, reach);
+                x = av + m.t * uv;
+            }
             const double cot = normal_impact ? 0.0 : std::cos(th) / std::sin(th);
             const double gap = scene.run.start_gap;
             p.x = Vec3(scene.impact.aim[0] - gap * cot, scene.impact.aim[1], reach + gap) + m.t * uv;
             p.v = Vec3(normal_impact ? 0.0 : speed * std::cos(th), 0.0, -speed * std::sin(th));
-            const Vec3 x = av + m.t * uv;
             const Vec3& n = m.normal;
             for (int k = 0; k < 3; ++k) {
                 si.normal[k] = n[k];
-                si.contact_point[k] = x[k] - reach * n[k];
+                si.contact_point[k] = x[k] - r * n[k];
             }
         } else {
         const double R = cs.radius();
-        const double t = kernels::first_touch(cs.kind(), R, R + reach, a, u);
+        double t, r = reach;
+        double x[3];  // the centre of the touching sphere at the touch
+        if (clump) {
+            const auto on_shape = [&](const Vec3& ak, const Vec3& uk, double rk) {
+                const double pa[3] = {ak.x(), ak.y(), ak.z()}, pu[3] = {uk.x(), uk.y(), uk.z()};
+                return kernels::first_touch(cs.kind(), R, R + rk, pa, pu);
+            };
+            const Vec3 av(a[0], a[1], a[2]), uv(u[0], u[1], u[2]);
+            const ClumpTouch ct = clump_first_touch(*clump, rs, av, uv, on_shape);
+            t = ct.t;
+            const Vec3 xk = av + clump->orientation * clump->centre[ct.k] + ct.t * uv;
+            r = clump->radius[ct.k] + rs;
+            for (int k = 0; k < 3; ++k) x[k] = xk[k];
+        } else {
+            t = kernels::first_touch(cs.kind(), R, R + reach, a, u);
+            for (int k = 0; k < 3; ++k) x[k] = a[k] + t * u[k];
+        }
         if (!std::isfinite(t))  // (validate() refuses it first)
             throw InputError("impact.aim", "", "an aim whose line of flight reaches the target");
         const double back = t - scene.run.start_gap / std::sin(th);
         p.x = Vec3(a[0] + back * u[0], a[1] + back * u[1], a[2] + back * u[2]);
         p.v = Vec3(speed * u[0], 0.0, speed * u[2]);
-        const double x[3] = {a[0] + t * u[0], a[1] + t * u[1], a[2] + t * u[2]};
         double q[3];
         kernels::radial(cs.kind(), R, x, q);
         const double l = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
         for (int k = 0; k < 3; ++k) {
             si.normal[k] = q[k] / l;
-            si.contact_point[k] = x[k] - reach * si.normal[k];
+            si.contact_point[k] = x[k] - r * si.normal[k];
         }
         }
         const double un = u[0] * si.normal[0] + u[1] * si.normal[1] + u[2] * si.normal[2];
@@ -221,21 +266,23 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
     // On a curved target the particle's height over the surface is its distance from the
     // shape's centre minus R (the flat's z_p), and its normal the radial direction there.
     constexpr bool kCurved = on_curved_sites<decltype(stepper)>();
-    const auto curved_height = [&](Vec3& radial_unit) {
+    // (of any point: a clump's spheres' centres, for its depth)
+    const auto height_of = [&](const Vec3& point, Vec3& radial_unit) {
         const CurvedSites& cs = surface.curved;
         if (cs.mesh) {  // a mesh: along the nominal normal, above the nominal contact point
             const ShapeImpact& si = *shape_impact;
             radial_unit = Vec3(si.normal[0], si.normal[1], si.normal[2]);
-            return (p.x - Vec3(si.contact_point[0], si.contact_point[1], si.contact_point[2]))
+            return (point - Vec3(si.contact_point[0], si.contact_point[1], si.contact_point[2]))
                 .dot(radial_unit);
         }
         double q[3];
-        const double x[3] = {p.x.x(), p.x.y(), p.x.z()};
+        const double x[3] = {point.x(), point.y(), point.z()};
         kernels::radial(cs.kind(), cs.radius(), x, q);
         const double l = std::sqrt(q[0] * q[0] + q[1] * q[1] + q[2] * q[2]);
         radial_unit = Vec3(q[0], q[1], q[2]) / l;
         return l - cs.radius();
     };
+    const auto curved_height = [&](Vec3& radial_unit) { return height_of(p.x, radial_unit); };
     const bool keep_energy = scene.execution.energy_balance;
     FreeMotion motion;
     ImpactResult res;
@@ -314,7 +361,14 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         [[maybe_unused]] Vec3 radial_unit;
         if constexpr (kCurved) {
             height = curved_height(radial_unit);
-            res.max_depth = std::max(res.max_depth, reach - height);
+            if constexpr (kClumpBody) {  // the deepest clump sphere's r_k - its height
+                Vec3 n;
+                for (std::size_t k = 0; k < stepper.spheres(); ++k)
+                    res.max_depth = std::max(res.max_depth,
+                                             stepper.reach(k) - height_of(stepper.centre(k), n));
+            } else {
+                res.max_depth = std::max(res.max_depth, reach - height);
+            }
             res.max_normal_force = std::max(res.max_normal_force, p.f.dot(radial_unit));
         } else {
             if constexpr (requires { stepper.depth(); })  // a clump's lowest point
@@ -358,13 +412,19 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
         bool done;
         if constexpr (kCurved) {
             done = sums.contacts == 0 && p.v.dot(radial_unit) > 0.0;
+            // (a clump, which can come down again spinning: on a cylinder or a sphere also its
+            // bounding sphere clear of the sites, every one within R of the shape's centre, so
+            // that no clump sphere can reach one as the distance grows; a mesh's test below
+            // takes the bounding reach R_b + r_s)
+            if constexpr (kClumpBody)
+                if (!surface.curved.mesh) done = done && height > stepper.bounding_reach();
             // a mesh need not be convex: done when the free flight's line comes within r of no
             // site where it is now (sites move only in contact: no later contact is possible);
             // all sites once per free flight, then those still ahead; the same in both loops
             if (sums.contacts > 0) mesh_ahead_valid = false;
             if (done && surface.curved.mesh) {
                 stepper.finish();  // (the surface arrays complete: the sites where they are)
-                mesh_sites_ahead(surface, p.x, p.v, reach,
+                mesh_sites_ahead(surface, p.x, p.v, kClumpBody ? stepper.bounding_reach() : reach,
                                  mesh_ahead_valid ? &mesh_ahead : nullptr, mesh_still_ahead);
                 std::swap(mesh_ahead, mesh_still_ahead);
                 mesh_ahead_valid = true;
@@ -372,8 +432,8 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
             }
         } else
             done = sums.contacts == 0 && p.v.z() > 0.0;
-        if constexpr (requires { stepper.clear_of_surface(); })  // no later contact possible
-            done = done && stepper.clear_of_surface();
+        if constexpr (!kCurved && requires { stepper.clear_of_surface(); })  // no later contact
+            done = done && stepper.clear_of_surface();                          // possible
         [[maybe_unused]] std::conditional_t<kClumpBody, double, NoMembers> clump_dt{};
         if constexpr (kClumpBody) {  // (an adaptive clump's next step)
             if (adaptive) {
@@ -588,8 +648,8 @@ inline void reset_surface(const Scene& scene, std::unique_ptr<ImpactStorage>& st
     storage->impacts_since_reset = 0;
 }
 
-// One impact of a sphere on a curved target (surface.shape, docs/shapes.md; validate() allows
-// nothing else there), in the scene's step loop with the CurvedSite evaluator. A function of its
+// One impact of a sphere or a clump on a curved target (surface.shape, docs/shapes.md; validate()
+// allows nothing else there), in the scene's step loop with the CurvedSite evaluator. A function of its
 // own, out of line: the flat's impact_on_surface instantiates only the flat's loops, as before.
 template <class Laws>
 [[gnu::noinline]] ImpactResult curved_impact_on_surface(const Scene& scene, Surface& surface,
@@ -598,6 +658,30 @@ template <class Laws>
                                                         const Laws& laws,
                                                         HistoryObserver* history) {
     if (loops.list) loops.list->clear();
+    const double skin = skin_per_sphere_radius * scene.surface.sphere_radius;
+    if (is_clump(scene)) {  // (docs/shapes.md, "Clumps on a shape"; as the flat's, below)
+        const ClumpBody body = make_clump(scene);
+        if (scene.execution.step_loop == StepLoop::reference) {
+            loops.all_touched = true;
+            auto make = [&](RunState& st) {
+                return ReferenceDriver<Laws, RigidClump, CurvedLocalContacts>(scene, surface, laws,
+                                                                              st, nullptr, body);
+            };
+            return integrate(scene, surface, make, nullptr, history);
+        }
+        NeighbourList& list =
+            loops.neighbour_list(surface, body.bounding + scene.surface.sphere_radius, skin);
+        const auto run = [&](auto energy) {
+            auto make = [&](RunState& st) {
+                return StepDriver<Laws, RigidClump, decltype(energy), kernels::WithSpin,
+                                  kernels::NoAreas, CurvedSite>(scene, surface, laws, st, list,
+                                                                body);
+            };
+            return integrate(scene, surface, make, &list.touched, history);
+        };
+        if (scene.execution.energy_balance) return run(kernels::KeepEnergy{});
+        return run(kernels::DropEnergy{});
+    }
     const double reach = scene.projectile.radius + scene.surface.sphere_radius;
     if (scene.execution.step_loop == StepLoop::reference) {
         ContactBuffers& b = loops.reference_buffers(surface, reach);
@@ -607,8 +691,7 @@ template <class Laws>
         };
         return integrate(scene, surface, make, nullptr, history);
     }
-    NeighbourList& list = loops.neighbour_list(surface, reach,
-                                               skin_per_sphere_radius * scene.surface.sphere_radius);
+    NeighbourList& list = loops.neighbour_list(surface, reach, skin);
     const auto run = [&](auto energy) {
         auto make = [&](RunState& st) {
             return StepDriver<Laws, SphereBody, decltype(energy), kernels::WithSpin,

@@ -22,6 +22,7 @@
 // (half_space_response.hpp).
 #pragma once
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <cstdint>
@@ -62,11 +63,11 @@ inline HistoryViews column_history(HistoryColumns& h) {
 // total force of the body on it and the geometry and velocity of its k* (the body sphere of
 // largest overlap, ties the lowest k; docs/model.md section 8). A single body (the sphere) has
 // no fold: its contacts are their own wear inputs. Sites: FlatSite (the paper's lattice) or
-// CurvedSite (a cylinder's or a sphere's, stepper.hpp; a sphere body only so far).
+// CurvedSite (a cylinder's, a sphere's or a mesh's, stepper.hpp; a clump folds there as on the
+// flat, each k*'s flow rule in the site's local frame: docs/shapes.md, "Clumps on a shape").
 template <class Laws, class Body, class Sites = FlatSite>
 class LocalContacts {
     static constexpr bool kSingle = Body::single;
-    static_assert(!Sites::curved || Body::single, "curved sites: impacts of a sphere so far");
 
 public:
     static constexpr bool kCurvedSites = Sites::curved;
@@ -92,6 +93,7 @@ public:
                 for (auto& column : history_.back()) column.assign(n, 0.0);
                 pending_.push_back(0);
                 flowing_.push_back(0);
+                if constexpr (Sites::curved) gap_.resize(std::max(gap_.size(), cap));
             }
         }
     }
@@ -99,13 +101,13 @@ public:
     // Step 1: the wear displacements decided at the end of the last step (Eq. 9), body sphere
     // by body sphere (k* of each surface sphere) in contact order.
     WEARSIM_INLINE_LOOP void apply_pending_wear(double dt) {
-        if constexpr (Sites::curved) {  // (a sphere body)
-            apply_pending_curved_wear(surface_, *wear_[0], state_.pending, state_, dt);
-            return;
-        }
         for (std::size_t k = 0; k < body_.spheres(); ++k)
-            detail::apply_pending_wear(surface_.spheres, *wear_[k],
-                                       kSingle ? state_.pending : pending_[k], state_, dt);
+            if constexpr (Sites::curved)
+                apply_pending_curved_wear(surface_, *wear_[k],
+                                          kSingle ? state_.pending : pending_[k], state_, dt);
+            else
+                detail::apply_pending_wear(surface_.spheres, *wear_[k],
+                                           kSingle ? state_.pending : pending_[k], state_, dt);
     }
 
     // Step 3: contacts, forces and springs at t_{n+1}, body sphere by body sphere: the force
@@ -187,7 +189,9 @@ public:
                 kernels::contact_forces(cb.contact_batch(), nc, laws_.normal, laws_.tangential,
                                         kin, dt);
             }
-            Vec3 fk = Vec3::Zero();
+            // (a clump on curved sites: k's torques summed first, as the fast loop's curved
+            // pass sums them, so that both loops' runs agree to the bit there)
+            Vec3 fk = Vec3::Zero(), tk = Vec3::Zero();
             for (std::int32_t c = 0; c < nc; ++c) {  // scatter the history, sum in contact order
                 const std::int32_t i = cb.sphere[c];
 #define WEARSIM_SCATTER(name, A) h.name[i] = cb.name[c];
@@ -198,12 +202,16 @@ public:
                     force += f;
                 else
                     fk += f;
-                torque += Vec3(cb.tx[c], cb.ty[c], cb.tz[c]);
+                if constexpr (!kSingle && Sites::curved)
+                    tk += Vec3(cb.tx[c], cb.ty[c], cb.tz[c]);
+                else
+                    torque += Vec3(cb.tx[c], cb.ty[c], cb.tz[c]);
                 add_contact_sums(sums, cb, c);
                 if constexpr (!kSingle) fold(cb, c, k, reach);
             }
             if constexpr (!kSingle) {
                 force += fk;
+                if constexpr (Sites::curved) torque += tk;
                 // (x_k - x_c) x F_k: the arm of the normal and tangential force at the centre
                 torque += (xk - p.x).cross(fk);
             }
@@ -251,7 +259,7 @@ public:
                 w.dz[c] = xk.z() - sp.z[i];
             }
         }
-        if constexpr (Sites::curved) {  // (a sphere body) the law in each site's frame
+        if constexpr (Sites::curved) {  // the law in each site's frame
             curved_wear(sums, dt);
             return;
         }
@@ -337,38 +345,50 @@ public:
 
 private:
     // Step 5 on curved sites: per contact the flow rule in its site's local frame
-    // (kernels/curved_site.hpp: F_n,i = f . n_i, g_i = d . n_i, e_i in the tangent plane), in
-    // contact order; its move is along -n_i.
+    // (kernels/curved_site.hpp: F_n,i = f . n_i, g_i = d . n_i, e_i in the tangent plane), body
+    // sphere by body sphere (a clump's k* of each site, with k's centre, full-step velocity and
+    // reach), in contact order; its move is along -n_i.
     void curved_wear(StepSums& sums, double dt)
         requires(Sites::curved)
     {
         SurfaceArrays& sp = surface_.spheres;
         const CurvedSites& cs = surface_.curved;
-        ContactBuffers& w = *wear_[0];
-        const auto nw = static_cast<std::int32_t>(w.sphere.size());
-        const double reach = body_.reach(0);
-        const Vec3& v = body_.full_step_velocity(0);
-        const double vel[3] = {v.x(), v.y(), v.z()};
-        for (std::int32_t c = 0; c < nw; ++c) {
-            const std::int32_t i = w.sphere[c];
-            const double d[3] = {w.dx[c], w.dy[c], w.dz[c]}, f[3] = {w.fx[c], w.fy[c], w.fz[c]};
-            const double n[3] = {cs.nx[i], cs.ny[i], cs.nz[i]};
-            const kernels::LocalSiteFlow local = kernels::local_site_flow(
-                d, f, n, cs.area[i], vel, dt, reach, k_.hardness, k_.shear_hardness);
-            const kernels::BasicFlowIncrement<double> m =
-                kernels::curved_site_increment(local, laws_.flow, laws_.normal);
-            w.dz_normal[c] = m.dz_normal;
-            w.dz_scratch[c] = m.dz_scratch;
-            w.vertical[c] = m.vertical;
-            w.lateral[c] = m.lateral;
-            w.dz_work[c] = m.work;
-            gap_[c] = local.input.gap;
+        std::int64_t pending = 0;
+        for (std::size_t k = 0; k < body_.spheres(); ++k) {
+            ContactBuffers& w = *wear_[k];
+            const auto nw = static_cast<std::int32_t>(w.sphere.size());
+            const double reach = body_.reach(k);
+            const Vec3 v = body_.full_step_velocity(k);
+            const double vel[3] = {v.x(), v.y(), v.z()};
+            for (std::int32_t c = 0; c < nw; ++c) {
+                const std::int32_t i = w.sphere[c];
+                const double d[3] = {w.dx[c], w.dy[c], w.dz[c]}, f[3] = {w.fx[c], w.fy[c], w.fz[c]};
+                const double n[3] = {cs.nx[i], cs.ny[i], cs.nz[i]};
+                const kernels::LocalSiteFlow local = kernels::local_site_flow(
+                    d, f, n, cs.area[i], vel, dt, reach, k_.hardness, k_.shear_hardness);
+                const kernels::BasicFlowIncrement<double> m =
+                    kernels::curved_site_increment(local, laws_.flow, laws_.normal);
+                w.dz_normal[c] = m.dz_normal;
+                w.dz_scratch[c] = m.dz_scratch;
+                w.vertical[c] = m.vertical;
+                w.lateral[c] = m.lateral;
+                w.dz_work[c] = m.work;
+                gap_[c] = local.input.gap;
+            }
+            // (WearBook::record_site: the site's own area, Eq. A.1 over its tangent plane)
+            WearBook book(sp, state_, sums, surface_.area_per_sphere, reach);
+            for (std::int32_t c = 0; c < nw; ++c)
+                book.record_site(w, c, cs.area[w.sphere[c]], gap_[c]);
+            book.close();
+            if constexpr (!kSingle) {
+                pending_[k] = nw;
+                std::uint8_t flowed = 0;  // (run.dt = "adaptive": member_flows)
+                for (std::int32_t c = 0; c < nw; ++c) flowed |= w.vertical[c] | w.lateral[c];
+                flowing_[k] = flowed;
+            }
+            pending += nw;
         }
-        // (WearBook::record_site: the site's own area, Eq. A.1 over its tangent plane)
-        WearBook book(sp, state_, sums, surface_.area_per_sphere, reach);
-        for (std::int32_t c = 0; c < nw; ++c) book.record_site(w, c, cs.area[w.sphere[c]], gap_[c]);
-        book.close();
-        state_.pending = nw;
+        state_.pending = pending;
     }
 
     HistoryViews history(std::size_t k) {

@@ -178,9 +178,11 @@ public:
     // fraction of the contact law's cost).
     bool prepare(Surface& surface) {
         const std::size_t K = body_.spheres();
+        // (a curved target's sites have no top plane, nor fixed x, y: see cull())
+        curved_ = surface.curved.curved();
         bool any_pass = false;
         for (std::size_t k = 0; k < K; ++k) {
-            const bool above = body_.centre(k).z() > body_.reach(k) + surface.top;
+            const bool above = !curved_ && body_.centre(k).z() > body_.reach(k) + surface.top;
             active_[k] = !(above && contacts_[k] == 0);
             any_pass = any_pass || active_[k];
         }
@@ -315,6 +317,12 @@ private:
         return columns_.data() + (kPassColumns + kRows * k + r) * stride_;
     }
 
+public:
+    // Whether the next prepare() may build a new list (a curved target's sites' x and y are then
+    // written back first: the driver's write_back_positions).
+    bool may_rebuild() const { return stale(); }
+
+private:
     // True if a clump point may have moved a skin since the build.
     bool stale() const {
         const NeighbourList& L = list_;
@@ -380,9 +388,16 @@ private:
     // r_s)^2 (with a relative margin of 1e-9 against the rounding of the contact test). In
     // site order a clump sphere low over the surface reaches a band of rows a few contact radii
     // wide; one high above reaches none.
+    // On a curved target every clump sphere's passes run over every slot (the curved loops go
+    // through the slots in site order, and a site's x and y move with its wear).
     void cull(double top) {
         const NeighbourList& L = list_;
         const std::size_t K = body_.spheres();
+        if (curved_) {
+            range_.assign(K, Slots{0, L.np});
+            culled_top_ = top;
+            return;
+        }
         range_.assign(K, Slots{});
         for (std::size_t k = 0; k < K; ++k) {
             const Vec3& xk = built_centre_[k];
@@ -417,6 +432,7 @@ private:
     std::vector<Slots> range_;          // per clump sphere: its slots (cull())
     double culled_top_ = std::numeric_limits<double>::infinity();  // the top of the last cull
     Slots folded_;                      // the slots the last step's folds wrote
+    bool curved_ = false;               // on a curved target's sites (prepare())
 };
 
 // ---- the driver ------------------------------------------------------------------------------
@@ -426,12 +442,12 @@ template <class Laws, class Body, class Energy, class Spin, class Areas = kernel
 class StepDriver : public Body {
     static constexpr bool kSingle = Body::single;
     using WorkingSet = std::conditional_t<kSingle, SphereWorkingSet, ClumpWorkingSet>;
-    static_assert(!Sites::curved || kSingle, "curved sites: impacts of a sphere so far");
 
 public:
     // Sites: FlatSite (the paper's lattice: the masked vector loops) or CurvedSite (a
-    // cylinder's or a sphere's: the scalar loops of kernels/curved_site.hpp over the working
-    // set in site order, each slot with its site's normal and area; docs/shapes.md).
+    // cylinder's, a sphere's or a mesh's: the scalar loops of kernels/curved_site.hpp over the
+    // working set in site order, each slot with its site's normal and area; docs/shapes.md; a
+    // clump's K passes each over every slot, folded as on the flat, "Clumps on a shape").
     static constexpr bool kCurvedSites = Sites::curved;
 
     template <class... BodyArgs>
@@ -453,16 +469,22 @@ public:
         // after a step without contacts would change nothing: every dz is 0 and the sums
         // +0.0, and the wear velocities stay 0, as the reference driver leaves them on spheres
         // that no clump sphere touched.)
-        if constexpr (Sites::curved)
-            apply_curved_list_wear(dt);
-        else if (kSingle || touched_)
+        if constexpr (Sites::curved) {
+            if (kSingle || touched_) apply_curved_list_wear(dt);
+        } else if (kSingle || touched_)
             apply_list_wear(list_, state_, pending_, dt);
         if (build_up_.pile_up) pile_step(dt);
         // 2. first half step of the body; a new list if it may have left the old one
         Body::first_half(motion, dt);
         if (build_up_.pile_up) settle_pile_before_contacts();
-        if constexpr (Sites::curved)  // (x and y are fixed columns: the flat's never move)
-            if (list_.stale(state_.particle.x)) write_back_positions();
+        if constexpr (Sites::curved) {  // (x and y are fixed columns: the flat's never move)
+            bool rebuild;
+            if constexpr (kSingle)
+                rebuild = list_.stale(state_.particle.x);
+            else
+                rebuild = set_.may_rebuild();
+            if (rebuild) write_back_positions();
+        }
         const bool any_pass = set_.prepare(surface_);
         if constexpr (Sites::curved)
             if (list_.builds != frames_.built) curved_frames();
@@ -725,26 +747,47 @@ private:
         surface_.curved.applied_volume += frames_.volume;
         state_.energy.wear += pending_.work;
     }
-    // Step 5: the flow rule in each contact's local frame (kernels/curved_site.hpp).
+    // Step 5: the flow rule in each contact's local frame (kernels/curved_site.hpp), one pass
+    // per body sphere k over the sites whose k* it is (a single body: its contacts), with k's
+    // centre, full-step velocity and reach; its sums added in k order.
     PendingSums curved_flow_pass(StepSums& sums, double dt)
         requires(Sites::curved)
     {
-        const Vec3& x = Body::centre(0);
-        const Vec3& v = Body::full_step_velocity(0);
-        const double px[3] = {x.x(), x.y(), x.z()}, vel[3] = {v.x(), v.y(), v.z()};
-        const kernels::CurvedFlowSums f = kernels::curved_flow_loop(
-            set_.flow_columns(0), frames_.order.data(),
-            static_cast<std::int32_t>(frames_.order.size()), list_.z.data(), frames_.nx.data(),
-            frames_.ny.data(), frames_.nz.data(), frames_.area.data(), laws_.flow, laws_.normal, px,
-            vel, dt, Body::reach(0), k_.hardness, k_.shear_hardness);
-        surface_.curved.sink = std::max(surface_.curved.sink, f.deepest);
         kernels::FlowSumsOf<Areas> flowing;
-        flowing.vertical = f.vertical;
-        flowing.lateral = f.lateral;
-        flowing.dz_normal = f.dz_normal;
-        flowing.dz_scratch = f.dz_scratch;
-        flowing.work = f.work;
-        frames_.volume = f.volume;  // (sum a_i^0 dz, applied with the moves in step 1)
+        double volume = 0;
+        if constexpr (!kSingle) set_.begin_flow();
+        for (std::size_t k = 0; k < Body::spheres(); ++k) {
+            if constexpr (!kSingle)
+                if (!set_.shares(k)) continue;
+            const Vec3& x = Body::centre(k);
+            const Vec3 v = Body::full_step_velocity(k);
+            const double px[3] = {x.x(), x.y(), x.z()}, vel[3] = {v.x(), v.y(), v.z()};
+            const kernels::CurvedFlowSums f = kernels::curved_flow_loop(
+                set_.flow_columns(k), frames_.order.data(),
+                static_cast<std::int32_t>(frames_.order.size()), list_.z.data(),
+                frames_.nx.data(), frames_.ny.data(), frames_.nz.data(), frames_.area.data(),
+                laws_.flow, laws_.normal, px, vel, dt, Body::reach(k), k_.hardness,
+                k_.shear_hardness);
+            surface_.curved.sink = std::max(surface_.curved.sink, f.deepest);
+            if constexpr (kSingle) {
+                flowing.vertical = f.vertical;
+                flowing.lateral = f.lateral;
+                flowing.dz_normal = f.dz_normal;
+                flowing.dz_scratch = f.dz_scratch;
+                flowing.work = f.work;
+                volume = f.volume;
+            } else {
+                set_.add_moves(k);
+                set_.set_flowing(k, f.vertical + f.lateral > 0);
+                flowing.vertical += f.vertical;
+                flowing.lateral += f.lateral;
+                flowing.dz_normal += f.dz_normal;
+                flowing.dz_scratch += f.dz_scratch;
+                flowing.work += f.work;
+                volume += f.volume;
+            }
+        }
+        frames_.volume = volume;  // (sum a_i^0 dz, applied with the moves in step 1)
         return record_list_flow<Areas>(sums, state_, flowing);
     }
 
