@@ -35,7 +35,8 @@ add_executable(wearsim_tests
   test_stl.cpp
   test_mesh_impact.cpp
   test_mesh_lattice.cpp
-  test_height_map.cpp)
+  test_height_map.cpp
+  test_shape_clump.cpp)
 target_link_libraries(wearsim_tests PRIVATE wearsim::wearsim wearsim_internal GTest::gtest_main)
 target_compile_options(wearsim_tests PRIVATE ${WEARSIM_CODEGEN_FLAGS})  # the library's (WEARSIM_ARCH)
 target_compile_definitions(wearsim_tests PRIVATE
