@@ -244,8 +244,10 @@ TEST(MeshImpact, BadKeysAndFilesAreRefusedNamingTheKey) {
     EXPECT_EQ(key_of_validate(flat), "surface.mesh");
     // everything but single impacts of a sphere: refused naming surface.shape
     Scene clump = s;
-    clump.projectile.shape = "dimer";
-    EXPECT_EQ(key_of_validate(clump), "surface.shape");
+    clump.projectile.shape = "dimer";  // (clumps run on shapes, without build-up: docs/shapes.md)
+    EXPECT_EQ(key_of_validate(clump), "(accepted)");
+    clump.model.build_up = wearsim::BuildUp::pile_up;
+    EXPECT_EQ(key_of_validate(clump), "wear.build_up");
     Scene pile = s;
     pile.model.build_up = wearsim::BuildUp::pile_up;
     EXPECT_EQ(key_of_validate(pile), "surface.shape");

@@ -72,12 +72,13 @@ std::filesystem::path plate_of_two(const std::string& stem, double x0, double x1
 //   S4 cylinder  R = 1000 R_k +7.8e-4, -7.5e-5;  100 R_k +8.1e-3, -7.7e-4;  20 R_k +3.6e-2, -3.5e-3
 //   S4 sphere                +1.4e-3, -9.4e-5;            +1.3e-2, -8.3e-4;           +5.9e-2, -3.9e-3
 //   S1 cylinder              +2.2e-3, +1.3e-4;            -3.8e-3, +8.6e-3;           -0.30,   +8.9e-2
-//   S1 sphere                +2.3e-3, +1.3e-4
+//   S1 sphere                +2.3e-3, +1.3e-4;            -1.7e-3, +7.7e-3;           -0.28,   +8.9e-2
 // The curvature's own part falls as R_k / R (S4's WV 0.8 R_k / R on the cylinder, 1.4 R_k / R on
 // the sphere); on top of it is the lattice's noise, the rounding of the shape's row pitch, which
 // moves a sphere's WV by up to 0.2 % at any R (docs/shapes.md, "Flat limit") and a clump's, whose
 // few contacts (at most 4 or 5 here, one or two sites flowing) weigh each site more, by up to
-// 0.25 %. Bounds at 1000 R_k: WV 0.5 %, COR 0.05 %; at 20 R_k the WV error is larger.
+// 0.25 %. Bounds at 1000 R_k: WV 0.5 %, COR 0.05 %; at 20 R_k the WV error is larger. (S1
+// slides and rolls for 8,000 steps: at 20 R_k its path runs off the crest of the small shape.)
 TEST(ShapeClump, FlatLimit) {
     for (const std::string shape : {"tetrahedron", "dimer"}) {
         const Scene f = clump_flat(shape);
@@ -86,15 +87,23 @@ TEST(ShapeClump, FlatLimit) {
         for (const SurfaceShape sh : {SurfaceShape::cylinder, SurfaceShape::sphere}) {
             SCOPED_TRACE(shape + " on a " + name(sh));
             const auto far = run(on(f, sh, 1000 * 2e-3));
+            const auto mid = run(on(f, sh, 100 * 2e-3));
             const auto near = run(on(f, sh, 20 * 2e-3));
             const double wv = far.wear_volume / flat.wear_volume - 1.0;
-            std::printf("%s on a %s: R = 1000 R_k WV %+.2e COR %+.2e; 20 R_k WV %+.2e COR %+.2e\n",
+            std::printf("%s on a %s: R = 1000 R_k WV %+.2e COR %+.2e; 100 R_k WV %+.2e COR %+.2e; "
+                        "20 R_k WV %+.2e COR %+.2e\n",
                         shape.c_str(), name(sh), wv, far.cor / flat.cor - 1.0,
+                        mid.wear_volume / flat.wear_volume - 1.0, mid.cor / flat.cor - 1.0,
                         near.wear_volume / flat.wear_volume - 1.0, near.cor / flat.cor - 1.0);
             EXPECT_LT(std::abs(wv), 5e-3);
             EXPECT_LT(std::abs(far.cor / flat.cor - 1.0), 5e-4);
             EXPECT_GT(std::abs(near.wear_volume / flat.wear_volume - 1.0), std::abs(wv));
             EXPECT_EQ(far.contact_intervals, flat.contact_intervals);
+            // the run ends once the bounding sphere is out of every site's reach (a dimer that
+            // has left the surface may still come down, spinning), as the flat's does once it
+            // clears the sphere tops: the same steps to the curvature's 1 %
+            EXPECT_NEAR(static_cast<double>(far.steps), static_cast<double>(flat.steps),
+                        0.01 * static_cast<double>(flat.steps));
             ASSERT_TRUE(far.shape_impact.has_value());
             EXPECT_NEAR(far.shape_impact->local_angle_deg, 45.0, 0.1);
         }

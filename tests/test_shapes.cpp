@@ -220,8 +220,10 @@ TEST(ShapeImpact, UnsupportedProtocolsAreRefusedNamingTheShape) {
     Scene s = on(SurfaceShape::sphere, 1.0);
     EXPECT_EQ(key_of(s), "(accepted)");
     Scene clump = s;
-    clump.projectile.shape = "dimer";
-    EXPECT_EQ(key_of(clump), "surface.shape");
+    clump.projectile.shape = "dimer";  // (clumps run on shapes, without build-up: docs/shapes.md)
+    EXPECT_EQ(key_of(clump), "(accepted)");
+    clump.model.build_up = wearsim::BuildUp::pile_up;
+    EXPECT_EQ(key_of(clump), "wear.build_up");
     Scene pile = s;
     pile.model.build_up = wearsim::BuildUp::pile_up;
     EXPECT_EQ(key_of(pile), "surface.shape");
