@@ -275,12 +275,7 @@ public:
             WearBook book(sp, state_, sums, a_s, reach);
             for (std::int32_t c = 0; c < nw; ++c) book.record(w, c);
             book.close();
-            if constexpr (!kSingle) {
-                pending_[k] = nw;
-                std::uint8_t flowed = 0;  // (run.dt = "adaptive": member_flows)
-                for (std::int32_t c = 0; c < nw; ++c) flowed |= w.vertical[c] | w.lateral[c];
-                flowing_[k] = flowed;
-            }
+            if constexpr (!kSingle) record_member_wear(k, w, nw);
             pending += nw;
         }
         state_.pending = pending;
@@ -380,15 +375,21 @@ private:
             for (std::int32_t c = 0; c < nw; ++c)
                 book.record_site(w, c, cs.area[w.sphere[c]], gap_[c]);
             book.close();
-            if constexpr (!kSingle) {
-                pending_[k] = nw;
-                std::uint8_t flowed = 0;  // (run.dt = "adaptive": member_flows)
-                for (std::int32_t c = 0; c < nw; ++c) flowed |= w.vertical[c] | w.lateral[c];
-                flowing_[k] = flowed;
-            }
+            if constexpr (!kSingle) record_member_wear(k, w, nw);
             pending += nw;
         }
         state_.pending = pending;
+    }
+
+    // (a clump) clump sphere k's wear entries still to apply and whether one flowed (run.dt =
+    // "adaptive": member_flows)
+    void record_member_wear(std::size_t k, const ContactBuffers& w, std::int32_t nw)
+        requires(!kSingle)
+    {
+        pending_[k] = nw;
+        std::uint8_t flowed = 0;
+        for (std::int32_t c = 0; c < nw; ++c) flowed |= w.vertical[c] | w.lateral[c];
+        flowing_[k] = flowed;
     }
 
     HistoryViews history(std::size_t k) {

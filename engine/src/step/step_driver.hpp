@@ -676,13 +676,7 @@ private:
             if constexpr (kSingle) {
                 flowing = f;
             } else {
-                set_.add_moves(k);
-                set_.set_flowing(k, f.vertical + f.lateral > 0);
-                flowing.vertical += f.vertical;
-                flowing.lateral += f.lateral;
-                flowing.dz_normal += f.dz_normal;
-                flowing.dz_scratch += f.dz_scratch;
-                flowing.work += f.work;
+                add_member_flow(flowing, f, k);
                 if constexpr (Areas::value) {
                     flowing.area_vertical += f.area_vertical;
                     flowing.area_lateral += f.area_lateral;
@@ -691,6 +685,21 @@ private:
             }
         }
         return record_list_flow<Areas>(sums, state_, flowing);
+    }
+
+    // (a clump) clump sphere k's flow pass f into the step's: its moves, whether one flowed, the
+    // counts and sums, in k order
+    template <class Flow>
+    void add_member_flow(kernels::FlowSumsOf<Areas>& into, const Flow& f, std::size_t k)
+        requires(!kSingle)
+    {
+        set_.add_moves(k);
+        set_.set_flowing(k, f.vertical + f.lateral > 0);
+        into.vertical += f.vertical;
+        into.lateral += f.lateral;
+        into.dz_normal += f.dz_normal;
+        into.dz_scratch += f.dz_scratch;
+        into.work += f.work;
     }
 
     // ---- curved sites (docs/shapes.md) ----
@@ -777,13 +786,7 @@ private:
                 flowing.work = f.work;
                 volume = f.volume;
             } else {
-                set_.add_moves(k);
-                set_.set_flowing(k, f.vertical + f.lateral > 0);
-                flowing.vertical += f.vertical;
-                flowing.lateral += f.lateral;
-                flowing.dz_normal += f.dz_normal;
-                flowing.dz_scratch += f.dz_scratch;
-                flowing.work += f.work;
+                add_member_flow(flowing, f, k);
                 volume += f.volume;
             }
         }
