@@ -320,4 +320,56 @@ TEST(ShapeClump, StreamsOntoATubeAndABallAgreeInBothLoops) {
     }
 }
 
+// A stream of randomly oriented dimers at 60 +- 5 deg onto a plate of 41 x 41 vertices on the
+// flat lattice's sites (tests/test_shape_stream.cpp plate_stream: the flat's sites, normals,
+// areas and, the plate at z = 0, starts) gives the flat stream of the same dimers impact by
+// impact to the plate test's 1e-11 (the curved loops' sums in site order), in each loop; each
+// impact's aim checked with the clump's own first touch (aimed_clump_first_touch). Its runs end
+// no later than the flat's (the mesh's end rule).
+TEST(ShapeClump, StreamOntoAPlateIsTheFlatStream) {
+    const auto plate =
+        wearsim_test::write("clump_stream_plate.stl", wearsim_test::plate_stl(0.6e-3, 41, 41));
+    for (const Loop loop : {Loop::neighbour_list, Loop::reference}) {
+        SCOPED_TRACE(loop == Loop::reference ? "reference" : "neighbour_list");
+        Scene flat;
+        flat.surface.sphere_radius = 0.25e-3;
+        flat.surface.spacing = 0.6e-3;
+        flat.surface.hardness = 1.7e9;
+        flat.projectile.radius = 1e-3;
+        flat.projectile.density = 8000;
+        flat.projectile.shape = "dimer";
+        flat.projectile.orientation_random = true;
+        flat.run.dt.reset();  // "auto"
+        flat.execution.step_loop = loop;
+        wearsim::StreamSpec st;
+        st.impacts = 8;
+        st.area = std::array<double, 2>{2e-3, 2e-3};
+        st.speed = 30;
+        st.angle = 60 * kDeg;
+        st.angle_sd = 5 * kDeg;
+        st.seed = 5;
+        flat.stream = st;
+        Scene mesh = flat;
+        mesh.surface.shape = SurfaceShape::mesh;
+        mesh.surface.mesh = plate.string();
+        wearsim::StreamOptions o;
+        o.threads = 1;
+        const wearsim::StreamResult a = wearsim::run_stream(flat, o), b = wearsim::run_stream(mesh, o);
+        ASSERT_EQ(a.impacts.size(), b.impacts.size());
+        std::size_t worn = 0;
+        for (std::size_t k = 0; k < a.impacts.size(); ++k) {
+            const wearsim::StreamImpact &f = a.impacts[k], &m = b.impacts[k];
+            SCOPED_TRACE("impact " + std::to_string(k + 1));
+            EXPECT_LE(m.steps, f.steps);
+            EXPECT_NEAR(m.wear_volume, f.wear_volume, 1e-11 * a.summary.wear_volume);
+            EXPECT_NEAR(m.cor, f.cor, 1e-11);
+            EXPECT_NEAR(m.max_depth, f.max_depth, 1e-11 * f.max_depth);
+            EXPECT_NEAR(m.local_angle_deg, f.angle / kDeg, 1e-9);
+            worn += f.wear_volume > 0.0;
+        }
+        EXPECT_GT(worn, 4u);
+        EXPECT_NEAR(b.summary.wear_volume, a.summary.wear_volume, 1e-11 * a.summary.wear_volume);
+    }
+}
+
 }  // namespace

@@ -23,6 +23,7 @@
 
 #include "wearsim/error.hpp"
 #include "wearsim/models.hpp"
+#include "model/clump.hpp"
 #include "model/clump_file.hpp"
 #include "model/normal_laws.hpp"
 #include "io/scene_echo.hpp"
@@ -1172,12 +1173,18 @@ namespace {
 // An impact's first touch on a mesh target, its line of flight the flat's (through (aim_x, aim_y,
 // R_p + r_s) along (cos theta, 0, -sin theta), exactly vertical at 90 deg): aimed_first_touch,
 // the run's own test.
+// A clump's: its spheres' first touch (aimed_clump_first_touch), its centre of mass on the line
+// through (aim_x, aim_y, z*), as the run starts it.
 detail::MeshTouch first_touch_of(const detail::MeshTarget& target, const Scene& scene) {
-    const double reach = scene.projectile.radius + scene.surface.sphere_radius;
+    const double reach = detail::touch_height(scene);
     const double th = scene.impact.angle;
     const bool normal_impact = std::abs(th - std::numbers::pi / 2) < 1e-12;
     const Eigen::Vector3d a(scene.impact.aim[0], scene.impact.aim[1], reach);
     const Eigen::Vector3d u(normal_impact ? 0.0 : std::cos(th), 0.0, -std::sin(th));
+    if (detail::is_clump(scene))
+        return detail::aimed_clump_first_touch(target, detail::make_clump(scene),
+                                               scene.surface.sphere_radius, a, u)
+            .touch;
     return detail::aimed_first_touch(target, a, u, reach);
 }
 

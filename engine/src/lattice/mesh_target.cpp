@@ -132,25 +132,57 @@ MeshTouch mesh_first_touch(const MeshTarget& target, const Eigen::Vector3d& a,
     return m;
 }
 
-MeshTouch aimed_first_touch(const MeshTarget& target, const Eigen::Vector3d& a,
-                            const Eigen::Vector3d& u, double reach) {
-    // (appended, not "[" + ...: GCC 12 warns (-Wrestrict) falsely on that, as io/stl.cpp notes)
+namespace {
+// (appended, not "[" + ...: GCC 12 warns (-Wrestrict) falsely on that, as io/stl.cpp notes)
+std::string aim_text(const Eigen::Vector3d& a) {
     const auto m = [](double v) { return shortest_number(v) += " m"; };
     std::string aim = "[";
     ((aim += m(a.x())) += ", ") += m(a.y()) += "]";
-    if (target.rectangle) {
-        const auto& r = *target.rectangle;
-        if (!(a.x() >= r[0] && a.x() <= r[1] && a.y() >= r[2] && a.y() <= r[3])) {
-            std::string on = "an aim on the height map (";
-            ((((on += target.key) += "), x in [") += m(r[0])) += ", ") += m(r[1]);
-            ((((on += "], y in [") += m(r[2])) += ", ") += m(r[3])) += "]";
-            throw InputError("impact.aim", aim, on);
-        }
+    return aim;
+}
+// An aim off a height map's rectangle: an InputError naming impact.aim.
+void check_aim_on_map(const MeshTarget& target, const Eigen::Vector3d& a) {
+    if (!target.rectangle) return;
+    const auto& r = *target.rectangle;
+    if (!(a.x() >= r[0] && a.x() <= r[1] && a.y() >= r[2] && a.y() <= r[3])) {
+        const auto m = [](double v) { return shortest_number(v) += " m"; };
+        std::string on = "an aim on the height map (";
+        ((((on += target.key) += "), x in [") += m(r[0])) += ", ") += m(r[1]);
+        ((((on += "], y in [") += m(r[2])) += ", ") += m(r[3])) += "]";
+        throw InputError("impact.aim", aim_text(a), on);
     }
+}
+}  // namespace
+
+MeshTouch aimed_first_touch(const MeshTarget& target, const Eigen::Vector3d& a,
+                            const Eigen::Vector3d& u, double reach) {
+    check_aim_on_map(target, a);
     const MeshTouch touch = mesh_first_touch(target, a, u, reach);
     if (!touch.found())
-        throw InputError("impact.aim", aim, "an aim whose line of flight reaches the mesh's sites (" + target.key + ")");
+        throw InputError("impact.aim", aim_text(a), "an aim whose line of flight reaches the mesh's sites (" + target.key + ")");
     return touch;
+}
+
+ClumpMeshTouch aimed_clump_first_touch(const MeshTarget& target, const ClumpBody& body, double rs,
+                                       const Eigen::Vector3d& a, const Eigen::Vector3d& u) {
+    check_aim_on_map(target, a);
+    const auto on_mesh = [&](const Eigen::Vector3d& ak, const Eigen::Vector3d& uk, double rk) {
+        return mesh_first_touch(target, ak, uk, rk).t;
+    };
+    const auto on_plane = [](const Eigen::Vector3d& ak, const Eigen::Vector3d& uk, double rk) {
+        return (rk - ak.z()) / uk.z();  // (the facet test's (reach - h0) / dn with n = +z)
+    };
+    const ClumpTouch first = clump_first_touch(body, rs, a, u, on_mesh);
+    if (!std::isfinite(first.t))
+        throw InputError("impact.aim", aim_text(a), "an aim whose line of flight brings the clump "
+                         "within reach of the mesh's sites (" + target.key + ")");
+    ClumpMeshTouch c;
+    c.k = first.k;
+    c.touch = mesh_first_touch(target, a + body.orientation * body.centre[first.k], u,
+                               body.radius[first.k] + rs);
+    c.touch.t = first.t;
+    c.t0 = clump_first_touch(body, rs, a, u, on_plane).t;
+    return c;
 }
 
 }  // namespace wearsim::detail

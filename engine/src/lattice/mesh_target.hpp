@@ -23,6 +23,7 @@
 #include <Eigen/Core>
 
 #include "lattice/mesh_sites.hpp"
+#include "model/clump.hpp"
 
 namespace wearsim::detail {
 
@@ -121,5 +122,20 @@ MeshTouch mesh_first_touch(const MeshTarget& target, const Eigen::Vector3d& a,
 // The run's start and the scene's check when it is read (io/scene_file.cpp) both call it.
 MeshTouch aimed_first_touch(const MeshTarget& target, const Eigen::Vector3d& a,
                             const Eigen::Vector3d& u, double reach);
+
+// A clump's (docs/shapes.md, "Clumps on a shape"): its centre of mass on the line a + t u (a =
+// (aim_x, aim_y, z*), z* the flat's start height), the aim checked as aimed_first_touch does,
+// then the first touch of its spheres in the initial orientation (model/clump.hpp
+// clump_first_touch with mesh_first_touch), the normal there of the sphere k that touches first,
+// and t0, the same minimum on the plane z = 0 in the facet test's arithmetic (the start is the
+// flat's moved by t - t0: on a plate at z = 0 exactly the flat's). An InputError naming
+// impact.aim when no sphere's line comes within its reach of the mesh.
+struct ClumpMeshTouch {
+    MeshTouch touch;
+    std::size_t k = 0;
+    double t0 = 0;
+};
+ClumpMeshTouch aimed_clump_first_touch(const MeshTarget& target, const ClumpBody& body, double rs,
+                                       const Eigen::Vector3d& a, const Eigen::Vector3d& u);
 
 }  // namespace wearsim::detail

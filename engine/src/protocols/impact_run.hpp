@@ -143,25 +143,12 @@ ImpactResult integrate(const Scene& scene, Surface& surface, MakeStepper&& make_
             MeshTouch m;
             Vec3 x;  // the centre of the touching sphere at the touch
             double r = reach;
-            if (clump) {
-                // (a clump: moved by t - t0, t0 the same touch on the plane z = 0 in the facet
-                // test's arithmetic, so that on a plate at z = 0 it is 0 exactly: the flat's start)
-                const auto on_mesh = [&](const Vec3& ak, const Vec3& uk, double rk) {
-                    return mesh_first_touch(*cs.mesh, ak, uk, rk).t;
-                };
-                const auto on_plane = [](const Vec3& ak, const Vec3& uk, double rk) {
-                    return (rk - ak.z()) / uk.z();
-                };
-                const ClumpTouch ct = clump_first_touch(*clump, rs, av, uv, on_mesh);
-                if (!std::isfinite(ct.t))
-                    throw InputError("impact.aim", "", "an aim whose line of flight brings the "
-                                     "clump within reach of the mesh's sites (" + cs.mesh->key + ")");
-                const ClumpTouch plane = clump_first_touch(*clump, rs, av, uv, on_plane);
-                const Vec3 ak = av + clump->orientation * clump->centre[ct.k];
+            if (clump) {  // (moved by t - t0: on a plate at z = 0 exactly the flat's start)
+                const ClumpMeshTouch ct = aimed_clump_first_touch(*cs.mesh, *clump, rs, av, uv);
                 r = clump->radius[ct.k] + rs;
-                m = mesh_first_touch(*cs.mesh, ak, uv, r);
-                m.t = ct.t - plane.t;
-                x = ak + ct.t * uv;
+                m = ct.touch;
+                x = av + clump->orientation * clump->centre[ct.k] + m.t * uv;
+                m.t -= ct.t0;
             } else {
                 m = aimed_first_touch(*cs.mesh, av, uv, reach);
                 x = av + m.t * uv;
