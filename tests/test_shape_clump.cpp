@@ -191,13 +191,21 @@ TEST(ShapeClump, OneSphereClumpIsTheSphere) {
 // clump sphere's forces and torques in site order, then over k in k order: the trajectory, the
 // spin and every site are the same to the bit (tests/stored_sites_checks.hpp; the energy sums to
 // 1e-12 of the impact energy). Off the crest and off every symmetry: a tilted tetrahedron and a
-// tilted, spinning dimer, on a cylinder and a sphere of R = 0.2 m, 40 mm before the crest.
+// tilted, spinning dimer and a tilted cube of 8 spheres, on a cylinder and a sphere of R = 0.2 m,
+// 40 mm before the crest.
 TEST(ShapeClump, BothLoopsAgree) {
     Scene tetra = clump_flat("tetrahedron", 0.1);
     tetra.impact.aim = {0.0, 0.3e-3};
     Scene dimer = clump_flat("dimer", 0.6);
     dimer.projectile.spin = {300, -500, 200};
-    for (const Scene& f : {tetra, dimer})
+    // and a CSV cube of 8 spheres, several of them touching at once
+    Scene cube = tetra;
+    cube.projectile.shape = "cube.csv";
+    const double h = 1e-3;
+    for (int i = 0; i < 8; ++i)
+        cube.projectile.spheres.push_back({(i & 1 ? h : -h), (i & 2 ? h : -h), (i & 4 ? h : -h), h});
+    cube.surface.hardness = 1e9;
+    for (const Scene& f : {tetra, dimer, cube})
         for (const SurfaceShape sh : {SurfaceShape::cylinder, SurfaceShape::sphere}) {
             SCOPED_TRACE(f.projectile.shape + " on a " + name(sh));
             Scene s = on(f, sh, 0.2, -0.04);
