@@ -508,6 +508,9 @@ TEST(AdaptiveDt, RefusedWhereItIsNotBuilt) {
     EXPECT_NO_THROW(wearsim::validate(stream));  // (tests/test_stream.cpp, "AdaptiveDt")
     EXPECT_NO_THROW(wearsim::validate(adaptive(wearsim::test::fig5_oblique(45))));
     EXPECT_NO_THROW(wearsim::validate(adaptive(flank_head_on())));  // (AdaptiveDtOnShapes)
+    Scene clump_on_shape = adaptive(flank_head_on());
+    clump_on_shape.projectile.shape = "dimer";
+    expect_refused(clump_on_shape, "flat's sphere tops");
 }
 
 }  // namespace
