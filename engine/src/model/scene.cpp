@@ -330,8 +330,8 @@ static void validate_shape(const Scene& scene) {
     }
     const auto unsupported = [&](const std::string& what) {
         throw InputError("surface.shape", shape,
-                         "\"flat\" " + what + " (curved targets run impacts and streams of a "
-                         "sphere on the local contacts so far: docs/shapes.md, Status)");
+                         "\"flat\" " + what + " (docs/shapes.md, \"What a shape refuses, and "
+                         "why\")");
     };
     switch (scene.kind()) {
     case SceneKind::impact: break;
