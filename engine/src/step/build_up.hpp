@@ -156,6 +156,17 @@ inline bool same_ring(const PileLedger& l, const kernels::PileRing& r) {
            l.ex == r.ex && l.ey == r.ey;
 }
 
+// The working-set slots of a ring's sites `sphere` (surface indices; -1 outside the list), and
+// the list's build count they are of (both drivers' ring sites, flat and curved).
+inline void map_ring_slots(const std::vector<std::int32_t>& sphere, std::vector<std::int32_t>& slot,
+                           std::int64_t& mapped_at, const NeighbourList& L) {
+    for (std::size_t e = 0; e < sphere.size(); ++e) {
+        const auto i = static_cast<std::size_t>(sphere[e]);
+        slot[e] = i < L.slot_of_sphere.size() ? L.slot_of_sphere[i] : -1;
+    }
+    mapped_at = L.builds;
+}
+
 // The sites of the ledger's ring: the sites a run's rings can reach (every site within `radius`
 // of a centre, in site order, stored now on the unbounded lattice; made 1.25 times as wide as
 // the ring when it outgrows them), with their positions and (the fast driver) their slots in the
@@ -196,13 +207,7 @@ struct RingSites {
         listed = false;
     }
     // The slots of the sites in a working set (after each of its builds).
-    void map(const NeighbourList& L) {
-        for (std::size_t e = 0; e < sphere.size(); ++e) {
-            const auto i = static_cast<std::size_t>(sphere[e]);
-            slot[e] = i < L.slot_of_sphere.size() ? L.slot_of_sphere[i] : -1;
-        }
-        mapped_at = L.builds;
-    }
+    void map(const NeighbourList& L) { map_ring_slots(sphere, slot, mapped_at, L); }
     // The sites of ring r (made wider first if they do not hold it); `sites` the driver's view
     // of them (below), for the ring's highest site.
     template <class Sites>
@@ -502,13 +507,7 @@ struct CurvedRingSites {
         mapped_at = -1;
         listed = false;
     }
-    void map(const NeighbourList& L) {
-        for (std::size_t e = 0; e < sphere.size(); ++e) {
-            const auto i = static_cast<std::size_t>(sphere[e]);
-            slot[e] = i < L.slot_of_sphere.size() ? L.slot_of_sphere[i] : -1;
-        }
-        mapped_at = L.builds;
-    }
+    void map(const NeighbourList& L) { map_ring_slots(sphere, slot, mapped_at, L); }
     static bool same(const PendingPile& a, const PendingPile& b) {
         return a.cx == b.cx && a.cy == b.cy && a.cz == b.cz && a.nx == b.nx && a.ny == b.ny &&
                a.nz == b.nz && a.contact_radius2 == b.contact_radius2 && a.ex == b.ex &&
