@@ -118,7 +118,7 @@ inline void expect_loops_agree_on_stream(const wearsim::StreamResult& ref,
 // Impact 1 of a stream onto a shape, run by the stream (`stream`, of the scene's first impact
 // only) and as the single impact of stream_impact_scene(scene, 1) on a fresh target (`single`):
 // the same impact bit for bit (its wear the change of sum a_i^0 s_i from 0, the same sites in
-// site order), and the local angle of the single impact's first touch.
+// site order), and the local angle and contact point of the single impact's first touch.
 inline void expect_first_row_is_the_single_impact(const wearsim::StreamResult& stream,
                                                   const wearsim::ImpactResult& single) {
     ASSERT_EQ(stream.impacts.size(), 1u);
@@ -133,6 +133,7 @@ inline void expect_first_row_is_the_single_impact(const wearsim::StreamResult& s
     EXPECT_EQ(row.steps, single.steps);
     ASSERT_TRUE(single.shape_impact.has_value());
     EXPECT_EQ(row.local_angle_deg, single.shape_impact->local_angle_deg);
+    EXPECT_EQ(row.contact_point, single.shape_impact->contact_point);
 }
 
 }  // namespace wearsim_test

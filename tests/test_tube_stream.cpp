@@ -113,12 +113,21 @@ TEST(TubeStream, StagnationLineAndLocalAngles) {
     EXPECT_EQ(row.phi_deg, 0.0);
     EXPECT_EQ(row.local_angle_deg, 90.0);
     EXPECT_GT(row.wear_volume, 0.0);
+    // the contact point: the crest below the aim (to the rounding of the first touch's t)
+    EXPECT_EQ(row.contact_point[0], 0.0);
+    EXPECT_EQ(row.contact_point[1], row.aim_y);
+    EXPECT_NEAR(row.contact_point[2], 0.0, 1e-15);
     const StreamResult many = run(tube_stream(20, 6e-3));
     const double reach = 1e-3 + 0.25e-3;
     for (const StreamImpact& r : many.impacts) {
         const double phi = std::asin(r.aim_x / (kR + (r.radius - 1e-3) + reach)) * 180.0 / std::numbers::pi;
         EXPECT_NEAR(r.phi_deg, phi, 1e-9);
         EXPECT_NEAR(r.local_angle_deg, 90.0 - std::abs(phi), 1e-9);
+        // on the tube's surface at phi, under the particle's line (y = aim_y)
+        const auto& c = r.contact_point;
+        EXPECT_NEAR(c[0], kR * std::sin(phi * std::numbers::pi / 180.0), 1e-12);
+        EXPECT_NEAR(c[2], kR * std::cos(phi * std::numbers::pi / 180.0) - kR, 1e-12);
+        EXPECT_EQ(c[1], r.aim_y);
     }
 }
 

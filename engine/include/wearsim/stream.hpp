@@ -4,6 +4,7 @@
 // contact), the heights are not. SI units throughout.
 #pragma once
 
+#include <array>
 #include <atomic>
 #include <cstdint>
 #include <filesystem>
@@ -66,6 +67,11 @@ struct StreamImpact {
     double local_angle_deg = std::numeric_limits<double>::quiet_NaN();
     double phi_deg = std::numeric_limits<double>::quiet_NaN();
     double azimuth_deg = std::numeric_limits<double>::quiet_NaN();
+    // On every shape the nominal contact point itself: on the undisturbed surface below the
+    // first touch (ImpactResult::shape_impact, stream.csv's contact_x, contact_y, contact_z) [m].
+    std::array<double, 3> contact_point{std::numeric_limits<double>::quiet_NaN(),
+                                        std::numeric_limits<double>::quiet_NaN(),
+                                        std::numeric_limits<double>::quiet_NaN()};
 };
 
 // The wear around a tube (tube_wear.csv; docs/shapes.md, "Streams onto a tube"): one bin of the
@@ -245,7 +251,7 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options = {});
 // wear_volume_scratch, cumulative_wear_volume, cumulative_mass, erosion_value (cumulative wear
 // over cumulative mass), cor, rebound_angle_deg, max_depth, ra, rq, steps, under_resolved
 // (SI, angles in degrees), on a shape then local_angle_deg, phi_deg (on a ball local_angle_deg,
-// polar_deg, azimuth_deg), and with `erosion_laws`
+// polar_deg, azimuth_deg) and contact_x, contact_y, contact_z, and with `erosion_laws`
 // (the scene's stream.erosion_laws) then finnie_volume, oka_volume, dnv_volume. finish()
 // flushes and throws IoError if a row was lost.
 class StreamCsvWriter {
@@ -272,7 +278,7 @@ private:
 
 // The header line of stream.csv (without its newline) and one row as text (with it); with
 // tube (a stream onto a shape) local_angle_deg and phi_deg after under_resolved (with ball, a
-// sphere's, local_angle_deg, polar_deg, azimuth_deg), with
+// sphere's, local_angle_deg, polar_deg, azimuth_deg), then contact_x, contact_y, contact_z, with
 // erosion_laws the closed-form laws' three columns, with build_up (wear.build_up) then
 // displaced_volume, piled_volume, removed_volume, at the end.
 // (in_area, with build_up: removed_in_area after them)

@@ -21,6 +21,7 @@ std::string stream_csv_header(bool erosion_laws, bool build_up, bool tube, bool 
                     "wear_volume_scratch,cumulative_wear_volume,cumulative_mass,erosion_value,cor,"
                     "rebound_angle_deg,max_depth,ra,rq,steps,under_resolved";
     if (tube) h += ball ? ",local_angle_deg,polar_deg,azimuth_deg" : ",local_angle_deg,phi_deg";
+    if (tube) h += ",contact_x,contact_y,contact_z";
     if (erosion_laws) h += ",finnie_volume,oka_volume,dnv_volume";
     if (build_up) h += ",displaced_volume,piled_volume,removed_volume";
     if (build_up && in_area) h += ",removed_in_area";
@@ -42,6 +43,8 @@ std::string stream_csv_row(const StreamImpact& r, bool erosion_laws, bool build_
     if (tube)
         for (const double v : {r.local_angle_deg, r.phi_deg}) append_csv(line, v);
     if (tube && ball) append_csv(line, r.azimuth_deg);
+    if (tube)
+        for (const double v : r.contact_point) append_csv(line, v);
     if (erosion_laws)
         for (const double v : {r.finnie_volume, r.oka_volume, r.dnv_volume}) append_csv(line, v);
     if (build_up)

@@ -826,6 +826,7 @@ StreamResult run_stream(const Scene& scene, const StreamOptions& options) {
                 const ShapeImpact& si = *r.shape_impact;
                 constexpr double deg = 180.0 / std::numbers::pi;
                 row.local_angle_deg = si.local_angle_deg;
+                row.contact_point = si.contact_point;
                 if (ball) {  // the polar angle from the pole (+z) and the azimuth from +x
                     row.phi_deg = std::acos(std::clamp(si.normal[2], -1.0, 1.0)) * deg;
                     row.azimuth_deg = std::atan2(si.normal[1], si.normal[0]) * deg;

@@ -66,7 +66,7 @@ std::vector<std::uint8_t> stream_checkpoint_image(const Scene& scene, const Surf
         // it was): the sites' x and y, which move with their depth along -n_i and are no array
         // of the saved state, the searches' bound and the applied volume, and each row's local
         // angle and phi (from the impact's first touch, not from the row's numbers), on a ball
-        // also its azimuth.
+        // also its azimuth, and its contact point.
         const std::size_t n = surface.spheres.size();
         w.put_array(surface.spheres.x, n);
         w.put_array(surface.spheres.y, n);
@@ -76,6 +76,7 @@ std::vector<std::uint8_t> stream_checkpoint_image(const Scene& scene, const Surf
         for (const StreamImpact& r : c.rows) {
             w.put(r.local_angle_deg), w.put(r.phi_deg);
             if (ball) w.put(r.azimuth_deg);
+            for (const double v : r.contact_point) w.put(v);
         }
     }
     const std::uint64_t sum = checksum(bytes.data(), bytes.size());
@@ -139,11 +140,12 @@ StreamCheckpoint load_stream_checkpoint(const std::vector<std::uint8_t>& bytes, 
         r.get_array(surface.spheres.y, spheres);
         surface.curved.sink = r.get<double>();
         surface.curved.applied_volume = r.get<double>();
-        if (c.rows.size() > r.remaining() / (ball ? 24 : 16)) Reader::fail("it ends early");
+        if (c.rows.size() > r.remaining() / (ball ? 48 : 40)) Reader::fail("it ends early");
         for (StreamImpact& row : c.rows) {
             row.local_angle_deg = r.get<double>();
             row.phi_deg = r.get<double>();
             if (ball) row.azimuth_deg = r.get<double>();
+            for (double& v : row.contact_point) v = r.get<double>();
         }
         if (!r.at_end()) Reader::fail("it has bytes after its end");
         bool finite = std::isfinite(surface.curved.sink) && surface.curved.sink >= 0.0 &&
