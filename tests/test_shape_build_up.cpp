@@ -110,16 +110,6 @@ INSTANTIATE_TEST_SUITE_P(ShapeBuildUp, ShapeBuildUpVolume,
                                                                             : "mesh");
                          });
 
-// The flat limit: at the crest of a shape of radius R the build-up impact tends to the flat's as
-// R grows. Without build-up the shapes' WV is within 0.2 % of the flat's at R >= 50 R_p (the
-// lattice's rows, docs/shapes.md "Flat limit"); with it the ring's centre is snapped to d/4 in
-// the tangents about the site under the particle, where the flat's grid is fixed, and the pile
-// meets later contacts: at R = 1000 R_p the displaced and piled volumes are 0.01 % below the
-// flat's, the lip 0.4 % (cylinder) and 0.2 % (sphere) higher, as on a plate mesh of the flat's
-// own sites (0.34 %: the rule's, not the shape's; docs/shapes.md, "Build-up and removal on a
-// shape"); bounded here by 1 %. As R falls the convex target's contact narrows: at R = 10 R_p
-// the crater is 0.3-0.5 % larger and the lip 0.8 % (cylinder) and 5.6 % (sphere) higher, both
-// more than at 1000 R_p.
 // With build-up a later impact can come down over the pile of an earlier one, which stands
 // above the undisturbed shape: it must start clear of it, as the flat's starts start_gap above
 // surface.top (impact_run.hpp: the first touch of the shape offset by CurvedSites::sink). A
@@ -160,6 +150,16 @@ TEST(ShapeBuildUp, AnImpactStartsClearOfThePilesOfEarlierOnes) {
     EXPECT_GT(r.max_depth, 0.0);
 }
 
+// The flat limit: at the crest of a shape of radius R the build-up impact tends to the flat's as
+// R grows. Without build-up the shapes' WV is within 0.2 % of the flat's at R >= 50 R_p (the
+// lattice's rows, docs/shapes.md "Flat limit"); with it the ring's centre is snapped to d/4 in
+// the tangents about the site under the particle, where the flat's grid is fixed, and the pile
+// meets later contacts: at R = 1000 R_p the displaced and piled volumes are 0.01 % below the
+// flat's, the lip 0.4 % (cylinder) and 0.2 % (sphere) higher, as on a plate mesh of the flat's
+// own sites (0.34 %: the rule's, not the shape's; docs/shapes.md, "Build-up and removal on a
+// shape"); bounded here by 1 %. As R falls the convex target's contact narrows: at R = 10 R_p
+// the crater is 0.3-0.5 % larger and the lip 0.8 % (cylinder) and 5.6 % (sphere) higher, both
+// more than at 1000 R_p.
 TEST(ShapeBuildUp, FlatLimit) {
     const ImpactResult flat = run(fine_fig5());
     ASSERT_TRUE(flat.build_up);
