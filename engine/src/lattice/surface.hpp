@@ -216,6 +216,10 @@ struct Surface {
     // a stream's aimed area about the origin (stream.area), half sides [m]; 0 otherwise: the
     // removal inside it is counted apart (StreamImpact::removed_in_area)
     double aimed_half[2]{};
+    // whether (x, y) is inside the stream's aimed area (false outside a stream)
+    bool in_aimed_area(double x, double y) const {
+        return std::abs(x) < aimed_half[0] && std::abs(y) < aimed_half[1];
+    }
 
     bool unbounded() const { return !lattice.bounded; }
     // Upper bound of the number of spheres any search of radius `radius` can return.
@@ -307,6 +311,14 @@ void for_each_sphere_within(Surface& surface, double px, double py, double pz, d
     }
 }
 
+// The slot of a curved target's site (I, J) of frame `site` (its analytic lattice's), stored
+// undisturbed now if it was not (the shapes' slot_of).
+inline std::int32_t curved_slot_of(Surface& surface, std::int64_t I, std::int64_t J,
+                                   const detail::SiteFrame& site) {
+    const auto it = surface.slot_of_site.find(site_key(I, J));
+    return it != surface.slot_of_site.end() ? it->second : surface.add_curved_site(I, J, site);
+}
+
 // A curved target's for_each_sphere_within: f(slot) for every sphere whose centre is closer
 // than `radius` to p, in site order (the shape lattice's, shape_lattice.hpp), a site not stored
 // yet stored when it is found. The lattice's search visits the sites whose undisturbed centre
@@ -320,12 +332,7 @@ void for_each_curved_sphere_within(Surface& surface, double px, double py, doubl
     const SurfaceArrays& a = surface.spheres;
     const double r2 = radius * radius;
     const auto visit = [&](std::int64_t I, std::int64_t J, const detail::SiteFrame& site) {
-        std::int32_t i;
-        const auto it = surface.slot_of_site.find(site_key(I, J));
-        if (it != surface.slot_of_site.end())
-            i = it->second;
-        else
-            i = surface.add_curved_site(I, J, site);
+        const std::int32_t i = curved_slot_of(surface, I, J, site);
         const double dx = px - a.x[i], dy = py - a.y[i], dz = pz - a.z[i];
         if (dx * dx + dy * dy + dz * dz < r2) f(i);
     };

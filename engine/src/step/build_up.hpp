@@ -282,9 +282,7 @@ void raise_sites(const std::vector<std::int32_t>& codes, const RingSites& sites,
             s += ahead ? strain_ahead : strain;
             const double h = remove_above_start(z, sites.z0[e], s, rule);
             removed += h;
-            if (h > 0.0 && std::abs(sites.x[e]) < surface.aimed_half[0] &&
-                std::abs(sites.y[e]) < surface.aimed_half[1])
-                in_area += h;
+            if (h > 0.0 && surface.in_aimed_area(sites.x[e], sites.y[e])) in_area += h;
         }
         top = std::max(top, z);
         view.raised(e, z);
@@ -494,9 +492,7 @@ struct CurvedRingSites {
             for (const std::int32_t i : near) add(i, undisturbed_site(surface, i));
         } else {
             const auto visit = [&](std::int64_t I, std::int64_t J, const SiteFrame& f) {
-                const auto it = surface.slot_of_site.find(site_key(I, J));
-                add(it != surface.slot_of_site.end() ? it->second : surface.add_curved_site(I, J, f),
-                    f);
+                add(curved_slot_of(surface, I, J, f), f);
             };
             if (cs.cylinder)
                 cs.cylinder->for_each_site_within(c, r, visit);
@@ -630,14 +626,14 @@ void pile_onto_curved_ring(CurvedRingSites& sites, Surface& surface, RunState& s
         if (rule.removal) {
             double& strain = view.strain(e);
             strain += ahead ? strain_ahead : strain_all;
-            const double s = wn + view.wear_scratch(e);
-            if (strain >= rule.critical_strain && s < 0.0) {  // back to the start, s_i = 0
-                const double v = sites.area[e] * -s;
+            // (the height above the start is -s_i)
+            const double above = kernels::removed_height(-(wn + view.wear_scratch(e)), 0.0,
+                                                         strain, rule.critical_strain);
+            if (above > 0.0) {  // back to the start, s_i = 0
+                const double v = sites.area[e] * above;
                 removed += v;
                 const Vec3& x0 = sites.x0[e];
-                if (std::abs(x0.x()) < surface.aimed_half[0] &&
-                    std::abs(x0.y()) < surface.aimed_half[1])
-                    in_area += v;
+                if (surface.in_aimed_area(x0.x(), x0.y())) in_area += v;
                 x = x0.x(), y = x0.y(), z = x0.z();
                 wn = -view.wear_scratch(e);
                 strain = 0.0;
